@@ -1,0 +1,54 @@
+"""pymoo_sgr: design soft growing ("vine") robot manipulators with pymoo.
+
+A task (targets with approach directions, cylinder obstacles, a link budget and joint
+limits) becomes a 5-objective pymoo Problem ranked lexicographically by Rank
+Partitioning (arXiv 2501.00368). Units: cm and degrees; z points down.
+"""
+
+from ._numba_cache import ensure_consistent_cache
+
+ensure_consistent_cache()
+
+from .design import CONSTRAINTS, Configuration, Design  # noqa: E402
+from .errors import SGRError, TaskError  # noqa: E402
+from .objectives import OBJECTIVES  # noqa: E402
+from .problem import SGRProblem  # noqa: E402
+from .task import (  # noqa: E402
+    Cylinder,
+    HomeBase,
+    Target,
+    Task,
+    box_around,
+    load_task,
+    paper_task,
+    resolve_task,
+    save_task,
+    validate_task,
+    wall,
+    wall_with_hole,
+)
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "CONSTRAINTS",
+    "OBJECTIVES",
+    "Configuration",
+    "Cylinder",
+    "Design",
+    "HomeBase",
+    "SGRError",
+    "SGRProblem",
+    "Target",
+    "Task",
+    "TaskError",
+    "__version__",
+    "box_around",
+    "load_task",
+    "paper_task",
+    "resolve_task",
+    "save_task",
+    "validate_task",
+    "wall",
+    "wall_with_hole",
+]

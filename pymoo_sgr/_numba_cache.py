@@ -1,0 +1,43 @@
+"""Keep numba's on-disk cache of the evaluation kernels consistent.
+
+numba invalidates a cached function only when *its own* source file changes, not when a
+kernel it calls (in another module) does. The kernels are spread over a few modules, so
+before any of them runs we hash all their sources and drop the package's numba cache
+files when the hash differs from the one recorded next to them.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+_KERNEL_MODULES = (
+    "geometry.py",
+    "kinematics.py",
+    "phenotype.py",
+    "objectives.py",
+    "constraints.py",
+    "evaluate.py",
+)
+
+
+def ensure_consistent_cache() -> None:
+    """Delete stale numba cache files of the kernel modules (best effort, never raises)."""
+    here = Path(__file__).parent
+    try:
+        digest = hashlib.sha256()
+        for name in _KERNEL_MODULES:
+            digest.update((here / name).read_bytes())
+        stamp = digest.hexdigest()
+        cache = here / "__pycache__"
+        marker = cache / "sgr_kernels.sha256"
+        if marker.exists() and marker.read_text().strip() == stamp:
+            return
+        for name in _KERNEL_MODULES:
+            stem = name.removesuffix(".py")
+            for f in cache.glob(f"{stem}.*.nb[ic]"):
+                f.unlink(missing_ok=True)
+        cache.mkdir(exist_ok=True)
+        marker.write_text(stamp)
+    except OSError:
+        pass

@@ -1,0 +1,157 @@
+"""Constraints g1..g9 per configuration (SPEC §7) and the static penalty (SPEC §8).
+
+g1..g4: θε within the joint bounds (deg); g5: room for the gripper on a lone final link
+(cm); g6: no overshoot (flag); g7: collisions and z-limit violations (count, the
+original's walk); g8: steering without collision (flag); g9: shortfall of an
+unreachable configuration (cm). 0 = satisfied, > 0 = violation size.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .geometry import CYL_R, CYL_X, CYL_Y, CYL_ZBOT, CYL_ZTOP, segment_hits_any
+
+#: Constraints per configuration; G[:, N_G·i + k − 1] is g_k of target i.
+N_G = 9
+
+#: Penalty terms that are rounded up before weighting (g1..g5, SPEC §8).
+_CEILED = np.array([True] * 5 + [False] * 4)
+
+
+@njit(cache=True, inline="always")
+def _acos_deg(x):
+    """acos in degrees of a cosine, clamped to [-1, 1] (the real part of MATLAB's acosd)."""
+    return math.degrees(math.acos(min(1.0, max(-1.0, x))))
+
+
+@njit(cache=True)
+def _stub_hits(qx, qy, qz, ux, uy, uz, length, cyls, cand, n_cand):
+    """True if the stub q → q + length·u touches one of the candidate cylinders."""
+    ex, ey, ez = qx + length * ux, qy + length * uy, qz + length * uz
+    return segment_hits_any(qx, qy, qz, ex, ey, ez, cyls[cand[:n_cand]], length)
+
+
+@njit(cache=True)
+def _steer_hits(Q, j, d1x, d1y, d1z, sweep, lmin, step, cyls, cand):
+    """g8 at joint j (0-based node index): does the steering stub touch an obstacle?
+
+    The stub of length lmin starts at q_j along q_j − q_{j−1}; with ``sweep`` it turns
+    toward (d1x, d1y, d1z) about the common normal, checked every ``step`` degrees up to
+    the angle between the two directions (the final direction only when that angle is
+    a multiple of ``step``, as decided by the original's incremental rotation).
+    """
+    qx, qy, qz = Q[j, 0], Q[j, 1], Q[j, 2]
+    # candidate obstacles: a stub of length lmin reaches only cylinders within lmin + r
+    n_cand = 0
+    for k in range(cyls.shape[0]):
+        c = cyls[k]
+        if qz + lmin < c[CYL_ZTOP] - 1e-9 or qz - lmin > c[CYL_ZBOT] + 1e-9:
+            continue
+        ox, oy = qx - c[CYL_X], qy - c[CYL_Y]
+        lim = c[CYL_R] + lmin
+        if ox * ox + oy * oy > lim * lim * (1.0 + 1e-12) + 1e-9:
+            continue
+        cand[n_cand] = k
+        n_cand += 1
+    if n_cand == 0:
+        return False
+    ax, ay, az = qx - Q[j - 1, 0], qy - Q[j - 1, 1], qz - Q[j - 1, 2]
+    na = math.sqrt(ax * ax + ay * ay + az * az)
+    ax, ay, az = ax / na, ay / na, az / na
+    if _stub_hits(qx, qy, qz, ax, ay, az, lmin, cyls, cand, n_cand):
+        return True
+    if not sweep:
+        return False
+    nb = math.sqrt(d1x * d1x + d1y * d1y + d1z * d1z)
+    if nb == 0.0:
+        return False
+    bx, by, bz = d1x / nb, d1y / nb, d1z / nb
+    # rotation axis: the common normal of a and b (the original's incremental sweep:
+    # rotate by `step` about it while the turned angle plus a step stays within the
+    # angle between a and b — kept as is, since its rounding decides the last stub)
+    kx, ky, kz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+    nk = math.sqrt(kx * kx + ky * ky + kz * kz)
+    if nk == 0.0:
+        return False
+    kx, ky, kz = kx / nk, ky / nk, kz / nk
+    total = _acos_deg(ax * bx + ay * by + az * bz)
+    c, s = math.cos(math.radians(step)), math.sin(math.radians(step))
+    v = 1.0 - c
+    r00, r01, r02 = kx * kx * v + c, kx * ky * v - kz * s, kx * kz * v + ky * s
+    r10, r11, r12 = kx * ky * v + kz * s, ky * ky * v + c, ky * kz * v - kx * s
+    r20, r21, r22 = kx * kz * v - ky * s, ky * kz * v + kx * s, kz * kz * v + c
+    ux, uy, uz = ax, ay, az
+    while _acos_deg(ux * ax + uy * ay + uz * az) + step <= total:
+        ux, uy, uz = (
+            r00 * ux + r01 * uy + r02 * uz,
+            r10 * ux + r11 * uy + r12 * uz,
+            r20 * ux + r21 * uy + r22 * uz,
+        )
+        if _stub_hits(qx, qy, qz, ux, uy, uz, lmin, cyls, cand, n_cand):
+            return True
+    return False
+
+
+@njit(cache=True)
+def config_constraints(P, Q, lens, ph, t, b, cyls, bounds, lmin, zlim, full_sweep, step,
+                       cand, g):
+    """Write g1..g9 (9,) of one configuration into ``g``.
+
+    P: FK nodes (n+1, 3); Q: phenotype nodes (n+1, 3); ph: the phenotype vector from
+    ``phenotype`` (ε, IK_i, θx_ε, θy_ε, n̄, l_n̄, shortfall, reached); bounds:
+    (θx_min, θx_max, θy_min, θy_max); zlim: (zmin, zmax); cand: int scratch (|o|,).
+    """
+    eps = int(ph[0])
+    thx, thy = ph[2], ph[3]
+    nbar = int(ph[4])
+    lcut = ph[5]
+    ie = eps - 1
+    g[0] = max(0.0, bounds[0] - thx)
+    g[1] = max(0.0, thx - bounds[1])
+    g[2] = max(0.0, bounds[2] - thy)
+    g[3] = max(0.0, thy - bounds[3])
+    g[4] = max(0.0, lmin - lcut) if nbar - eps + 1 <= 1 else 0.0
+    # g6: overshoot — angle at t between p_ε − t and b − t is ≥ 90° (or undefined)
+    dot = 0.0
+    for c in range(3):
+        dot += (P[ie, c] - t[c]) * (b[c] - t[c])
+    g[5] = 1.0 if dot <= 0.0 else 0.0
+    # g7: the original's collision walk over the phenotype's links 1..n̄
+    count = 0.0
+    for k in range(nbar):
+        length = lens[k] if k + 1 < nbar else lcut
+        if segment_hits_any(Q[k, 0], Q[k, 1], Q[k, 2], Q[k + 1, 0], Q[k + 1, 1],
+                            Q[k + 1, 2], cyls, length):
+            count += 1.0
+            break
+        if Q[k, 2] < zlim[0] or Q[k, 2] > zlim[1]:
+            count += 1.0
+    g[6] = count
+    # g8: steering stubs at joints 2..ε
+    hit = False
+    for j in range(1, ie + 1):
+        if j < ie:
+            d1x, d1y, d1z = Q[j + 1, 0] - Q[j, 0], Q[j + 1, 1] - Q[j, 1], Q[j + 1, 2] - Q[j, 2]
+            sweep = True
+        else:
+            d1x, d1y, d1z = t[0] - Q[j, 0], t[1] - Q[j, 1], t[2] - Q[j, 2]
+            sweep = full_sweep
+        if _steer_hits(Q, j, d1x, d1y, d1z, sweep, lmin, step, cyls, cand):
+            hit = True
+            break
+    g[7] = 1.0 if hit else 0.0
+    g[8] = ph[6]
+
+
+def static_penalty(G: np.ndarray, R: float = 100.0) -> np.ndarray:
+    """The paper's static penalty R·Σ terms, term = ceil(g) for g1..g5 and g for g6..g9.
+
+    G: (N, 9·|t|) laid out target-major. Returns (N,).
+    """
+    Gt = np.maximum(G.reshape(G.shape[0], -1, N_G), 0.0)
+    terms = np.where(_CEILED, np.ceil(Gt), Gt)
+    return R * terms.sum(axis=(1, 2))

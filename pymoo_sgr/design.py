@@ -1,0 +1,147 @@
+"""The Design: one solution decoded into what a person needs to build and check it.
+
+Printing, plotting and export all read this object (DESIGN.md: one source of truth).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .constraints import N_G
+from .evaluate import Evaluation
+from .objectives import OBJECTIVES
+from .task.model import Task
+
+#: Names of the per-configuration constraints g1..g9 (SPEC §7).
+CONSTRAINTS: tuple[str, ...] = (
+    "g1_theta_x_min", "g2_theta_x_max", "g3_theta_y_min", "g4_theta_y_max",
+    "g5_gripper_room", "g6_overshoot", "g7_collisions", "g8_steering", "g9_shortfall",
+)
+
+
+@dataclass(frozen=True)
+class Configuration:
+    """The robot as it reaches one target (the phenotype, SPEC §5). 1-based indices.
+
+    joint_angles: (n, 2) (θx, θy) in degrees as built — the genotype's angles before
+        joint ε, θε at ε and 0 after it.
+    everted_lengths: (n,) cm — links before n̄ fully everted, l_n̄ for link n̄, 0 after
+        (folded).
+    nodes: (n+1, 3) cm, q_1 = home base ... q_{n+1}; folded links collapse onto the tip.
+    eps: ε, the node closest to the orientation segment; n_bar: n̄, the last everted
+        link; l_cut: l_n̄ (cm); reached: whether the tip reaches the target; ik: distance
+        of node ε to the orientation segment (cm); und: the undulation in [0, 1];
+        constraints: g1..g9 (0 = satisfied); segment: (2, 3) the orientation segment
+        (target, far end).
+    """
+
+    target: int
+    joint_angles: np.ndarray
+    everted_lengths: np.ndarray
+    nodes: np.ndarray
+    eps: int
+    n_bar: int
+    l_cut: float
+    reached: bool
+    ik: float
+    und: float
+    constraints: np.ndarray
+    segment: np.ndarray
+
+    @property
+    def feasible(self) -> bool:
+        """True if every constraint of this configuration holds."""
+        return bool(np.all(self.constraints <= 0))
+
+
+@dataclass(frozen=True)
+class Design:
+    """A decoded solution of an SGRProblem.
+
+    x: decision vector; psi: the paper's (2|t|+1) × n matrix ψ; link_lengths: (n,) cm,
+    the design lengths l_1..l_n; objectives: IK, LtS, UND, LoS, LEN; G: (9·|t|,);
+    penalty: the static penalty; configurations: one per target.
+    """
+
+    task: Task
+    x: np.ndarray
+    psi: np.ndarray
+    link_lengths: np.ndarray
+    objectives: dict[str, float]
+    G: np.ndarray
+    penalty: float
+    configurations: tuple[Configuration, ...]
+
+    @property
+    def feasible(self) -> bool:
+        """True if every constraint of every configuration holds (G ≤ 0)."""
+        return bool(np.all(self.G <= 0))
+
+    @property
+    def n_used_links(self) -> int:
+        """Links to manufacture: up to the largest n̄ over the configurations."""
+        return max(c.n_bar for c in self.configurations)
+
+    @property
+    def used_link_lengths(self) -> np.ndarray:
+        """Design lengths (cm) of the links that some configuration everts."""
+        return self.link_lengths[: self.n_used_links].copy()
+
+    @property
+    def F(self) -> np.ndarray:
+        """The objective vector in SGRProblem's column order."""
+        return np.array([self.objectives[k] for k in OBJECTIVES])
+
+    def summary(self) -> str:
+        """A short human-readable description (cm, degrees)."""
+        o = self.objectives
+        lines = [
+            f"Design for {self.task.name}: {'feasible' if self.feasible else 'INFEASIBLE'}"
+            f" (penalty {self.penalty:g})",
+            f"  IK {o['IK']:.3f} cm | LtS {o['LtS']:.0f} | UND {o['UND']:.0f} % | "
+            f"LoS {o['LoS']:.0f} | LEN {o['LEN']:.2f} cm",
+            f"  links to manufacture ({self.n_used_links}): "
+            + ", ".join(f"{v:.2f}" for v in self.used_link_lengths) + " cm",
+        ]
+        for c in self.configurations:
+            ax, ay = c.joint_angles[c.eps - 1]
+            lines.append(
+                f"  target {c.target + 1}: ε={c.eps} n̄={c.n_bar} l_n̄={c.l_cut:.2f} cm "
+                f"θε=({ax:.2f}, {ay:.2f}) deg ik={c.ik:.3f} cm"
+                + ("" if c.reached else " UNREACHABLE")
+                + ("" if c.feasible else " violates "
+                   + ",".join(CONSTRAINTS[k].split("_")[0] for k in np.flatnonzero(
+                       c.constraints > 0)))
+            )
+        return "\n".join(lines)
+
+
+def decode_design(task: Task, x: np.ndarray, psi: np.ndarray, ev: Evaluation, F: np.ndarray,
+                  G: np.ndarray, penalty: float, ends: np.ndarray) -> Design:
+    """Assemble a Design from a one-individual Evaluation (used by SGRProblem.decode)."""
+    n, T = task.n_links, task.n_targets
+    lens = psi[-1]
+    configs = []
+    for i in range(T):
+        eps, nbar = int(ev.eps[0, i]), int(ev.nbar[0, i])
+        ang = np.stack([psi[2 * i], psi[2 * i + 1]], axis=-1).copy()
+        ang[eps - 1:] = 0.0
+        if eps <= n:
+            ang[eps - 1] = ev.theta_eps[0, i]
+        ev_len = lens.copy()
+        ev_len[nbar - 1] = ev.l_cut[0, i]
+        ev_len[nbar:] = 0.0
+        configs.append(Configuration(
+            target=i, joint_angles=ang, everted_lengths=ev_len,
+            nodes=ev.nodes[0, i].copy(), eps=eps, n_bar=nbar, l_cut=float(ev.l_cut[0, i]),
+            reached=bool(ev.reached[0, i]), ik=float(ev.ik[0, i]), und=float(ev.und[0, i]),
+            constraints=G[N_G * i:N_G * (i + 1)].copy(),
+            segment=np.stack([np.asarray(task.targets[i].position, float), ends[i]]),
+        ))
+    return Design(
+        task=task, x=np.asarray(x, float).copy(), psi=psi.copy(), link_lengths=lens.copy(),
+        objectives={k: float(v) for k, v in zip(OBJECTIVES, F, strict=True)},
+        G=G.copy(), penalty=penalty, configurations=tuple(configs),
+    )

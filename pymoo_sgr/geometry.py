@@ -1,0 +1,170 @@
+"""Geometry primitives: point–segment distance, segment–cylinder test, orientation segments.
+
+The scalar primitives are numba kernels used by the batched evaluation; they are plain
+functions of floats so that objectives, constraints, plots and export share one source.
+Cylinders are passed as rows ``(x, y, z_top, z_bottom, r)`` with z_top = z_base − height
+(z points down, SPEC §1).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .task.model import Task
+
+#: Column layout of the obstacle array used by the kernels.
+CYL_X, CYL_Y, CYL_ZTOP, CYL_ZBOT, CYL_R = range(5)
+
+
+def cylinder_array(task: Task) -> np.ndarray:
+    """The task's obstacles as an (|o|, 5) float array ``(x, y, z_top, z_bottom, r)``."""
+    rows = [(o.x, o.y, o.z_base - o.height, o.z_base, o.radius) for o in task.obstacles]
+    return np.array(rows, dtype=np.float64).reshape(-1, 5)
+
+
+@njit(cache=True, inline="always")
+def point_segment_distance(px, py, pz, ax, ay, az, bx, by, bz):
+    """Distance from point p to segment a→b (closest point clamped to the segment)."""
+    ux, uy, uz = bx - ax, by - ay, bz - az
+    wx, wy, wz = px - ax, py - ay, pz - az
+    uu = ux * ux + uy * uy + uz * uz
+    s = 0.0
+    if uu > 0.0:
+        s = (wx * ux + wy * uy + wz * uz) / uu
+        if s < 0.0:
+            s = 0.0
+        elif s > 1.0:
+            s = 1.0
+    dx, dy, dz = wx - s * ux, wy - s * uy, wz - s * uz
+    return math.sqrt(dx * dx + dy * dy + dz * dz)
+
+
+@njit(cache=True)
+def segment_hits_cylinder(ax, ay, az, bx, by, bz, cyl):
+    """True if segment a→b touches the vertical cylinder ``cyl`` (SPEC §7).
+
+    Discard if both ends lie beyond the same z-end; clip to the cylinder's z-range; hit
+    if the clipped segment's xy-projection comes within r of the axis (touching counts).
+    """
+    ztop = cyl[CYL_ZTOP]
+    zbot = cyl[CYL_ZBOT]
+    if (az < ztop and bz < ztop) or (az > zbot and bz > zbot):
+        return False
+    s0 = 0.0
+    s1 = 1.0
+    dz = bz - az
+    if dz != 0.0:
+        t0 = (ztop - az) / dz
+        t1 = (zbot - az) / dz
+        if t0 > t1:
+            t0, t1 = t1, t0
+        if t0 > s0:
+            s0 = t0
+        if t1 < s1:
+            s1 = t1
+        if s0 > s1:
+            return False
+    dx = bx - ax
+    dy = by - ay
+    px = ax + s0 * dx - cyl[CYL_X]
+    py = ay + s0 * dy - cyl[CYL_Y]
+    qx = ax + s1 * dx - cyl[CYL_X]
+    qy = ay + s1 * dy - cyl[CYL_Y]
+    ex, ey = qx - px, qy - py
+    ee = ex * ex + ey * ey
+    s = 0.0
+    if ee > 0.0:
+        s = -(px * ex + py * ey) / ee
+        if s < 0.0:
+            s = 0.0
+        elif s > 1.0:
+            s = 1.0
+    cx = px + s * ex
+    cy = py + s * ey
+    r = cyl[CYL_R]
+    return cx * cx + cy * cy <= r * r
+
+
+@njit(cache=True)
+def segment_hits_any(ax, ay, az, bx, by, bz, cyls, reach):
+    """True if segment a→b touches any cylinder; ``reach`` ≥ its length (for culling)."""
+    for k in range(cyls.shape[0]):
+        c = cyls[k]
+        # cull: every point of the segment lies within `reach` of a
+        ox, oy = ax - c[CYL_X], ay - c[CYL_Y]
+        lim = c[CYL_R] + reach
+        if ox * ox + oy * oy > lim * lim * (1.0 + 1e-12) + 1e-9:
+            continue
+        if segment_hits_cylinder(ax, ay, az, bx, by, bz, c):
+            return True
+    return False
+
+
+def approach_direction(orientation: tuple[float, float]) -> np.ndarray:
+    """Unit approach direction u = Rx(rx)·Ry(ry)·e_z for (rx, ry) in degrees (SPEC §1)."""
+    rx, ry = np.radians(orientation)
+    return np.array([np.sin(ry), -np.sin(rx) * np.cos(ry), np.cos(rx) * np.cos(ry)])
+
+
+def point_in_cylinder(p: np.ndarray, cyl: np.ndarray) -> bool:
+    """True if point p lies in the closed cylinder row ``cyl``."""
+    dx, dy = p[0] - cyl[CYL_X], p[1] - cyl[CYL_Y]
+    return bool(
+        dx * dx + dy * dy <= cyl[CYL_R] ** 2 and cyl[CYL_ZTOP] <= p[2] <= cyl[CYL_ZBOT]
+    )
+
+
+def first_contact(a: np.ndarray, b: np.ndarray, cyl: np.ndarray) -> float:
+    """Smallest s in [0, 1] with a + s·(b − a) in the closed cylinder, or inf if none."""
+    d = b - a
+    lo, hi = 0.0, 1.0
+    # slab in z
+    if d[2] != 0.0:
+        t0 = (cyl[CYL_ZTOP] - a[2]) / d[2]
+        t1 = (cyl[CYL_ZBOT] - a[2]) / d[2]
+        lo, hi = max(lo, min(t0, t1)), min(hi, max(t0, t1))
+    elif not cyl[CYL_ZTOP] <= a[2] <= cyl[CYL_ZBOT]:
+        return math.inf
+    # infinite cylinder: |o + s·e|² ≤ r²
+    ox, oy = a[0] - cyl[CYL_X], a[1] - cyl[CYL_Y]
+    ex, ey = d[0], d[1]
+    qa = ex * ex + ey * ey
+    qb = 2.0 * (ox * ex + oy * ey)
+    qc = ox * ox + oy * oy - cyl[CYL_R] ** 2
+    if qa == 0.0:
+        if qc > 0.0:
+            return math.inf
+    else:
+        disc = qb * qb - 4.0 * qa * qc
+        if disc < 0.0:
+            return math.inf
+        root = math.sqrt(disc)
+        lo = max(lo, (-qb - root) / (2.0 * qa))
+        hi = min(hi, (-qb + root) / (2.0 * qa))
+    return lo if lo <= hi else math.inf
+
+
+def orientation_segments(task: Task) -> np.ndarray:
+    """Far ends b_i of the targets' orientation segments, shape (|t|, 3) (SPEC §4).
+
+    An explicit ``segment_end`` is used as given. Otherwise b_i = t_i − L·u_i with
+    L = (2/3)·max_k ‖t_k − p_h‖, moved to the first obstacle contact walking from t_i
+    (b_i = t_i when the target itself is inside an obstacle).
+    """
+    cyls = cylinder_array(task)
+    home = np.asarray(task.home_base.position, dtype=float)
+    tpos = np.array([t.position for t in task.targets], dtype=float).reshape(-1, 3)
+    length = (2.0 / 3.0) * float(np.max(np.linalg.norm(tpos - home, axis=1)))
+    ends = np.empty_like(tpos)
+    for i, target in enumerate(task.targets):
+        if target.segment_end is not None:
+            ends[i] = target.segment_end
+            continue
+        a = tpos[i]
+        b = a - length * approach_direction(target.orientation)
+        s = min((first_contact(a, b, c) for c in cyls), default=math.inf)
+        ends[i] = b if not math.isfinite(s) else a + s * (b - a)
+    return ends

@@ -1,0 +1,198 @@
+"""SGRProblem: the soft-growing-robot design problem as a vectorised pymoo Problem."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from pymoo.core.problem import Problem
+
+from .constraints import N_G, static_penalty
+from .design import Design, decode_design
+from .errors import SGRError
+from .evaluate import Evaluation, evaluate_population
+from .geometry import cylinder_array, orientation_segments
+from .kinematics import rotation_xy
+from .objectives import OBJECTIVES, aggregate
+from .task import Task, resolve_task, validate_task
+
+
+class SGRProblem(Problem):
+    """The paper's 5-objective design problem (SPEC §2–8), evaluated a population at a time.
+
+    Decision vector x (SPEC §2): for each target i in turn, the θx of its joints then
+    their θy (degrees), then the n link lengths l_1..l_n shared by all configurations
+    (cm). The fixed first-joint angles are left out of x by default
+    (``fixed_in_x=False``: n_var = (2|t|+1)·n − 2|t|), because several pymoo operators
+    divide by xu − xl; with ``fixed_in_x=True`` x is the paper's ψ flattened row by row
+    (n_var = (2|t|+1)·n) and the fixed genes get collapsed bounds xl = xu.
+
+    Objectives F (minimised, in Rank Partitioning priority order): IK (cm), LtS, UND (%),
+    LoS, LEN (cm) — raw, without penalty. Constraints G (≤ 0 feasible): g1..g9 of every
+    target, target-major: ``G[:, 9*i + k - 1]`` is g_k of target i (SPEC §7).
+    Extra outputs (``evaluate(X, return_as_dictionary=True)``, or ``pop.get(key)``):
+    ``sgr_eps`` and ``sgr_n_bar`` (N, |t|) 1-based node/link numbers, ``sgr_theta_eps``
+    (N, |t|, 2) deg, ``sgr_l_cut`` (N, |t|) cm, ``sgr_reached`` (N, |t|) bool and the
+    static penalty ``sgr_penalty`` (N,) = R·Σ terms (SPEC §8).
+
+    Options:
+        R: static penalty weight (paper: 100).
+        fixed_in_x: keep the fixed first-joint angles in x (see above).
+        round_decimals: round node–segment distances to this many decimals before
+            choosing ε, as the original does (3); None for exact distances.
+        full_sweep_at_eps: check the whole steering sweep toward the re-aimed link at
+            joint ε (g8); the original checks only the straight stub (default False).
+        sweep_step: angular step of the steering sweep in degrees (3).
+    """
+
+    def __init__(
+        self,
+        task: Task | str,
+        R: float = 100.0,
+        fixed_in_x: bool = False,
+        round_decimals: int | None = 3,
+        full_sweep_at_eps: bool = False,
+        sweep_step: float = 3.0,
+        **kwargs: Any,
+    ) -> None:
+        task = validate_task(resolve_task(task))
+        if not (np.isfinite(R) and R >= 0):
+            raise SGRError(f"R: expected a finite number >= 0, got {R!r}")
+        if not (np.isfinite(sweep_step) and sweep_step > 0):
+            raise SGRError(f"sweep_step: expected a positive number of degrees, got {sweep_step!r}")
+        if round_decimals is not None and (int(round_decimals) != round_decimals
+                                           or round_decimals < 0):
+            raise SGRError(f"round_decimals: expected None or an integer >= 0, "
+                           f"got {round_decimals!r}")
+        self.task = task
+        self.R = float(R)
+        self.fixed_in_x = bool(fixed_in_x)
+        self.round_decimals = round_decimals
+        self.full_sweep_at_eps = bool(full_sweep_at_eps)
+        self.sweep_step = float(sweep_step)
+
+        n, T = task.n_links, task.n_targets
+        self.n_links, self.n_targets = n, T
+        self._targets = np.array([t.position for t in task.targets], dtype=float)
+        self._ends = orientation_segments(task)
+        self._cyls = cylinder_array(task)
+        self._home_p = np.asarray(task.home_base.position, dtype=float)
+        self._home_R = rotation_xy(*task.home_base.orientation)
+        self._bounds = np.array([*task.angle_bounds_x, *task.angle_bounds_y], dtype=float)
+        self._zlim = np.asarray(task.z_limits, dtype=float)
+
+        # ψ bounds, then the mask of ψ entries that are decision variables
+        lo = np.empty((2 * T + 1, n))
+        hi = np.empty((2 * T + 1, n))
+        lo[0:2 * T:2], hi[0:2 * T:2] = task.angle_bounds_x
+        lo[1:2 * T:2], hi[1:2 * T:2] = task.angle_bounds_y
+        lo[-1], hi[-1] = task.length_bounds
+        self._psi_fixed = np.zeros((2 * T + 1, n), dtype=bool)
+        if task.first_joint_fixed:
+            self._psi_fixed[:-1, 0] = True
+            fx, fy = task.first_joint_angle
+            lo[0:2 * T:2, 0] = hi[0:2 * T:2, 0] = fx
+            lo[1:2 * T:2, 0] = hi[1:2 * T:2, 0] = fy
+        self._psi_lo = lo
+        self._in_x = np.ones_like(self._psi_fixed) if self.fixed_in_x else ~self._psi_fixed
+        super().__init__(
+            n_var=int(self._in_x.sum()),
+            n_obj=len(OBJECTIVES),
+            n_ieq_constr=N_G * T,
+            xl=lo[self._in_x],
+            xu=hi[self._in_x],
+            vtype=float,
+            **kwargs,
+        )
+
+    # --- x <-> ψ -----------------------------------------------------------------------
+    def psi_from_x(self, x: np.ndarray) -> np.ndarray:
+        """ψ ((2|t|+1) × n, deg and cm) of one x (n_var,) or a stack (N, n_var)."""
+        x = np.asarray(x, dtype=float)
+        if x.shape[-1] != self.n_var or x.ndim not in (1, 2):
+            raise SGRError(f"x: expected shape ({self.n_var},) or (N, {self.n_var}), "
+                           f"got {x.shape}")
+        psi = np.broadcast_to(self._psi_lo, x.shape[:-1] + self._psi_lo.shape).copy()
+        psi[..., self._in_x] = x
+        return psi
+
+    def x_from_psi(self, psi: np.ndarray) -> np.ndarray:
+        """x of one ψ ((2|t|+1) × n) or a stack (N, 2|t|+1, n).
+
+        Fixed first-joint angles that are left out of x must equal the task's fixed
+        value; a different value raises SGRError instead of being dropped silently.
+        """
+        psi = np.asarray(psi, dtype=float)
+        shape = self._psi_lo.shape
+        if psi.shape[-2:] != shape or psi.ndim not in (2, 3):
+            raise SGRError(f"psi: expected shape {shape} or (N, *{shape}), got {psi.shape}")
+        dropped = self._psi_fixed & ~self._in_x
+        if np.any(psi[..., dropped] != self._psi_lo[dropped]):
+            raise SGRError("psi: the first-joint angles (column 1) differ from the task's "
+                           f"fixed first_joint_angle {tuple(self.task.first_joint_angle)}")
+        return psi[..., self._in_x].copy()
+
+    # --- evaluation --------------------------------------------------------------------
+    def evaluate_psi(self, psi: np.ndarray) -> Evaluation:
+        """Per-configuration results for a stack of ψ (N, 2|t|+1, n) (see ``Evaluation``)."""
+        T = self.n_targets
+        ang = np.stack([psi[:, 0:2 * T:2, :], psi[:, 1:2 * T:2, :]], axis=-1)
+        return evaluate_population(
+            ang, psi[:, -1, :], self._targets, self._ends, self._cyls, self._home_p,
+            self._home_R, self._bounds, self.task.length_bounds[0], self._zlim,
+            round_decimals=self.round_decimals, full_sweep=self.full_sweep_at_eps,
+            sweep_step=self.sweep_step,
+        )
+
+    #: dtypes of the extra outputs; pymoo's ``evaluate`` casts every output to float64
+    _OUT_DTYPES = {"sgr_eps": np.int64, "sgr_n_bar": np.int64, "sgr_reached": bool}
+
+    def evaluate(self, X: Any, *args: Any, **kwargs: Any) -> Any:
+        """pymoo's ``Problem.evaluate``, with the integer and boolean outputs restored."""
+        res = super().evaluate(X, *args, **kwargs)
+        if isinstance(res, dict):
+            for key, dtype in self._OUT_DTYPES.items():
+                if key in res:
+                    res[key] = res[key].astype(dtype)
+        return res
+
+    def _check_x(self, x: np.ndarray) -> None:
+        bad = ~np.isfinite(x)
+        if bad.any():
+            i, j = np.argwhere(bad)[0]
+            raise SGRError(f"x[{i}, {j}]: not a finite number ({x[i, j]!r}); "
+                           f"{int(bad.sum())} such entries in the population")
+        psi_len = self.psi_from_x(x)[:, -1, :]
+        if np.any(psi_len <= 0):
+            i, j = np.argwhere(psi_len <= 0)[0]
+            raise SGRError(f"x[{i}]: link length l_{j + 1} = {psi_len[i, j]!r} cm is not "
+                           "positive")
+
+    def _evaluate(self, x: np.ndarray, out: dict, *args: Any, **kwargs: Any) -> None:
+        x = np.atleast_2d(np.asarray(x, dtype=float))
+        self._check_x(x)
+        psi = self.psi_from_x(x)
+        ev = self.evaluate_psi(psi)
+        out["F"] = aggregate(ev.ik, ev.eps, ev.nbar, ev.l_cut, ev.und, psi[:, -1, :])
+        G = ev.g.reshape(x.shape[0], -1)
+        out["G"] = G
+        out["sgr_penalty"] = static_penalty(G, self.R)
+        out["sgr_eps"] = ev.eps
+        out["sgr_n_bar"] = ev.nbar
+        out["sgr_theta_eps"] = ev.theta_eps
+        out["sgr_l_cut"] = ev.l_cut
+        out["sgr_reached"] = ev.reached
+
+    def decode(self, x: np.ndarray) -> Design:
+        """The Design of one decision vector: everything a person needs to build it."""
+        x = np.asarray(x, dtype=float)
+        if x.ndim != 1:
+            raise SGRError(f"x: decode takes one decision vector ({self.n_var},), "
+                           f"got shape {x.shape}")
+        self._check_x(x[None])
+        psi = self.psi_from_x(x)
+        ev = self.evaluate_psi(psi[None])
+        F = aggregate(ev.ik, ev.eps, ev.nbar, ev.l_cut, ev.und, psi[None, -1, :])[0]
+        G = ev.g.reshape(1, -1)
+        return decode_design(self.task, x, psi, ev, F, G[0],
+                             float(static_penalty(G, self.R)[0]), self._ends)

@@ -1,0 +1,87 @@
+"""The task model (SPEC §1): targets, vertical cylinder obstacles, home base, link budget.
+
+All lengths are in cm and all angles in degrees. The world frame has its origin at the
+home base and **z pointing down** (the floor of the paper's tasks is the plane z = 150).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+Vec3 = tuple[float, float, float]
+Pair = tuple[float, float]
+
+
+@dataclass(frozen=True)
+class Target:
+    """A target to reach.
+
+    position: (x, y, z) in cm.
+    orientation: approach orientation (rx, ry) in degrees; the final link should point
+        along u = Rx(rx)·Ry(ry)·e_z when it arrives.
+    segment_end: optional far end b of the orientation segment (SPEC §4). The paper's
+        tasks carry the original implementation's own values; without it the segment is
+        computed from the task (length 2/3 of the farthest target, cut at obstacles).
+    """
+
+    position: Vec3
+    orientation: Pair = (0.0, 0.0)
+    segment_end: Vec3 | None = None
+
+
+@dataclass(frozen=True)
+class Cylinder:
+    """A vertical cylinder obstacle.
+
+    (x, y): axis position in cm; z_base: the floor-side (largest-z) end of the axis;
+    it occupies horizontal distance <= radius and z in [z_base - height, z_base].
+    """
+
+    x: float
+    y: float
+    z_base: float
+    radius: float
+    height: float
+
+    @property
+    def z_range(self) -> Pair:
+        """(z_top, z_base): the z interval the cylinder occupies (z_top < z_base)."""
+        return (self.z_base - self.height, self.z_base)
+
+
+@dataclass(frozen=True)
+class HomeBase:
+    """Pose of the robot's base: position (cm) and orientation (rx, ry) in degrees."""
+
+    position: Vec3 = (0.0, 0.0, 0.0)
+    orientation: Pair = (0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class Task:
+    """A design task (SPEC §1).
+
+    n_links: the link budget n. length_bounds: [lmin, lmax] in cm. angle_bounds_x /
+    angle_bounds_y: joint bounds [θmin, θmax] per bending axis in degrees.
+    first_joint_fixed / first_joint_angle: the joint at the home base does not steer and
+    keeps the fixed (θx, θy). z_limits: [zmin, zmax]; a robot node outside counts as a
+    collision.
+    """
+
+    targets: tuple[Target, ...]
+    obstacles: tuple[Cylinder, ...] = ()
+    name: str = "task"
+    description: str = ""
+    n_links: int = 20
+    length_bounds: Pair = (25.0, 70.0)
+    angle_bounds_x: Pair = (-45.0, 45.0)
+    angle_bounds_y: Pair = (-45.0, 45.0)
+    first_joint_fixed: bool = True
+    first_joint_angle: Pair = (0.0, 0.0)
+    home_base: HomeBase = field(default_factory=HomeBase)
+    z_limits: Pair = (-20.0, 150.0)
+
+    @property
+    def n_targets(self) -> int:
+        """Number of targets |t| (one robot configuration per target)."""
+        return len(self.targets)

@@ -1,0 +1,27 @@
+"""Shared fixtures: the paper tasks' problems and the reference data."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))
+
+DATA = Path(__file__).parent / "data"
+#: ../shared/reference beside the project checkout (present on developer machines and CI)
+SHARED_REFERENCE = Path(__file__).resolve().parents[2] / "shared" / "reference"
+
+
+@pytest.fixture(scope="session", params=[1, 2, 3], ids=["task1", "task2", "task3"])
+def paper_problem(request):
+    from pymoo_sgr import SGRProblem, paper_task
+
+    return request.param, SGRProblem(paper_task(request.param))
+
+
+def load_npz(path: Path) -> dict[str, np.ndarray]:
+    with np.load(path) as f:
+        return {k: f[k] for k in f.files}

@@ -1,0 +1,132 @@
+"""Invariants of the evaluation on random tasks and genotypes (hypothesis)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+
+from pymoo_sgr import Cylinder, SGRProblem, Target, Task, TaskError, validate_task
+
+coord = st.floats(-150, 150, allow_nan=False)
+depth = st.floats(10, 150, allow_nan=False)
+angle = st.floats(-179, 179, allow_nan=False)
+
+
+@st.composite
+def tasks(draw):
+    n_t = draw(st.integers(1, 4))
+    targets = tuple(
+        Target(position=(draw(coord), draw(coord), draw(depth)),
+               orientation=(draw(angle), draw(st.floats(-89, 89))),
+               segment_end=None)
+        for _ in range(n_t))
+    obstacles = tuple(
+        Cylinder(x=draw(coord), y=draw(coord), z_base=150.0,
+                 radius=draw(st.floats(2, 25)), height=draw(st.floats(5, 150)))
+        for _ in range(draw(st.integers(0, 6))))
+    lmin = draw(st.floats(5, 40))
+    amax = draw(st.floats(10, 90))
+    task = Task(targets=targets, obstacles=obstacles, n_links=draw(st.integers(2, 12)),
+                length_bounds=(lmin, lmin + draw(st.floats(1, 50))),
+                angle_bounds_x=(-amax, amax), angle_bounds_y=(-amax, draw(st.floats(5, 90))))
+    try:
+        return validate_task(task)
+    except TaskError:
+        assume(False)
+
+
+def _check_invariants(problem: SGRProblem, X: np.ndarray) -> None:
+    out = problem.evaluate(X, return_as_dictionary=True)
+    assert np.all(np.isfinite(out["F"])) and np.all(np.isfinite(out["G"]))
+    assert np.all(np.isfinite(out["sgr_penalty"]))
+    assert np.all(out["G"] >= 0)
+    n = problem.n_links
+    for i in range(len(X)):
+        d = problem.decode(X[i])
+        lens = d.link_lengths
+        for c in d.configurations:
+            # FK and the phenotype keep every link's everted length
+            seg = np.linalg.norm(np.diff(c.nodes, axis=0), axis=1)
+            np.testing.assert_allclose(seg, c.everted_lengths, rtol=1e-9, atol=1e-9)
+            assert 2 <= c.eps <= n + 1
+            assert c.n_bar >= min(c.eps, n)
+            assert 0 <= c.l_cut <= lens[c.n_bar - 1] + 1e-12
+            t = np.asarray(problem.task.targets[c.target].position)
+            if c.reached:
+                np.testing.assert_allclose(c.nodes[c.n_bar], t, atol=1e-7)
+            elif c.eps <= n:  # unreachable: all remaining links everted, shortfall in g9
+                assert c.n_bar == n and c.constraints[8] > 0
+            if c.eps <= n:
+                # the re-aimed link ε points at the target
+                u = c.nodes[c.eps] - c.nodes[c.eps - 1]
+                v = t - c.nodes[c.eps - 1]
+                if np.linalg.norm(u) > 1e-9 and np.linalg.norm(v) > 1e-9:
+                    cos = u @ v / np.linalg.norm(u) / np.linalg.norm(v)
+                    assert cos == pytest.approx(1.0, abs=1e-9)
+            # g1..g4 are the distances of θε outside the bounds
+            ax, ay = c.joint_angles[c.eps - 1] if c.eps <= n else (0.0, 0.0)
+            if c.eps <= n:
+                bx, by = problem.task.angle_bounds_x, problem.task.angle_bounds_y
+                np.testing.assert_allclose(c.constraints[:4], [
+                    max(0, bx[0] - ax), max(0, ax - bx[1]), max(0, by[0] - ay),
+                    max(0, ay - by[1])])
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+                                                                  HealthCheck.filter_too_much])
+@given(task=tasks(), seed=st.integers(0, 2**32 - 1))
+def test_invariants_on_random_tasks(task, seed):
+    problem = SGRProblem(task)
+    rng = np.random.default_rng(seed)
+    X = rng.uniform(problem.xl, problem.xu, (8, problem.n_var))
+    X[0] = problem.xl  # corners of the box are within bounds too
+    X[1] = problem.xu
+    _check_invariants(problem, X)
+
+
+def _line_task(**kw) -> Task:
+    return validate_task(Task(targets=(Target(position=(0.0, 0.0, 100.0), **kw),),
+                              n_links=5, length_bounds=(10.0, 40.0)))
+
+
+def test_straight_robot_degenerate_cases():
+    """A straight robot along z: nodes lie exactly on the segment; the target is a node."""
+    # segment along the z axis through every node; target at the 4th node (3 × 33.33..)
+    task = validate_task(Task(
+        targets=(Target(position=(0.0, 0.0, 100.0), segment_end=(0.0, 0.0, 0.0)),),
+        n_links=5, length_bounds=(10.0, 40.0)))
+    p = SGRProblem(task)
+    psi = np.zeros((3, 5))
+    psi[-1] = [100 / 3, 100 / 3, 100 / 3, 30.0, 30.0]
+    X = p.x_from_psi(psi)[None]
+    _check_invariants(p, X)
+    d = p.decode(X[0])
+    c = d.configurations[0]
+    assert c.eps == 2 and c.ik == 0.0  # every node is on the segment: the first, forced ≥ 2
+    # zero-length orientation segment (segment_end = target) and a target on a node
+    t0 = validate_task(Task(targets=(Target(position=(0.0, 0.0, 50.0),
+                                            segment_end=(0.0, 0.0, 50.0)),),
+                            n_links=3, length_bounds=(10.0, 40.0)))
+    p0 = SGRProblem(t0)
+    psi0 = np.zeros((3, 3))
+    psi0[-1] = [25.0, 25.0, 25.0]
+    X0 = p0.x_from_psi(psi0)[None]
+    _check_invariants(p0, X0)
+    c0 = p0.decode(X0[0]).configurations[0]
+    assert c0.eps == 3 and c0.l_cut == 0.0 and c0.reached
+    assert c0.constraints[5] == 1  # overshoot undefined (p_ε = t): flagged
+
+
+def test_tip_closest_is_unreachable():
+    """ε = n+1 (the tip is the closest node): no link left, g9 = the remaining distance."""
+    task = _line_task(segment_end=(0.0, 0.0, 99.0))
+    p = SGRProblem(task)
+    psi = np.zeros((3, 5))
+    psi[-1] = [10.0] * 5
+    d = p.decode(p.x_from_psi(psi))
+    c = d.configurations[0]
+    assert c.eps == 6 and not c.reached
+    assert c.constraints[8] == pytest.approx(50.0)
+    assert not d.feasible
