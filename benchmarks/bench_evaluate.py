@@ -30,6 +30,77 @@ def median_ms(problem: SGRProblem, n: int, repeat: int, seed: int = 0) -> float:
     return 1e3 * float(np.median(times))
 
 
+def numpy_partial_ms(problem: SGRProblem, n: int, repeat: int, seed: int = 0) -> dict:
+    """Time a pure-numpy version of three of the kernels' stages (no g8 sweep at all).
+
+    Forward kinematics, node–segment distances and every link × cylinder test, batched
+    over the population and targets: the part numpy vectorises well. It already exceeds
+    the whole numba evaluation, which is why the kernels are numba.
+    """
+    X = np.random.default_rng(seed).uniform(problem.xl, problem.xu, (n, problem.n_var))
+    psi = problem.psi_from_x(X)
+    T = problem.n_targets
+    ax = np.radians(psi[:, 0:2 * T:2])  # (N, T, n)
+    ay = np.radians(psi[:, 1:2 * T:2])
+    lens = psi[:, -1]
+    cyl = problem._cyls
+    t, b = problem._targets, problem._ends
+
+    def fk():
+        ca, sa, cb, sb = np.cos(ax), np.sin(ax), np.cos(ay), np.sin(ay)
+        M = np.stack([np.stack([cb, 0 * cb, sb], -1), np.stack([sa * sb, ca, -sa * cb], -1),
+                      np.stack([-ca * sb, sa, ca * cb], -1)], -2)  # (N, T, n, 3, 3)
+        R = np.broadcast_to(np.eye(3), M.shape[:2] + (3, 3)).copy()
+        P = np.zeros(M.shape[:3] + (3,))
+        P = np.concatenate([np.zeros(M.shape[:2] + (1, 3)), P], axis=2)
+        for j in range(M.shape[2]):
+            R = R @ M[:, :, j]
+            P[:, :, j + 1] = P[:, :, j] + lens[:, None, j, None] * R[..., 2]
+        return P
+
+    def dist(P):
+        ab = b - t
+        s = np.clip(np.einsum("ntjc,tc->ntj", P - t[None, :, None], ab)
+                    / np.einsum("tc,tc->t", ab, ab)[None, :, None], 0, 1)
+        return np.linalg.norm(P - (t[None, :, None] + s[..., None] * ab[None, :, None]), axis=-1)
+
+    def links(P):
+        A, B = P[:, :, :-1, None, :], P[:, :, 1:, None, :]
+        ztop, zbot = cyl[:, 2], cyl[:, 3]
+        dz = B[..., 2] - A[..., 2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t0 = (ztop - A[..., 2]) / dz
+            t1 = (zbot - A[..., 2]) / dz
+        lo = np.clip(np.minimum(t0, t1), 0, 1)
+        hi = np.clip(np.maximum(t0, t1), 0, 1)
+        Pc = A[..., :2] + lo[..., None] * (B[..., :2] - A[..., :2]) - cyl[:, :2]
+        Qc = A[..., :2] + hi[..., None] * (B[..., :2] - A[..., :2]) - cyl[:, :2]
+        e = Qc - Pc
+        ee = np.maximum((e * e).sum(-1), 1e-300)
+        s = np.clip(-(Pc * e).sum(-1) / ee, 0, 1)
+        c = Pc + s[..., None] * e
+        return ((c * c).sum(-1) <= cyl[:, 4] ** 2) & (lo <= hi)
+
+    out = {}
+    for name in ("FK", "distances", "link-cylinder"):
+        times = []
+        for _ in range(repeat):
+            t0_ = time.perf_counter()
+            if name == "FK":
+                fk()
+            elif name == "distances":
+                P = fk()
+                t0_ = time.perf_counter()
+                dist(P)
+            else:
+                P = fk()
+                t0_ = time.perf_counter()
+                links(P)
+            times.append(time.perf_counter() - t0_)
+        out[name] = 1e3 * float(np.median(times))
+    return out
+
+
 def scaled_task(base: Task, n_targets: int, n_links: int, n_obstacles: int) -> Task:
     """Task 3 with |t|, n and |o| changed (targets and obstacles repeated / cut)."""
     targets = (base.targets * 4)[:n_targets]
@@ -56,6 +127,10 @@ def main() -> None:
         print(f"{k:>6} {p.n_targets:>4} {len(p.task.obstacles):>4} {p.n_var:>6} "
               f"{t100:>8.2f} {t500:>8.2f} {per:>10.2f}")
     base = paper_task(3)
+    parts = numpy_partial_ms(SGRProblem(base), 500, max(3, args.repeat // 4))
+    print("\npure numpy, Task 3, N = 500, three stages only (ms): "
+          + ", ".join(f"{k} {v:.1f}" for k, v in parts.items())
+          + f"; sum {sum(parts.values()):.1f} (the numba evaluation above does everything)")
     print("\nscaling (Task 3 geometry, extra obstacles in a far wall): ms per evaluate(),"
           " ratio to the first row, and the ratio linear growth would give")
     print(f"{'N':>6} {'|t|':>4} {'n':>4} {'|o|':>4} {'ms':>8} {'ratio':>6} {'linear':>7}")
