@@ -1,0 +1,38 @@
+"""Tasks: the model (targets, cylinder obstacles, home base, budget), the file schema,
+builders for walls / holes / boxes, and the paper's three tasks (SPEC §1, §4).
+
+Units: cm and degrees everywhere; z points down (the paper's floor is z = 150).
+"""
+
+from ..errors import SGRError, TaskError
+from .builders import BOX_SIDES, box_around, wall, wall_with_hole
+from .io import dumps_task, load_task, loads_task, save_task, task_format
+from .model import Cylinder, HomeBase, Target, Task
+from .paper import PAPER_TASK_IDS, paper_task, paper_tasks, resolve_task
+from .schema import SCHEMA_VERSION, task_from_dict, task_to_dict, validate_task
+
+__all__ = [
+    "BOX_SIDES",
+    "PAPER_TASK_IDS",
+    "SCHEMA_VERSION",
+    "Cylinder",
+    "HomeBase",
+    "SGRError",
+    "Target",
+    "Task",
+    "TaskError",
+    "box_around",
+    "dumps_task",
+    "load_task",
+    "loads_task",
+    "paper_task",
+    "paper_tasks",
+    "resolve_task",
+    "save_task",
+    "task_format",
+    "task_from_dict",
+    "task_to_dict",
+    "validate_task",
+    "wall",
+    "wall_with_hole",
+]

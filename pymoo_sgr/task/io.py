@@ -1,0 +1,159 @@
+"""Reading and writing task files (YAML or JSON, the same schema; docs/task_files.md).
+
+Floats are written with ``repr`` precision, so ``load_task(save_task(t, p)) == t`` exactly.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+from pathlib import Path
+from typing import Any, Literal
+
+import yaml
+
+from ..errors import TaskError
+from .model import Task
+from .schema import task_from_dict, task_to_dict
+
+__all__ = ["load_task", "save_task", "dumps_task", "loads_task", "task_format"]
+
+Format = Literal["yaml", "json"]
+_SUFFIXES: dict[str, Format] = {".yaml": "yaml", ".yml": "yaml", ".json": "json"}
+
+
+class _Loader(yaml.SafeLoader):
+    """SafeLoader that rejects duplicate keys and reads ``1e-5`` as a float (YAML 1.2)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+        seen: set[Any] = set()
+        for key_node, _ in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                continue
+            key = self.construct_object(key_node, deep=deep)
+            try:
+                dup = key in seen
+                seen.add(key)
+            except TypeError:  # unhashable key: let the base class report it
+                break
+            if dup:
+                raise yaml.constructor.ConstructorError(
+                    "while constructing a mapping", node.start_mark,
+                    f"found duplicate key {key!r}", key_node.start_mark)
+        return super().construct_mapping(node, deep=deep)
+
+
+class _Dumper(yaml.SafeDumper):
+    """SafeDumper writing lists/mappings of scalars in flow style ([1.0, 2.0])."""
+
+
+# The dumper knows the extra float form too, so it quotes strings such as "1e5".
+for _cls in (_Loader, _Dumper):
+    _cls.add_implicit_resolver(
+        "tag:yaml.org,2002:float",
+        re.compile(r"^[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+        list("-+0123456789"),
+    )
+
+
+def _flat(values: Any) -> bool:
+    return all(isinstance(v, (int, float, str, bool)) or v is None for v in values)
+
+
+def _represent_str(dumper: yaml.SafeDumper, v: str) -> yaml.ScalarNode:
+    # line breaks YAML knows beyond \n (NEL, LS, PS) survive only escaped, in double quotes
+    style = '"' if any(c in v for c in "\x85\u2028\u2029") else None
+    return dumper.represent_scalar("tag:yaml.org,2002:str", v, style=style)
+
+
+_Dumper.add_representer(str, _represent_str)
+_Dumper.add_representer(
+    list, lambda d, v: d.represent_sequence("tag:yaml.org,2002:seq", v, flow_style=_flat(v)))
+_Dumper.add_representer(
+    dict, lambda d, v: d.represent_mapping("tag:yaml.org,2002:map", v.items(),
+                                           flow_style=_flat(v.values())))
+
+
+def task_format(path: str | os.PathLike[str]) -> Format:
+    """'yaml' or 'json' from the file suffix (.yaml, .yml, .json)."""
+    fmt = _SUFFIXES.get(Path(path).suffix.lower())
+    if fmt is None:
+        raise TaskError([f"unsupported file suffix {Path(path).suffix!r} "
+                         f"(expected one of {sorted(_SUFFIXES)})"], source=str(path))
+    return fmt
+
+
+def dumps_task(task: Task, fmt: Format = "yaml") -> str:
+    """The task file text (YAML or JSON) of a validated task."""
+    d = task_to_dict(task)
+    if fmt == "json":
+        return json.dumps(d, indent=2, allow_nan=False) + "\n"
+    if fmt == "yaml":
+        return yaml.dump(d, Dumper=_Dumper, sort_keys=False, allow_unicode=True, width=4096)
+    raise ValueError(f"fmt: expected 'yaml' or 'json', got {fmt!r}")
+
+
+def _reject_duplicates(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for k, v in pairs:
+        if k in out:
+            raise ValueError(f"duplicate key {k!r}")
+        out[k] = v
+    return out
+
+
+def _yaml_message(exc: yaml.YAMLError) -> str:
+    """One line: what went wrong and where (1-based line and column)."""
+    mark = getattr(exc, "problem_mark", None)
+    what = getattr(exc, "problem", None) or str(exc)
+    context = getattr(exc, "context", None)
+    msg = f"{context}, {what}" if context else str(what)
+    if mark is not None:
+        msg += f" at line {mark.line + 1}, column {mark.column + 1}"
+    return " ".join(msg.split())
+
+
+def loads_task(text: str, fmt: Format = "yaml", source: str | None = None) -> Task:
+    """Parse task file text; ``source`` (e.g. a file name) is named in errors."""
+    if fmt not in ("yaml", "json"):
+        raise ValueError(f"fmt: expected 'yaml' or 'json', got {fmt!r}")
+    try:
+        if fmt == "json":
+            data = json.loads(text, object_pairs_hook=_reject_duplicates)
+        else:
+            data = yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader subclass)
+    except json.JSONDecodeError as exc:
+        raise TaskError([f"malformed JSON: {exc.msg} at line {exc.lineno}, "
+                         f"column {exc.colno}"], source=source) from None
+    except yaml.YAMLError as exc:
+        raise TaskError([f"malformed YAML: {_yaml_message(exc)}"], source=source) from None
+    except ValueError as exc:  # duplicate JSON key
+        raise TaskError([f"malformed JSON: {exc}"], source=source) from None
+    try:
+        return task_from_dict(data)
+    except TaskError as exc:
+        raise TaskError(exc.problems, source=source) from None
+
+
+def load_task(path: str | os.PathLike[str]) -> Task:
+    """Read and validate a task file (.yaml/.yml or .json).
+
+    Raises:
+        TaskError: naming the file, if it cannot be read, is malformed or invalid.
+    """
+    fmt = task_format(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise TaskError([f"cannot read the file: {exc}"], source=str(path)) from None
+    return loads_task(text, fmt, source=str(path))
+
+
+def save_task(task: Task, path: str | os.PathLike[str]) -> Path:
+    """Validate ``task`` and write it to ``path`` (format by suffix); return the path."""
+    fmt = task_format(path)
+    text = dumps_task(task, fmt)
+    p = Path(path)
+    p.write_text(text, encoding="utf-8")
+    return p
