@@ -9,10 +9,18 @@ from ._numba_cache import ensure_consistent_cache
 
 ensure_consistent_cache()
 
+from .algorithms import GA  # noqa: E402
+from .callbacks import ConvergenceCallback  # noqa: E402
 from .design import CONSTRAINTS, Configuration, Design  # noqa: E402
 from .errors import SGRError, TaskError  # noqa: E402
 from .objectives import OBJECTIVES  # noqa: E402
+from .output import SGROutput  # noqa: E402
 from .problem import SGRProblem  # noqa: E402
+from .survival.rank_partitioning import (  # noqa: E402
+    RankPartitioning,
+    rank_partitioning,
+    rank_partitioning_better,
+)
 from .task import (  # noqa: E402
     Cylinder,
     HomeBase,
@@ -33,10 +41,14 @@ __version__ = "0.1.0"
 __all__ = [
     "CONSTRAINTS",
     "OBJECTIVES",
+    "GA",
     "Configuration",
+    "ConvergenceCallback",
     "Cylinder",
     "Design",
     "HomeBase",
+    "RankPartitioning",
+    "SGROutput",
     "SGRError",
     "SGRProblem",
     "Target",
@@ -46,6 +58,8 @@ __all__ = [
     "box_around",
     "load_task",
     "paper_task",
+    "rank_partitioning",
+    "rank_partitioning_better",
     "resolve_task",
     "save_task",
     "validate_task",

@@ -1,0 +1,137 @@
+"""One paper-scale GA run per task (SPEC §10), against the same GA on a zero-cost problem.
+
+    python benchmarks/bench_run.py [--tasks 1 2 3] [--pop 500] [--gen 500] [--seed 1]
+
+For each task: the wall time of ``minimize(SGRProblem(paper_task(k)), GA(pop_size=N),
+("n_gen", G), seed=...)`` on one core (numba kernels compiled beforehand), the best
+design's IK / LtS / UND / LoS / LEN / feasibility, and the ratio of the wall time to the
+same GA on a problem of the same shape whose evaluation costs nothing (the cost of pymoo
+and the operators); ratio* uses a zero-cost problem that also returns the problem's extra
+outputs, so it measures the evaluation kernels alone. Targets: Task 3 ≤ 40 s; ratio ≤ 1.5.
+The best designs are printed next to the paper's rank-1 designs (IK, LtS, UND, LoS, LEN).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+from pathlib import Path
+
+os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("MKL_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
+from pymoo.core.problem import Problem  # noqa: E402
+from pymoo.optimize import minimize  # noqa: E402
+
+from pymoo_sgr.algorithms import GA  # noqa: E402
+from pymoo_sgr.problem import SGRProblem  # noqa: E402
+from pymoo_sgr.task import paper_task  # noqa: E402
+
+#: The paper's rank-1 designs: IK (cm), LtS, UND (%), LoS, LEN (cm).
+PAPER = {1: (0.25, 6, 25, 4, 197.57), 2: (0.26, 12, 31, 6, 224.87), 3: (0.31, 27, 52, 21, 301.99)}
+
+
+class ZeroCostProblem(Problem):
+    """Same n_var, bounds, n_obj and n_ieq_constr as ``like``; evaluation returns zeros.
+
+    With ``same_outputs`` it also returns zeros for every extra output of ``like`` (its
+    ``sgr_*`` arrays), which pymoo copies onto each individual: that isolates the cost of
+    the evaluation kernels from pymoo's per-individual storage of the outputs.
+    """
+
+    def __init__(self, like: Problem, same_outputs: bool = False) -> None:
+        super().__init__(n_var=like.n_var, n_obj=like.n_obj, n_ieq_constr=like.n_ieq_constr,
+                         xl=like.xl, xu=like.xu)
+        self.R = getattr(like, "R", 100.0)
+        self.shapes = {"sgr_penalty": ()}
+        if same_outputs:
+            x0 = (like.xl + like.xu)[None] / 2
+            out = like.evaluate(x0, return_as_dictionary=True)
+            self.shapes = {k: np.shape(v)[1:] for k, v in out.items()
+                           if k not in ("F", "G", "H", "CV", "feasible", "FEAS")}
+
+    def _evaluate(self, x, out, *args, **kwargs):
+        n = len(x)
+        out["F"] = np.zeros((n, self.n_obj))
+        out["G"] = np.zeros((n, self.n_ieq_constr))
+        for k, shape in self.shapes.items():
+            out[k] = np.zeros((n, *shape))
+
+
+def original_ga(reference: Path, k: int) -> str | None:
+    """Best and median (by Rank Partitioning) of the original's stored GA runs, if present."""
+    path = reference / f"stored_runs_task{k}.npz"
+    if not path.exists():
+        return None
+    from pymoo_sgr.survival import rank_partitioning
+
+    d = np.load(path, allow_pickle=True)
+    ga = d["elitist"].astype(bool)
+    F = np.column_stack([d["ik_raw"] + d["penalty"], d["lts"], d["und"], d["los"],
+                         d["length"]])[ga]
+    F = F[rank_partitioning(F)]
+
+    def fmt(f):
+        return f"{f[0]:.2f} / {f[1]:.0f} / {f[2]:.0f}% / {f[3]:.0f} / {f[4]:.2f}"
+
+    return f"original GA ({len(F)} runs, G = 350): best {fmt(F[0])}, median {fmt(F[len(F) // 2])}"
+
+
+def timed_run(problem: Problem, pop: int, gen: int, seed: int):
+    t = time.perf_counter()
+    res = minimize(problem, GA(pop_size=pop), ("n_gen", gen), seed=seed)
+    return time.perf_counter() - t, res
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--tasks", type=int, nargs="+", default=[1, 2, 3])
+    ap.add_argument("--pop", type=int, default=500)
+    ap.add_argument("--gen", type=int, default=500)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--no-baseline", action="store_true", help="skip the zero-cost runs")
+    ap.add_argument("--reference", type=Path,
+                    default=Path(__file__).resolve().parents[2] / "shared" / "reference",
+                    help="directory of the original's stored_runs_task*.npz (optional)")
+    args = ap.parse_args()
+
+    print(f"GA: N = {args.pop}, G = {args.gen}, seed = {args.seed}, one core "
+          f"(NUMBA_NUM_THREADS={os.environ['NUMBA_NUM_THREADS']})")
+    head = (f"{'task':>4} | {'wall s':>7} | {'zero s':>7} | {'ratio':>5} | {'ratio*':>6} | "
+            f"{'IK':>6} | "
+            f"{'LtS':>3} | {'UND':>4} | {'LoS':>3} | {'LEN':>7} | {'feas':>4} || paper rank 1")
+    print(head)
+    print("-" * len(head))
+    for k in args.tasks:
+        problem = SGRProblem(paper_task(k))
+        problem.evaluate(np.random.default_rng(0).uniform(problem.xl, problem.xu,
+                                                          (2, problem.n_var)))  # compile
+        wall, res = timed_run(problem, args.pop, args.gen, args.seed)
+        if args.no_baseline:
+            zero, ratio, ratio_same = float("nan"), float("nan"), float("nan")
+        else:
+            zero, _ = timed_run(ZeroCostProblem(problem), args.pop, args.gen, args.seed)
+            same, _ = timed_run(ZeroCostProblem(problem, same_outputs=True), args.pop,
+                                args.gen, args.seed)
+            ratio, ratio_same = wall / zero, wall / same
+        ik, lts, und, los, length = res.F
+        feas = "yes" if res.CV[0] <= 0 else "no"
+        p = PAPER.get(k)
+        paper = (f"{p[0]:.2f} / {p[1]} / {p[2]}% / {p[3]} / {p[4]:.2f}" if p else "-")
+        print(f"{k:>4} | {wall:7.1f} | {zero:7.1f} | {ratio:5.2f} | {ratio_same:6.2f} | "
+              f"{ik:6.3f} | {lts:3.0f} | "
+              f"{und:3.0f}% | {los:3.0f} | {length:7.2f} | {feas:>4} || {paper}", flush=True)
+    for k in args.tasks:
+        line = original_ga(args.reference, k)
+        if line:
+            print(f"task {k}: {line}")
+    print("ratio = wall / zero-cost run; ratio* = wall / zero-cost run that also returns the "
+          "problem's extra sgr_* outputs (pymoo stores them per individual)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,124 @@
+"""Per-generation log of an SGR run (a pymoo Callback), for convergence plots."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pymoo.core.callback import Callback
+from pymoo.core.population import Population
+from pymoo.core.variable import get
+
+from pymoo_sgr.algorithms.ga import current_best
+from pymoo_sgr.errors import SGRError
+from pymoo_sgr.survival.rank_partitioning import (
+    RankPartitioning,
+    first_partition_size,
+    static_penalty,
+)
+from pymoo_sgr.survival.rank_partitioning.classes import INFO_KEY
+
+#: The recorded fields, in column order.
+FIELDS = (
+    "n_gen", "n_eval", "IK", "LtS", "UND", "LoS", "LEN", "penalty", "feasible",
+    "first_partition_size", "p_mut", "penalty_multiplier",
+)
+
+
+class CallbackSettingsError(SGRError, ValueError):
+    """Bad ConvergenceCallback argument."""
+
+
+def _mutation_prob(algorithm: Any) -> float:
+    mutation = getattr(getattr(algorithm, "mating", None), "mutation", None)
+    if mutation is None:
+        return math.nan
+    if hasattr(mutation, "last_prob"):
+        return math.nan if mutation.last_prob is None else float(mutation.last_prob)
+    try:
+        return float(get(mutation.prob))
+    except (AttributeError, TypeError, ValueError):
+        return math.nan
+
+
+class ConvergenceCallback(Callback):
+    """Record the best design of every generation; optionally stream it to a file.
+
+    Per generation: n_gen, n_eval, the best individual's IK, LtS, UND, LoS, LEN (raw),
+    its static penalty and feasibility, the size of the first IK partition of the
+    population, the mutation probability used for that generation's offspring (NaN when
+    no mutation ran yet) and the adaptive-penalty factor (1 unless adaptive).
+
+    Args:
+        path: file to write while running (overwritten at the first generation); None
+            keeps the data in memory only (``self.data``: field -> list).
+        fmt: ``"csv"`` or ``"jsonl"`` (JSON lines); default from the suffix of ``path``
+            (``.csv`` -> csv, else jsonl).
+
+    Pass it to :func:`pymoo.optimize.minimize` (``callback=...``): minimize deep-copies
+    the algorithm, so a callback given to the algorithm's constructor is copied too
+    (find it in ``res.algorithm.callback``).
+    """
+
+    def __init__(self, path: str | Path | None = None, fmt: str | None = None) -> None:
+        super().__init__()
+        if fmt is None:
+            fmt = "csv" if path is not None and str(path).lower().endswith(".csv") else "jsonl"
+        if fmt not in ("csv", "jsonl"):
+            raise CallbackSettingsError(f"fmt must be 'csv' or 'jsonl', got {fmt!r}")
+        self.path = None if path is None else Path(path)
+        self.fmt = fmt
+        self.data = {k: [] for k in FIELDS}
+
+    def initialize(self, algorithm: Any) -> None:
+        self.data = {k: [] for k in FIELDS}
+        if self.path is not None:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            with self.path.open("w", newline="") as fh:
+                if self.fmt == "csv":
+                    csv.writer(fh).writerow(FIELDS)
+
+    def record(self, algorithm: Any) -> dict[str, Any]:
+        """The row for the current generation (without storing it)."""
+        problem, pop = algorithm.problem, algorithm.pop
+        best = current_best(algorithm)
+        F = np.asarray(best.F, dtype=float)
+        pen = float(static_penalty(problem, Population.create(best))[0])
+        info = algorithm.data.get(INFO_KEY) if isinstance(algorithm.data, dict) else None
+        survival = getattr(algorithm, "survival", None)
+        if info is not None and info.get("n_gen") == algorithm.n_gen:
+            first, mult = info["first_partition_size"], info["penalty_multiplier"]
+        elif isinstance(survival, RankPartitioning):  # e.g. generation 1: no survival yet
+            first = survival.first_partition_size(problem, pop, algorithm)
+            mult = survival.penalty_multiplier(algorithm)
+        else:
+            first = first_partition_size(pop.get("F"), static_penalty(problem, pop))
+            mult = 1.0
+        obj = [float(F[0]), *(int(round(v)) for v in F[1:4]), float(F[4])] if len(F) >= 5 \
+            else [float(v) for v in F] + [math.nan] * (5 - len(F))
+        row = dict(zip(FIELDS, [
+            int(algorithm.n_gen), int(algorithm.evaluator.n_eval), *obj, pen,
+            bool(best.feas), int(first), _mutation_prob(algorithm), float(mult),
+        ], strict=True))
+        return row
+
+    def notify(self, algorithm: Any) -> None:
+        row = self.record(algorithm)
+        for k, v in row.items():
+            self.data[k].append(v)
+        if self.path is not None:
+            with self.path.open("a", newline="") as fh:
+                if self.fmt == "csv":
+                    csv.writer(fh).writerow([row[k] for k in FIELDS])
+                else:
+                    clean = {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
+                             for k, v in row.items()}
+                    fh.write(json.dumps(clean) + "\n")
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The recorded data as numpy arrays (field -> array over generations)."""
+        return {k: np.asarray(v) for k, v in self.data.items()}

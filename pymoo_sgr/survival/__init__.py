@@ -1,0 +1,21 @@
+"""Survival operators of pymoo_sgr."""
+
+from pymoo_sgr.survival.rank_partitioning import (
+    RankPartitioning,
+    RankPartitioningError,
+    first_partition_size,
+    rank_partitioning,
+    rank_partitioning_better,
+    ranking_spec,
+    static_penalty,
+)
+
+__all__ = [
+    "RankPartitioning",
+    "RankPartitioningError",
+    "first_partition_size",
+    "rank_partitioning",
+    "rank_partitioning_better",
+    "ranking_spec",
+    "static_penalty",
+]

@@ -1,0 +1,222 @@
+"""Rank Partitioning (SPEC §9): the pure ranking function and the pairwise comparison.
+
+The objective matrix ``F`` is in :class:`~pymoo_sgr.problem.SGRProblem`'s column order
+``[IK, LtS, UND, LoS, LEN]``. A penalty, when given, is added to the IK column (f1' = f1 +
+pen). Each objective in the priority order becomes one sort key; a binned objective's key
+is ``f - mod(f, size)`` (bins anchored at 0, exactly as the original). Rows equal on every
+key are then ordered by the exact values of the binned objectives (priority order; by
+default ``(f1', f5)``), and finally by their position (stable). Because the bins are anchored
+at 0, the order of two rows never depends on the other rows, so one comparison serves
+sorting, tournaments, personal/global bests and best-so-far.
+
+Non-finite values: NaN is ranked like +inf (after every finite value).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from pymoo_sgr.errors import SGRError
+
+#: Objective names in SGRProblem's column order.
+OBJECTIVES: tuple[str, ...] = ("IK", "LtS", "UND", "LoS", "LEN")
+#: The paper's priority order (most important first).
+DEFAULT_PRIORITY: tuple[str, ...] = ("IK", "LtS", "UND", "LoS", "LEN")
+#: The paper's bin sizes (IK in cm, LEN in cm); objectives not listed are not binned.
+DEFAULT_BINS: Mapping[str, float] = {"IK": 0.5, "LEN": 5.0}
+
+Priority = Sequence[str | int] | None
+Bins = Mapping[str | int, float | None] | None
+
+
+class RankPartitioningError(SGRError, ValueError):
+    """Bad Rank Partitioning settings (unknown objective, non-positive bin, bad shape)."""
+
+
+def _column(name: str | int) -> int:
+    if isinstance(name, bool):
+        raise RankPartitioningError(f"unknown objective {name!r}; use one of {OBJECTIVES}")
+    if isinstance(name, int | np.integer):
+        if name < 0:
+            raise RankPartitioningError(f"objective column must be >= 0, got {name}")
+        return int(name)
+    if isinstance(name, str):
+        lower = {n.lower(): i for i, n in enumerate(OBJECTIVES)}
+        if name.lower() in lower:
+            return lower[name.lower()]
+    raise RankPartitioningError(f"unknown objective {name!r}; use one of {OBJECTIVES}")
+
+
+@dataclass(frozen=True)
+class RankingSpec:
+    """Validated Rank Partitioning settings.
+
+    columns: objective columns of F in priority order; sizes: bin size per entry of
+    ``columns`` (None = not binned).
+    """
+
+    columns: tuple[int, ...]
+    sizes: tuple[float | None, ...]
+
+    @property
+    def n_min_obj(self) -> int:
+        """Smallest number of F columns these settings can rank."""
+        return max(self.columns) + 1
+
+    def keys(
+        self,
+        F: ArrayLike,
+        penalty: ArrayLike | None = None,
+        cv: ArrayLike | None = None,
+    ) -> NDArray[np.float64]:
+        """Sort keys, shape (N, k): most significant first (CV first when given)."""
+        F = np.asarray(F, dtype=float)
+        if F.ndim == 1:
+            F = F[None, :]
+        if F.ndim != 2 or F.shape[1] < self.n_min_obj:
+            raise RankPartitioningError(
+                f"F must have shape (N, >= {self.n_min_obj}) for priority columns "
+                f"{self.columns}, got {F.shape}"
+            )
+        n = F.shape[0]
+        f1 = F[:, 0]
+        if penalty is not None:
+            pen = np.broadcast_to(np.asarray(penalty, dtype=float).reshape(-1), (n,))
+            f1 = f1 + pen
+        cols = [f1 if c == 0 else F[:, c] for c in self.columns]
+        keys: list[NDArray[np.float64]] = []
+        if cv is not None:
+            keys.append(np.broadcast_to(np.asarray(cv, dtype=float).reshape(-1), (n,)))
+        for v, size in zip(cols, self.sizes, strict=True):
+            keys.append(v if size is None else _bin(v, size))
+        keys.extend(v for v, size in zip(cols, self.sizes, strict=True) if size is not None)
+        K = np.column_stack(keys) if keys else np.empty((n, 0))
+        return np.where(np.isnan(K), np.inf, K)
+
+
+def _bin(v: NDArray[np.float64], size: float) -> NDArray[np.float64]:
+    # f - mod(f, size) as the original (exact for finite f); non-finite values keep their value
+    with np.errstate(invalid="ignore"):
+        b = v - np.mod(v, size)
+    return np.where(np.isfinite(v), b, v)
+
+
+@lru_cache(maxsize=64)
+def _spec_cached(priority: tuple, bins: tuple) -> RankingSpec:
+    if len(priority) == 0:
+        raise RankPartitioningError("priority must name at least one objective")
+    columns = tuple(_column(p) for p in priority)
+    if len(set(columns)) != len(columns):
+        raise RankPartitioningError(f"priority lists an objective twice: {priority}")
+    size_by_col: dict[int, float | None] = {_column(k): v for k, v in DEFAULT_BINS.items()}
+    for k, v in bins:
+        c = _column(k)
+        if v is not None:
+            try:
+                v = float(v)
+            except (TypeError, ValueError):
+                raise RankPartitioningError(f"bin size for {k!r} must be a number") from None
+            if not (np.isfinite(v) and v > 0):
+                raise RankPartitioningError(
+                    f"bin size for {k!r} must be positive and finite, got {v}"
+                )
+        size_by_col[c] = v
+    return RankingSpec(columns, tuple(size_by_col.get(c) for c in columns))
+
+
+def ranking_spec(priority: Priority = None, bins: Bins = None) -> RankingSpec:
+    """Validate and freeze Rank Partitioning settings.
+
+    priority: objectives (names from :data:`OBJECTIVES`, case-insensitive, or F columns),
+        most important first; default :data:`DEFAULT_PRIORITY`. Objectives left out are
+        not used for ranking.
+    bins: bin size per objective, merged over :data:`DEFAULT_BINS`; ``None`` as a value
+        switches binning off for that objective.
+    """
+    if isinstance(priority, str):
+        raise RankPartitioningError("priority must be a sequence of objectives, not a string")
+    pr = tuple(DEFAULT_PRIORITY if priority is None else priority)
+    if bins is not None and not isinstance(bins, Mapping):
+        raise RankPartitioningError("bins must be a mapping objective -> size (or None)")
+    bn = tuple(sorted((bins or {}).items(), key=lambda kv: str(kv[0])))
+    try:
+        return _spec_cached(pr, bn)
+    except TypeError:  # unhashable entries
+        raise RankPartitioningError(f"invalid priority {priority!r} or bins {bins!r}") from None
+
+
+def rank_partitioning(
+    F: ArrayLike,
+    penalty: ArrayLike | None = None,
+    priority: Priority = None,
+    bins: Bins = None,
+    *,
+    cv: ArrayLike | None = None,
+) -> NDArray[np.intp]:
+    """Row indices of ``F`` best-first under Rank Partitioning (like ``np.argsort``).
+
+    F: (N, n_obj) objectives in SGRProblem's order; penalty: (N,) or scalar added to IK;
+    cv: optional (N,) constraint violation used as the most significant key (pymoo's
+    feasibility-first order; Rank Partitioning then orders rows with equal CV).
+    The SPEC's 1-based rank of row ``order[k]`` is ``k + 1``.
+    """
+    K = ranking_spec(priority, bins).keys(F, penalty, cv)
+    if K.shape[0] == 0:
+        return np.empty(0, dtype=np.intp)
+    return np.lexsort(K.T[::-1])
+
+
+def rank_partitioning_better(
+    Fa: ArrayLike,
+    Fb: ArrayLike,
+    penalty_a: ArrayLike | None = None,
+    penalty_b: ArrayLike | None = None,
+    priority: Priority = None,
+    bins: Bins = None,
+    *,
+    cv_a: ArrayLike | None = None,
+    cv_b: ArrayLike | None = None,
+) -> NDArray[np.bool_] | bool:
+    """Is a strictly better than b under Rank Partitioning? Row-wise for 2-D inputs.
+
+    Fa, Fb: (n_obj,) or (N, n_obj). Rows equal on every key are not better (keep the
+    incumbent ``b``), which matches the stable sort when ``b`` comes first. Returns a bool
+    for 1-D inputs, else an (N,) bool array.
+    """
+    if (cv_a is None) != (cv_b is None):
+        raise RankPartitioningError("give both cv_a and cv_b, or neither")
+    spec = ranking_spec(priority, bins)
+    scalar = np.ndim(Fa) == 1 and np.ndim(Fb) == 1
+    Ka = spec.keys(Fa, penalty_a, cv_a)
+    Kb = spec.keys(Fb, penalty_b, cv_b)
+    Ka, Kb = np.broadcast_arrays(Ka, Kb)
+    diff = Ka != Kb
+    first = np.argmax(diff, axis=1)
+    rows = np.arange(Ka.shape[0])
+    out = diff[rows, first] & (Ka[rows, first] < Kb[rows, first])
+    return bool(out[0]) if scalar else out
+
+
+def first_partition_size(
+    F: ArrayLike,
+    penalty: ArrayLike | None = None,
+    priority: Priority = None,
+    bins: Bins = None,
+    *,
+    cv: ArrayLike | None = None,
+) -> int:
+    """Number of rows sharing the best row's first key (the first IK partition by default)."""
+    K = ranking_spec(priority, bins).keys(F, penalty, cv)
+    if K.shape[0] == 0:
+        return 0
+    j = 1 if cv is not None else 0  # the first Rank Partitioning key (after CV)
+    best = np.lexsort(K.T[::-1])[0]
+    mask = K[:, j] == K[best, j]
+    if cv is not None:
+        mask &= K[:, 0] == K[best, 0]
+    return int(mask.sum())
