@@ -13,7 +13,15 @@ import math
 import numpy as np
 from numba import njit
 
-from .geometry import CYL_R, CYL_X, CYL_Y, CYL_ZBOT, CYL_ZTOP, segment_hits_any
+from .geometry import (
+    CYL_R,
+    CYL_X,
+    CYL_Y,
+    CYL_ZBOT,
+    CYL_ZTOP,
+    segment_hits_any,
+    segment_hits_cylinder,
+)
 
 #: Constraints per configuration; G[:, N_G·i + k − 1] is g_k of target i.
 N_G = 9
@@ -32,7 +40,10 @@ def _acos_deg(x):
 def _stub_hits(qx, qy, qz, ux, uy, uz, length, cyls, cand, n_cand):
     """True if the stub q → q + length·u touches one of the candidate cylinders."""
     ex, ey, ez = qx + length * ux, qy + length * uy, qz + length * uz
-    return segment_hits_any(qx, qy, qz, ex, ey, ez, cyls[cand[:n_cand]], length)
+    for m in range(n_cand):
+        if segment_hits_cylinder(qx, qy, qz, ex, ey, ez, cyls[cand[m]]):
+            return True
+    return False
 
 
 @njit(cache=True)
