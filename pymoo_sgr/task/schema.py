@@ -17,6 +17,7 @@ from typing import Any
 
 from ..errors import TaskError
 from . import builders
+from .builders import _as_list
 from .model import Cylinder, HomeBase, Pair, Target, Task, Vec3
 
 __all__ = ["SCHEMA_VERSION", "task_from_dict", "task_to_dict", "validate_task"]
@@ -75,15 +76,6 @@ def _show(v: object) -> str:
 
 def _is_real(v: object) -> bool:
     return isinstance(v, numbers.Real) and not isinstance(v, bool)
-
-
-def _as_list(v: object) -> list | None:
-    if isinstance(v, (str, bytes, Mapping)):
-        return None
-    try:
-        return list(v)  # type: ignore[call-overload]
-    except TypeError:
-        return None
 
 
 def _num(p: _Problems, path: str, v: object, *, positive: bool = False) -> float | None:
