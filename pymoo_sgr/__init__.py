@@ -9,7 +9,7 @@ from ._numba_cache import ensure_consistent_cache
 
 ensure_consistent_cache()
 
-from .algorithms import GA  # noqa: E402
+from .algorithms import BBBC, DE, GA, PSO, Setting, paper_settings  # noqa: E402
 from .callbacks import ConvergenceCallback  # noqa: E402
 from .design import CONSTRAINTS, Configuration, Design  # noqa: E402
 from .errors import SGRError, TaskError  # noqa: E402
@@ -41,7 +41,11 @@ __version__ = "0.1.0"
 __all__ = [
     "CONSTRAINTS",
     "OBJECTIVES",
+    "BBBC",
+    "DE",
     "GA",
+    "PSO",
+    "Setting",
     "Configuration",
     "ConvergenceCallback",
     "Cylinder",
@@ -57,6 +61,7 @@ __all__ = [
     "__version__",
     "box_around",
     "load_task",
+    "paper_settings",
     "paper_task",
     "rank_partitioning",
     "rank_partitioning_better",

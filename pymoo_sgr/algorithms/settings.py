@@ -1,0 +1,62 @@
+"""The paper's 58 algorithm settings (SPEC §10) as buildable :class:`Setting` objects."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from itertools import product
+from typing import Any
+
+#: The paper's population size (N = 500); override with ``build(pop_size=...)``.
+PAPER_POP_SIZE = 500
+
+GA_ALPHAS = (0.500, 0.419, 0.381)
+GA_PROB_MUTS: tuple[float | str, ...] = (0.2, 0.4, 0.6, "dynamic")
+PSO_WS = (0.6, 0.8, 1.0)
+PSO_C1S = (0.5, 2.5, 5.0)
+PSO_C2S = (0.5, 2.5, 5.0)
+DE_VARIANT_ORDER = (
+    "rand/1", "best/1", "rand/2", "best/2", "current-to-best/1", "current-to-rand/1",
+)
+DE_FS = (0.50, 0.75, 1.00)
+
+
+@dataclass(frozen=True)
+class Setting:
+    """One algorithm setting: ``id`` (1-based, the paper's order), ``algorithm`` ("GA",
+    "PSO", "DE", "BBBC"), ``name``, ``params`` (constructor keywords)."""
+
+    id: int
+    algorithm: str
+    name: str
+    params: dict[str, Any] = field(default_factory=dict, hash=False)
+
+    def build(self, **overrides: Any) -> Any:
+        """A fresh pymoo algorithm: pop_size = 500, then ``params``, then ``overrides``."""
+        from pymoo_sgr.algorithms.bbbc import BBBC
+        from pymoo_sgr.algorithms.de import DE
+        from pymoo_sgr.algorithms.ga import GA
+        from pymoo_sgr.algorithms.pso import PSO
+
+        cls = {"GA": GA, "PSO": PSO, "DE": DE, "BBBC": BBBC}[self.algorithm]
+        return cls(**{"pop_size": PAPER_POP_SIZE, **self.params, **overrides})
+
+
+def paper_settings() -> list[Setting]:
+    """The 58 settings in the paper's order: GA 1–12, PSO 13–39, DE 40–57, BBBC 58.
+
+    Loops nest with the first-listed parameter outermost: GA α (0.500, 0.419, 0.381) ×
+    p_m (0.2, 0.4, 0.6, dynamic); PSO ω × c1 × c2 (each over its values ascending); DE
+    variant (rand/1, best/1, rand/2, best/2, current-to-best/1, current-to-rand/1) × F
+    (0.50, 0.75, 1.00); BBBC (best centre). Other options are the defaults (all
+    non-elitist except GA; DE CR = 1).
+    """
+    rows: list[tuple[str, str, dict[str, Any]]] = []
+    for a, pm in product(GA_ALPHAS, GA_PROB_MUTS):
+        rows.append(("GA", f"GA α={a:.3f} pm={pm}", {"alpha": a, "prob_mut": pm}))
+    for w, c1, c2 in product(PSO_WS, PSO_C1S, PSO_C2S):
+        rows.append(("PSO", f"PSO ω={w:.1f} c1={c1:.1f} c2={c2:.1f}",
+                     {"w": w, "c1": c1, "c2": c2}))
+    for v, f in product(DE_VARIANT_ORDER, DE_FS):
+        rows.append(("DE", f"DE {v} F={f:.2f}", {"variant": v, "F": f}))
+    rows.append(("BBBC", "BBBC", {}))
+    return [Setting(i, alg, name, params) for i, (alg, name, params) in enumerate(rows, 1)]
