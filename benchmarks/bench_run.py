@@ -1,6 +1,9 @@
-"""One paper-scale GA run per task (SPEC §10), against the same GA on a zero-cost problem.
+"""One paper-scale run per algorithm and task (SPEC §10), against a zero-cost problem.
 
-    python benchmarks/bench_run.py [--tasks 1 2 3] [--pop 500] [--gen 500] [--seed 1]
+    python benchmarks/bench_run.py [--algorithms GA PSO DE BBBC] [--tasks 1 2 3]
+        [--pop 500] [--gen 500] [--seed 1]
+
+The algorithms run with their paper defaults (DE: best/1); GA rows carry the targets.
 
 For each task: the wall time of ``minimize(SGRProblem(paper_task(k)), GA(pop_size=N),
 ("n_gen", G), seed=...)`` on one core (numba kernels compiled beforehand), the best
@@ -27,7 +30,7 @@ import numpy as np  # noqa: E402
 from pymoo.core.problem import Problem  # noqa: E402
 from pymoo.optimize import minimize  # noqa: E402
 
-from pymoo_sgr.algorithms import GA  # noqa: E402
+from pymoo_sgr.algorithms import BBBC, DE, GA, PSO  # noqa: E402
 from pymoo_sgr.problem import SGRProblem  # noqa: E402
 from pymoo_sgr.task import paper_task  # noqa: E402
 
@@ -81,14 +84,24 @@ def original_ga(reference: Path, k: int) -> str | None:
     return f"original GA ({len(F)} runs, G = 350): best {fmt(F[0])}, median {fmt(F[len(F) // 2])}"
 
 
-def timed_run(problem: Problem, pop: int, gen: int, seed: int):
+#: Algorithm factories by name (paper defaults; DE as best/1).
+ALGORITHMS = {
+    "GA": lambda pop: GA(pop_size=pop),
+    "PSO": lambda pop: PSO(pop_size=pop),
+    "DE": lambda pop: DE(pop_size=pop, variant="best/1"),
+    "BBBC": lambda pop: BBBC(pop_size=pop),
+}
+
+
+def timed_run(problem: Problem, pop: int, gen: int, seed: int, algorithm: str = "GA"):
     t = time.perf_counter()
-    res = minimize(problem, GA(pop_size=pop), ("n_gen", gen), seed=seed)
+    res = minimize(problem, ALGORITHMS[algorithm](pop), ("n_gen", gen), seed=seed)
     return time.perf_counter() - t, res
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--algorithms", nargs="+", default=["GA"], choices=list(ALGORITHMS))
     ap.add_argument("--tasks", type=int, nargs="+", default=[1, 2, 3])
     ap.add_argument("--pop", type=int, default=500)
     ap.add_argument("--gen", type=int, default=500)
@@ -99,30 +112,30 @@ def main() -> None:
                     help="directory of the original's stored_runs_task*.npz (optional)")
     args = ap.parse_args()
 
-    print(f"GA: N = {args.pop}, G = {args.gen}, seed = {args.seed}, one core "
+    print(f"N = {args.pop}, G = {args.gen}, seed = {args.seed}, one core "
           f"(NUMBA_NUM_THREADS={os.environ['NUMBA_NUM_THREADS']})")
-    head = (f"{'task':>4} | {'wall s':>7} | {'zero s':>7} | {'ratio':>5} | {'ratio*':>6} | "
-            f"{'IK':>6} | "
+    head = (f"{'alg':>4} | {'task':>4} | {'wall s':>7} | {'zero s':>7} | {'ratio':>5} | "
+            f"{'ratio*':>6} | {'IK':>6} | "
             f"{'LtS':>3} | {'UND':>4} | {'LoS':>3} | {'LEN':>7} | {'feas':>4} || paper rank 1")
     print(head)
     print("-" * len(head))
-    for k in args.tasks:
+    for alg, k in ((a, k) for a in args.algorithms for k in args.tasks):
         problem = SGRProblem(paper_task(k))
         problem.evaluate(np.random.default_rng(0).uniform(problem.xl, problem.xu,
                                                           (2, problem.n_var)))  # compile
-        wall, res = timed_run(problem, args.pop, args.gen, args.seed)
+        wall, res = timed_run(problem, args.pop, args.gen, args.seed, alg)
         if args.no_baseline:
             zero, ratio, ratio_same = float("nan"), float("nan"), float("nan")
         else:
-            zero, _ = timed_run(ZeroCostProblem(problem), args.pop, args.gen, args.seed)
+            zero, _ = timed_run(ZeroCostProblem(problem), args.pop, args.gen, args.seed, alg)
             same, _ = timed_run(ZeroCostProblem(problem, same_outputs=True), args.pop,
-                                args.gen, args.seed)
+                                args.gen, args.seed, alg)
             ratio, ratio_same = wall / zero, wall / same
         ik, lts, und, los, length = res.F
         feas = "yes" if res.CV[0] <= 0 else "no"
         p = PAPER.get(k)
         paper = (f"{p[0]:.2f} / {p[1]} / {p[2]}% / {p[3]} / {p[4]:.2f}" if p else "-")
-        print(f"{k:>4} | {wall:7.1f} | {zero:7.1f} | {ratio:5.2f} | {ratio_same:6.2f} | "
+        print(f"{alg:>4} | {k:>4} | {wall:7.1f} | {zero:7.1f} | {ratio:5.2f} | {ratio_same:6.2f} | "
               f"{ik:6.3f} | {lts:3.0f} | "
               f"{und:3.0f}% | {los:3.0f} | {length:7.2f} | {feas:>4} || {paper}", flush=True)
     for k in args.tasks:
