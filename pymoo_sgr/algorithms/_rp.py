@@ -13,7 +13,11 @@ from pymoo.core.population import Population
 from pymoo.core.result import Result
 from pymoo.operators.sampling.rnd import FloatRandomSampling
 
-from pymoo_sgr.algorithms.ga import rank_partitioning_best
+from pymoo_sgr.algorithms.ga import (
+    keep_best_so_far,
+    rank_partitioning_best,
+    single_optimum_result,
+)
 from pymoo_sgr.survival.rank_partitioning import (
     RankPartitioning,
     rank_partitioning_better,
@@ -68,19 +72,10 @@ class RPMixin:
 
     def _set_optimum(self) -> None:
         pop = self._optimum_candidates()
-        best = pop[[rank_partitioning_best(self, pop)]]
-        if self.opt is not None and len(self.opt) == 1:
-            both = Population.merge(self.opt, best)  # the incumbent wins ties
-            best = both[[rank_partitioning_best(self, both)]]
-        self.opt = best
+        self.opt = keep_best_so_far(self, pop[[rank_partitioning_best(self, pop)]])
 
     def result(self) -> Result:
-        res = super().result()  # type: ignore[misc]
-        if res.opt is not None and len(res.opt) == 1 and np.ndim(res.X) == 2:
-            res.X, res.F, res.CV, res.G, res.H = (
-                None if v is None else v[0] for v in (res.X, res.F, res.CV, res.G, res.H)
-            )
-        return res
+        return single_optimum_result(super().result())  # type: ignore[misc]
 
 
 class RPAlgorithm(RPMixin, Algorithm):

@@ -26,6 +26,23 @@ def rank_partitioning_best(algorithm: Any, pop: Population) -> int:
     return int(rank_partitioning(pop.get("F"), static_penalty(algorithm.problem, pop))[0])
 
 
+def keep_best_so_far(algorithm: Any, best: Population) -> Population:
+    """The better of the algorithm's single optimum and ``best`` (the incumbent wins ties)."""
+    if algorithm.opt is not None and len(algorithm.opt) == 1:
+        both = Population.merge(algorithm.opt, best)
+        best = both[[rank_partitioning_best(algorithm, both)]]
+    return best
+
+
+def single_optimum_result(res: Result) -> Result:
+    """Make ``res.X``, ``res.F``, ... 1-D when the optimum is a single individual."""
+    if res.opt is not None and len(res.opt) == 1 and np.ndim(res.X) == 2:
+        res.X, res.F, res.CV, res.G, res.H = (
+            None if v is None else v[0] for v in (res.X, res.F, res.CV, res.G, res.H)
+        )
+    return res
+
+
 def current_best(algorithm: Any) -> Any:
     """The individual reported as "best" now: the optimum when it is a single individual
     (as in :class:`GA`), else the Rank-Partitioning-best of the population."""
@@ -96,15 +113,7 @@ class GA(PymooGA):
             best = pop[[int(np.argmin(rank))]]  # ranked by the survival just now
         else:
             best = pop[[rank_partitioning_best(self, pop)]]
-        if self.opt is not None and len(self.opt) == 1:
-            both = Population.merge(self.opt, best)  # the incumbent wins ties
-            best = both[[rank_partitioning_best(self, both)]]
-        self.opt = best
+        self.opt = keep_best_so_far(self, best)
 
     def result(self) -> Result:
-        res = super().result()
-        if res.opt is not None and len(res.opt) == 1 and np.ndim(res.X) == 2:
-            res.X, res.F, res.CV, res.G, res.H = (
-                None if v is None else v[0] for v in (res.X, res.F, res.CV, res.G, res.H)
-            )
-        return res
+        return single_optimum_result(super().result())
