@@ -13,6 +13,7 @@ from .algorithms import BBBC, DE, GA, PSO, Setting, paper_settings  # noqa: E402
 from .callbacks import ConvergenceCallback  # noqa: E402
 from .design import CONSTRAINTS, Configuration, Design  # noqa: E402
 from .errors import SGRError, TaskError  # noqa: E402
+from .export import load_design, save_design, write_cutlist  # noqa: E402
 from .objectives import OBJECTIVES  # noqa: E402
 from .output import SGROutput  # noqa: E402
 from .problem import SGRProblem  # noqa: E402
@@ -60,14 +61,17 @@ __all__ = [
     "TaskError",
     "__version__",
     "box_around",
+    "load_design",
     "load_task",
     "paper_settings",
     "paper_task",
     "rank_partitioning",
     "rank_partitioning_better",
     "resolve_task",
+    "save_design",
     "save_task",
     "validate_task",
     "wall",
     "wall_with_hole",
+    "write_cutlist",
 ]

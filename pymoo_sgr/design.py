@@ -5,7 +5,8 @@ Printing, plotting and export all read this object (DESIGN.md: one source of tru
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -62,7 +63,12 @@ class Design:
 
     x: decision vector; psi: the paper's (2|t|+1) × n matrix ψ; link_lengths: (n,) cm,
     the design lengths l_1..l_n; objectives: IK, LtS, UND, LoS, LEN; G: (9·|t|,);
-    penalty: the static penalty; configurations: one per target.
+    penalty: the static penalty; configurations: one per target; problem: the
+    SGRProblem options it was evaluated with (R, fixed_in_x, ...); meta: provenance
+    (algorithm, settings, seed, versions, ...) when known.
+
+    Save and load it with :func:`pymoo_sgr.save_design` / :func:`pymoo_sgr.load_design`;
+    :func:`pymoo_sgr.write_cutlist` writes the cut list.
     """
 
     task: Task
@@ -73,6 +79,8 @@ class Design:
     G: np.ndarray
     penalty: float
     configurations: tuple[Configuration, ...]
+    problem: dict[str, Any] = field(default_factory=dict)
+    meta: dict[str, Any] = field(default_factory=dict)
 
     @property
     def feasible(self) -> bool:
@@ -119,7 +127,8 @@ class Design:
 
 
 def decode_design(task: Task, x: np.ndarray, psi: np.ndarray, ev: Evaluation, F: np.ndarray,
-                  G: np.ndarray, penalty: float, ends: np.ndarray) -> Design:
+                  G: np.ndarray, penalty: float, ends: np.ndarray,
+                  problem: dict[str, Any] | None = None) -> Design:
     """Assemble a Design from a one-individual Evaluation (used by SGRProblem.decode)."""
     n, T = task.n_links, task.n_targets
     lens = psi[-1]
@@ -144,4 +153,5 @@ def decode_design(task: Task, x: np.ndarray, psi: np.ndarray, ev: Evaluation, F:
         task=task, x=np.asarray(x, float).copy(), psi=psi.copy(), link_lengths=lens.copy(),
         objectives={k: float(v) for k, v in zip(OBJECTIVES, F, strict=True)},
         G=G.copy(), penalty=penalty, configurations=tuple(configs),
+        problem=dict(problem or {}),
     )

@@ -168,15 +168,25 @@ class SGRProblem(Problem):
             raise SGRError(f"x[{i}]: link length l_{j + 1} = {psi_len[i, j]!r} cm is not "
                            "positive")
 
+    @property
+    def options(self) -> dict[str, Any]:
+        """The constructor options besides the task (enough to rebuild this problem)."""
+        return {"R": self.R, "fixed_in_x": self.fixed_in_x,
+                "round_decimals": self.round_decimals,
+                "full_sweep_at_eps": self.full_sweep_at_eps, "sweep_step": self.sweep_step}
+
+    def _objectives(self, psi: np.ndarray) -> tuple[Evaluation, np.ndarray, np.ndarray,
+                                                    np.ndarray]:
+        """(evaluation, F (N, 5), G (N, 9·|t|), static penalty (N,)) of ψ (N, 2|t|+1, n)."""
+        ev = self.evaluate_psi(psi)
+        F = aggregate(ev.ik, ev.eps, ev.nbar, ev.l_cut, ev.und, psi[:, -1, :])
+        G = ev.g.reshape(psi.shape[0], -1)
+        return ev, F, G, static_penalty(G, self.R)
+
     def _evaluate(self, x: np.ndarray, out: dict, *args: Any, **kwargs: Any) -> None:
         x = np.atleast_2d(np.asarray(x, dtype=float))
         self._check_x(x)
-        psi = self.psi_from_x(x)
-        ev = self.evaluate_psi(psi)
-        out["F"] = aggregate(ev.ik, ev.eps, ev.nbar, ev.l_cut, ev.und, psi[:, -1, :])
-        G = ev.g.reshape(x.shape[0], -1)
-        out["G"] = G
-        out["sgr_penalty"] = static_penalty(G, self.R)
+        ev, out["F"], out["G"], out["sgr_penalty"] = self._objectives(self.psi_from_x(x))
         out["sgr_eps"] = ev.eps
         out["sgr_n_bar"] = ev.nbar
         out["sgr_theta_eps"] = ev.theta_eps
@@ -191,8 +201,6 @@ class SGRProblem(Problem):
                            f"got shape {x.shape}")
         self._check_x(x[None])
         psi = self.psi_from_x(x)
-        ev = self.evaluate_psi(psi[None])
-        F = aggregate(ev.ik, ev.eps, ev.nbar, ev.l_cut, ev.und, psi[None, -1, :])[0]
-        G = ev.g.reshape(1, -1)
-        return decode_design(self.task, x, psi, ev, F, G[0],
-                             float(static_penalty(G, self.R)[0]), self._ends)
+        ev, F, G, pen = self._objectives(psi[None])
+        return decode_design(self.task, x, psi, ev, F[0], G[0], float(pen[0]), self._ends,
+                             problem=self.options)

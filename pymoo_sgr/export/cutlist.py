@@ -1,0 +1,43 @@
+"""The cut list: the links to manufacture and how far each configuration everts them."""
+
+from __future__ import annotations
+
+import csv
+import io
+import os
+from pathlib import Path
+from typing import Any
+
+from pymoo_sgr.design import Design
+from pymoo_sgr.export._atomic import write_text_atomic
+
+
+def cutlist_rows(design: Design) -> list[dict[str, Any]]:
+    """One row per link to manufacture (links 1..max n̄), lengths in cm.
+
+    Columns: ``link`` (1-based), ``length_cm`` (design length), ``joint_from_base_cm``
+    (distance along the robot from the home base to the joint at the start of this link,
+    the sum of the lengths before it), then per target k ``target<k>_everted_cm``: how
+    much of the link is everted when reaching target k — its whole length for links
+    before n̄, l_n̄ for link n̄ (the partially everted last link), 0 for folded links.
+    """
+    rows = []
+    joint = 0.0
+    for j, length in enumerate(design.used_link_lengths):
+        row: dict[str, Any] = {"link": j + 1, "length_cm": round(float(length), 4),
+                               "joint_from_base_cm": round(joint, 4)}
+        for c in design.configurations:
+            row[f"target{c.target + 1}_everted_cm"] = round(float(c.everted_lengths[j]), 4)
+        rows.append(row)
+        joint += float(length)
+    return rows
+
+
+def write_cutlist(design: Design, path: str | os.PathLike[str]) -> Path:
+    """Write :func:`cutlist_rows` as CSV (atomically) and return the path."""
+    rows = cutlist_rows(design)
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    return write_text_atomic(path, buf.getvalue())

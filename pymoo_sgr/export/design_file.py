@@ -1,0 +1,251 @@
+"""The design file: one Design as JSON, with everything needed to reproduce and build it.
+
+Schema 1 (units cm and degrees)::
+
+    {"schema": 1, "kind": "pymoo_sgr.design",
+     "task": {...task file schema...}, "problem": {R, fixed_in_x, ...},
+     "meta": {algorithm, settings, seed, pop_size, n_gen, n_eval, wall_time, versions, ...},
+     "x": [...], "psi": [[...]...], "objectives": {IK, LtS, UND, LoS, LEN},
+     "penalty": .., "feasible": .., "G": [...], "link_lengths": [...],
+     "used_link_lengths": [...],
+     "configurations": [{"target": 1, "eps": .., "n_bar": .., "l_cut": .., "reached": ..,
+                         "ik": .., "und": .., "feasible": .., "joint_angles": [[θx, θy], ..],
+                         "everted_lengths": [...], "nodes": [[x, y, z], ..],
+                         "segment": [[x, y, z], [x, y, z]], "constraints": {g1_..: ..}}]}
+
+Targets are numbered from 1 in the file (``Configuration.target`` is 0-based).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pymoo_sgr.design import CONSTRAINTS, Configuration, Design
+from pymoo_sgr.errors import SGRError, TaskError
+from pymoo_sgr.export._atomic import write_text_atomic
+from pymoo_sgr.objectives import OBJECTIVES
+
+#: The design-file schema version this package reads and writes.
+DESIGN_SCHEMA_VERSION = 1
+_KIND = "pymoo_sgr.design"
+
+
+class DesignFileError(SGRError, ValueError):
+    """A design file that cannot be read: names the file, the field and the problem."""
+
+
+def _plain(v: Any) -> Any:
+    """numpy → JSON-able Python; non-finite floats → None."""
+    if isinstance(v, np.ndarray):
+        return [_plain(e) for e in v.tolist()]
+    if isinstance(v, Mapping):
+        return {str(k): _plain(e) for k, e in v.items()}
+    if isinstance(v, list | tuple):
+        return [_plain(e) for e in v]
+    if isinstance(v, bool | np.bool_):
+        return bool(v)
+    if isinstance(v, int | np.integer):
+        return int(v)
+    if isinstance(v, float | np.floating):
+        return float(v) if math.isfinite(v) else None
+    return v
+
+
+def design_to_dict(design: Design) -> dict[str, Any]:
+    """The design file's content (schema 1) as a JSON-able dict."""
+    from pymoo_sgr.task.schema import task_to_dict
+
+    configs = []
+    for c in design.configurations:
+        configs.append({
+            "target": c.target + 1, "eps": c.eps, "n_bar": c.n_bar, "l_cut": c.l_cut,
+            "reached": c.reached, "ik": c.ik, "und": c.und, "feasible": c.feasible,
+            "joint_angles": c.joint_angles, "everted_lengths": c.everted_lengths,
+            "nodes": c.nodes, "segment": c.segment,
+            "constraints": dict(zip(CONSTRAINTS, c.constraints, strict=True)),
+        })
+    return _plain({
+        "schema": DESIGN_SCHEMA_VERSION, "kind": _KIND,
+        "task": task_to_dict(design.task), "problem": design.problem, "meta": design.meta,
+        "x": design.x, "psi": design.psi, "objectives": design.objectives,
+        "penalty": design.penalty, "feasible": design.feasible, "G": design.G,
+        "link_lengths": design.link_lengths, "used_link_lengths": design.used_link_lengths,
+        "configurations": configs,
+    })
+
+
+class _Reader:
+    """Field access with errors naming the file and the field path."""
+
+    def __init__(self, source: str) -> None:
+        self.source = source
+
+    def fail(self, path: str, problem: str) -> DesignFileError:
+        return DesignFileError(f"{self.source}: {path}: {problem}")
+
+    def get(self, d: Mapping[str, Any], key: str, path: str) -> Any:
+        if not isinstance(d, Mapping):
+            raise self.fail(path, f"expected a mapping, got {type(d).__name__}")
+        if key not in d:
+            raise self.fail(f"{path}.{key}".lstrip("."), "missing")
+        return d[key]
+
+    def array(self, d: Mapping[str, Any], key: str, path: str, shape: tuple[int | None, ...],
+              dtype: type = float) -> np.ndarray:
+        where = f"{path}.{key}".lstrip(".")
+        raw = self.get(d, key, path)
+        try:
+            a = np.asarray(raw, dtype=dtype)
+        except (TypeError, ValueError) as exc:
+            raise self.fail(where, f"expected numbers, got {raw!r:.60}") from exc
+        if a.ndim != len(shape) or any(s is not None and s != t
+                                       for s, t in zip(shape, a.shape, strict=True)):
+            want = "×".join("?" if s is None else str(s) for s in shape)
+            raise self.fail(where, f"expected shape {want}, got {'×'.join(map(str, a.shape))}")
+        if dtype is float and not np.all(np.isfinite(a)):
+            raise self.fail(where, "contains a missing or non-finite number")
+        return a
+
+    def number(self, d: Mapping[str, Any], key: str, path: str) -> float:
+        v = self.get(d, key, path)
+        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+            raise self.fail(f"{path}.{key}".lstrip("."), f"expected a finite number, got {v!r}")
+        return float(v)
+
+    def integer(self, d: Mapping[str, Any], key: str, path: str) -> int:
+        v = self.get(d, key, path)
+        if isinstance(v, bool) or not isinstance(v, int):
+            raise self.fail(f"{path}.{key}".lstrip("."), f"expected an integer, got {v!r}")
+        return v
+
+    def flag(self, d: Mapping[str, Any], key: str, path: str) -> bool:
+        v = self.get(d, key, path)
+        if not isinstance(v, bool):
+            raise self.fail(f"{path}.{key}".lstrip("."), f"expected true or false, got {v!r}")
+        return v
+
+
+def design_from_dict(data: Mapping[str, Any], *, verify: bool = False,
+                     source: str = "design") -> Design:
+    """Rebuild a Design from :func:`design_to_dict`'s form.
+
+    The stored values are taken as they are. With ``verify=True`` the design is evaluated
+    again (``SGRProblem(task, **problem).decode(x)``) and a DesignFileError is raised if
+    any objective, constraint or phenotype value differs (e.g. a file edited by hand, or
+    made by an incompatible version).
+    """
+    from pymoo_sgr.task.schema import task_from_dict
+
+    r = _Reader(source)
+    if not isinstance(data, Mapping):
+        raise r.fail("(top level)", f"expected a mapping, got {type(data).__name__}")
+    if data.get("kind", _KIND) != _KIND:
+        raise r.fail("kind", f"expected {_KIND!r}, got {data.get('kind')!r}")
+    schema = r.get(data, "schema", "")
+    if schema != DESIGN_SCHEMA_VERSION:
+        raise r.fail("schema", f"this version reads schema {DESIGN_SCHEMA_VERSION}, "
+                               f"got {schema!r}")
+    try:
+        task = task_from_dict(r.get(data, "task", ""))
+    except TaskError as exc:
+        raise r.fail("task", str(exc)) from exc
+    n, T = task.n_links, task.n_targets
+    problem = r.get(data, "problem", "")
+    meta = data.get("meta", {}) or {}
+    if not isinstance(problem, Mapping) or not isinstance(meta, Mapping):
+        raise r.fail("problem" if not isinstance(problem, Mapping) else "meta",
+                     "expected a mapping")
+    x = r.array(data, "x", "", (None,))
+    psi = r.array(data, "psi", "", (2 * T + 1, n))
+    G = r.array(data, "G", "", (len(CONSTRAINTS) * T,))
+    objectives = r.get(data, "objectives", "")
+    obj = {k: r.number(objectives, k, "objectives") for k in OBJECTIVES}
+    raw_configs = r.get(data, "configurations", "")
+    if not isinstance(raw_configs, list) or len(raw_configs) != T:
+        raise r.fail("configurations", f"expected a list of {T} configurations (one per "
+                                       f"target), got {raw_configs!r:.60}")
+    configs = []
+    for i, c in enumerate(raw_configs):
+        p = f"configurations[{i}]"
+        if r.integer(c, "target", p) != i + 1:
+            raise r.fail(f"{p}.target", f"expected {i + 1}, got {c['target']!r}")
+        cons = r.get(c, "constraints", p)
+        configs.append(Configuration(
+            target=i, joint_angles=r.array(c, "joint_angles", p, (n, 2)),
+            everted_lengths=r.array(c, "everted_lengths", p, (n,)),
+            nodes=r.array(c, "nodes", p, (n + 1, 3)), eps=r.integer(c, "eps", p),
+            n_bar=r.integer(c, "n_bar", p), l_cut=r.number(c, "l_cut", p),
+            reached=r.flag(c, "reached", p), ik=r.number(c, "ik", p),
+            und=r.number(c, "und", p),
+            constraints=np.array([r.number(cons, k, f"{p}.constraints") for k in CONSTRAINTS]),
+            segment=r.array(c, "segment", p, (2, 3)),
+        ))
+    design = Design(
+        task=task, x=x, psi=psi, link_lengths=psi[-1].copy(), objectives=obj, G=G,
+        penalty=r.number(data, "penalty", ""), configurations=tuple(configs),
+        problem=dict(problem), meta=dict(meta),
+    )
+    if verify:
+        _verify(design, r)
+    return design
+
+
+def _verify(design: Design, r: _Reader) -> None:
+    from pymoo_sgr.problem import SGRProblem
+
+    try:
+        problem = SGRProblem(design.task, **design.problem)
+    except TypeError as exc:
+        raise r.fail("problem", f"unknown SGRProblem option ({exc})") from exc
+    if design.x.shape != (problem.n_var,):
+        raise r.fail("x", f"expected {problem.n_var} values for this task and problem "
+                          f"options, got {design.x.size}")
+    fresh = problem.decode(design.x)
+
+    def same(a: Any, b: Any) -> bool:
+        return bool(np.allclose(np.asarray(a, float), np.asarray(b, float),
+                                rtol=1e-9, atol=1e-9))
+
+    checks: list[tuple[str, Any, Any]] = [
+        ("psi", design.psi, fresh.psi), ("G", design.G, fresh.G),
+        ("penalty", design.penalty, fresh.penalty),
+        *((f"objectives.{k}", design.objectives[k], fresh.objectives[k]) for k in OBJECTIVES),
+    ]
+    for i, (a, b) in enumerate(zip(design.configurations, fresh.configurations, strict=True)):
+        for name in ("eps", "n_bar", "l_cut", "reached", "joint_angles", "everted_lengths",
+                     "nodes"):
+            checks.append((f"configurations[{i}].{name}", getattr(a, name), getattr(b, name)))
+    for path, a, b in checks:
+        if not same(a, b):
+            raise r.fail(path, "differs from a fresh evaluation of x "
+                               f"(stored {np.asarray(a).ravel()[:4]}, evaluated "
+                               f"{np.asarray(b).ravel()[:4]}); edited by hand or made by "
+                               "an incompatible version?")
+
+
+def save_design(design: Design, path: str | os.PathLike[str]) -> Path:
+    """Write the design file (JSON, atomically) and return its path."""
+    text = json.dumps(design_to_dict(design), indent=1, ensure_ascii=False, allow_nan=False)
+    return write_text_atomic(path, text + "\n")
+
+
+def load_design(path: str | os.PathLike[str], *, verify: bool = False) -> Design:
+    """Read a design file written by :func:`save_design` (see :func:`design_from_dict`)."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise DesignFileError(f"{path}: cannot read ({exc.strerror})") from exc
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise DesignFileError(f"{path}: not valid JSON (line {exc.lineno}, column "
+                              f"{exc.colno}: {exc.msg})") from exc
+    return design_from_dict(data, verify=verify, source=str(path))
