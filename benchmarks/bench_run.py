@@ -41,28 +41,21 @@ PAPER = {1: (0.25, 6, 25, 4, 197.57), 2: (0.26, 12, 31, 6, 224.87), 3: (0.31, 27
 class ZeroCostProblem(Problem):
     """Same n_var, bounds, n_obj and n_ieq_constr as ``like``; evaluation returns zeros.
 
-    With ``same_outputs`` it also returns zeros for every extra output of ``like`` (its
-    ``sgr_*`` arrays), which pymoo copies onto each individual: that isolates the cost of
-    the evaluation kernels from pymoo's per-individual storage of the outputs.
+    Like SGRProblem inside an optimisation, it returns F, G and ``sgr_penalty`` (the
+    outputs pymoo's Evaluator stores on each individual), so the ratio isolates the cost
+    of the evaluation kernels.
     """
 
-    def __init__(self, like: Problem, same_outputs: bool = False) -> None:
+    def __init__(self, like: Problem) -> None:
         super().__init__(n_var=like.n_var, n_obj=like.n_obj, n_ieq_constr=like.n_ieq_constr,
                          xl=like.xl, xu=like.xu)
         self.R = getattr(like, "R", 100.0)
-        self.shapes = {"sgr_penalty": ()}
-        if same_outputs:
-            x0 = (like.xl + like.xu)[None] / 2
-            out = like.evaluate(x0, return_as_dictionary=True)
-            self.shapes = {k: np.shape(v)[1:] for k, v in out.items()
-                           if k not in ("F", "G", "H", "CV", "feasible", "FEAS")}
 
     def _evaluate(self, x, out, *args, **kwargs):
         n = len(x)
         out["F"] = np.zeros((n, self.n_obj))
         out["G"] = np.zeros((n, self.n_ieq_constr))
-        for k, shape in self.shapes.items():
-            out[k] = np.zeros((n, *shape))
+        out["sgr_penalty"] = np.zeros(n)
 
 
 def original_ga(reference: Path, k: int) -> str | None:
@@ -115,7 +108,7 @@ def main() -> None:
     print(f"N = {args.pop}, G = {args.gen}, seed = {args.seed}, one core "
           f"(NUMBA_NUM_THREADS={os.environ['NUMBA_NUM_THREADS']})")
     head = (f"{'alg':>4} | {'task':>4} | {'wall s':>7} | {'zero s':>7} | {'ratio':>5} | "
-            f"{'ratio*':>6} | {'IK':>6} | "
+            f"{'IK':>6} | "
             f"{'LtS':>3} | {'UND':>4} | {'LoS':>3} | {'LEN':>7} | {'feas':>4} || paper rank 1")
     print(head)
     print("-" * len(head))
@@ -125,25 +118,22 @@ def main() -> None:
                                                           (2, problem.n_var)))  # compile
         wall, res = timed_run(problem, args.pop, args.gen, args.seed, alg)
         if args.no_baseline:
-            zero, ratio, ratio_same = float("nan"), float("nan"), float("nan")
+            zero, ratio = float("nan"), float("nan")
         else:
             zero, _ = timed_run(ZeroCostProblem(problem), args.pop, args.gen, args.seed, alg)
-            same, _ = timed_run(ZeroCostProblem(problem, same_outputs=True), args.pop,
-                                args.gen, args.seed, alg)
-            ratio, ratio_same = wall / zero, wall / same
+            ratio = wall / zero
         ik, lts, und, los, length = res.F
         feas = "yes" if res.CV[0] <= 0 else "no"
         p = PAPER.get(k)
         paper = (f"{p[0]:.2f} / {p[1]} / {p[2]}% / {p[3]} / {p[4]:.2f}" if p else "-")
-        print(f"{alg:>4} | {k:>4} | {wall:7.1f} | {zero:7.1f} | {ratio:5.2f} | {ratio_same:6.2f} | "
+        print(f"{alg:>4} | {k:>4} | {wall:7.1f} | {zero:7.1f} | {ratio:5.2f} | "
               f"{ik:6.3f} | {lts:3.0f} | "
               f"{und:3.0f}% | {los:3.0f} | {length:7.2f} | {feas:>4} || {paper}", flush=True)
     for k in args.tasks:
         line = original_ga(args.reference, k)
         if line:
             print(f"task {k}: {line}")
-    print("ratio = wall / zero-cost run; ratio* = wall / zero-cost run that also returns the "
-          "problem's extra sgr_* outputs (pymoo stores them per individual)")
+    print("ratio = wall / the same run on a zero-cost problem of the same shape")
 
 
 if __name__ == "__main__":

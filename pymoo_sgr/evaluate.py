@@ -27,7 +27,7 @@ class Evaluation:
     """Per-configuration results for N individuals and |t| targets (1-based indices).
 
     ik (N, t) cm; eps, nbar (N, t) int; theta_eps (N, t, 2) deg; l_cut (N, t) cm;
-    reached (N, t) bool; und (N, t) in [0, 1]; g (N, t, 9); nodes (N, t, n+1, 3) the
+    reached (N, t) bool; und (N, t) in [0, 1]; g (N, t, 9); nodes (N, t, n+1, 3) (or None) the
     phenotype's nodes q_1..q_{n+1} (cm), folded links collapsed onto the tip.
     """
 
@@ -39,13 +39,15 @@ class Evaluation:
     reached: np.ndarray
     und: np.ndarray
     g: np.ndarray
-    nodes: np.ndarray
+    nodes: np.ndarray | None
 
 
 @njit(cache=True)
 def _evaluate_kernel(ang, lens, targets, ends, cyls, p0, R0, bounds, lmin, zlim,
-                     round_scale, full_sweep, step, ph_out, und_out, g_out, q_out):
+                     round_scale, full_sweep, step, ph_out, und_out, g_out, q_out,
+                     store_nodes):
     N, T, n = ang.shape[0], ang.shape[1], ang.shape[2]
+    Qs = np.empty((n + 1, 3))
     P = np.empty((n + 1, 3))
     R = np.empty((n + 1, 3, 3))
     M = np.empty((3, 3))
@@ -53,7 +55,7 @@ def _evaluate_kernel(ang, lens, targets, ends, cyls, p0, R0, bounds, lmin, zlim,
     for i in range(N):
         for k in range(T):
             forward_kinematics(ang[i, k], lens[i], p0, R0, P, R, M)
-            Q = q_out[i, k]
+            Q = q_out[i, k] if store_nodes else Qs
             ph = ph_out[i, k]
             phenotype(P, R, lens[i], targets[k], ends[k], round_scale, Q, M, ph)
             und_out[i, k] = undulation(Q, int(ph[0]))
@@ -75,6 +77,7 @@ def evaluate_population(
     round_decimals: int | None = 3,
     full_sweep: bool = False,
     sweep_step: float = 3.0,
+    store_nodes: bool = True,
 ) -> Evaluation:
     """Evaluate N genotypes on |t| targets.
 
@@ -82,7 +85,8 @@ def evaluate_population(
     lens: (N, n) link lengths in cm; targets, ends: (t, 3) targets and orientation
     segment ends; cyls: (|o|, 5) from ``geometry.cylinder_array``; bounds:
     (θx_min, θx_max, θy_min, θy_max); zlim: (zmin, zmax); round_decimals: round
-    node–segment distances as the original does (None: exact).
+    node–segment distances as the original does (None: exact); store_nodes: False
+    leaves ``nodes`` None (an optimisation does not need them).
     """
     ang = np.ascontiguousarray(ang, dtype=np.float64)
     lens = np.ascontiguousarray(lens, dtype=np.float64)
@@ -90,7 +94,7 @@ def evaluate_population(
     ph = np.empty((N, T, 8))
     und = np.empty((N, T))
     g = np.empty((N, T, N_G))
-    q = np.empty((N, T, n + 1, 3))
+    q = np.empty((N, T, n + 1, 3) if store_nodes else (1, 1, n + 1, 3))
     scale = 0.0 if round_decimals is None else float(10.0**round_decimals)
     _evaluate_kernel(
         ang, lens, np.ascontiguousarray(targets, dtype=np.float64),
@@ -98,7 +102,7 @@ def evaluate_population(
         np.ascontiguousarray(cyls, dtype=np.float64).reshape(-1, 5),
         np.asarray(home_position, dtype=np.float64), np.asarray(home_rotation, np.float64),
         np.asarray(bounds, dtype=np.float64), float(lmin), np.asarray(zlim, np.float64),
-        scale, bool(full_sweep), float(sweep_step), ph, und, g, q,
+        scale, bool(full_sweep), float(sweep_step), ph, und, g, q, bool(store_nodes),
     )
     return Evaluation(
         ik=ph[..., 1].copy(),
@@ -109,5 +113,5 @@ def evaluate_population(
         reached=ph[..., 7] > 0.5,
         und=und,
         g=g,
-        nodes=q,
+        nodes=q if store_nodes else None,
     )

@@ -133,40 +133,58 @@ class SGRProblem(Problem):
         return psi[..., self._in_x].copy()
 
     # --- evaluation --------------------------------------------------------------------
-    def evaluate_psi(self, psi: np.ndarray) -> Evaluation:
-        """Per-configuration results for a stack of ψ (N, 2|t|+1, n) (see ``Evaluation``)."""
+    def evaluate_psi(self, psi: np.ndarray, nodes: bool = True) -> Evaluation:
+        """Per-configuration results for a stack of ψ (N, 2|t|+1, n) (see ``Evaluation``;
+        ``nodes=False`` leaves ``Evaluation.nodes`` None, which saves memory traffic)."""
         T = self.n_targets
         ang = np.stack([psi[:, 0:2 * T:2, :], psi[:, 1:2 * T:2, :]], axis=-1)
         return evaluate_population(
             ang, psi[:, -1, :], self._targets, self._ends, self._cyls, self._home_p,
             self._home_R, self._bounds, self.task.length_bounds[0], self._zlim,
             round_decimals=self.round_decimals, full_sweep=self.full_sweep_at_eps,
-            sweep_step=self.sweep_step,
+            sweep_step=self.sweep_step, store_nodes=nodes,
         )
 
     #: dtypes of the extra outputs; pymoo's ``evaluate`` casts every output to float64
     _OUT_DTYPES = {"sgr_eps": np.int64, "sgr_n_bar": np.int64, "sgr_reached": bool}
+    #: The phenotype outputs (see the class docstring).
+    PHENOTYPE_KEYS = ("sgr_eps", "sgr_n_bar", "sgr_theta_eps", "sgr_l_cut", "sgr_reached")
 
-    def evaluate(self, X: Any, *args: Any, **kwargs: Any) -> Any:
-        """pymoo's ``Problem.evaluate``, with the integer and boolean outputs restored."""
-        res = super().evaluate(X, *args, **kwargs)
+    def evaluate(self, X: Any, *args: Any, return_values_of: Any = None,
+                 **kwargs: Any) -> Any:
+        """pymoo's ``Problem.evaluate``, with the integer and boolean outputs restored.
+
+        With ``return_values_of`` given (pymoo's Evaluator asks for F, G and H), the
+        phenotype outputs are returned only when asked for, so an optimisation stores
+        just F, G and ``sgr_penalty`` (the ranking's input) on each individual — use
+        ``Evaluator(evaluate_values_of=["F", "G", "sgr_eps", ...])`` to keep more.
+        """
+        self._phenotype_out = return_values_of is None or any(
+            k in self.PHENOTYPE_KEYS for k in return_values_of)
+        try:
+            res = super().evaluate(X, *args, return_values_of=return_values_of, **kwargs)
+        finally:
+            self._phenotype_out = True
         if isinstance(res, dict):
             for key, dtype in self._OUT_DTYPES.items():
                 if key in res:
                     res[key] = res[key].astype(dtype)
         return res
 
-    def _check_x(self, x: np.ndarray) -> None:
-        bad = ~np.isfinite(x)
-        if bad.any():
+    def _check_x(self, x: np.ndarray) -> np.ndarray:
+        """ψ of x (N, n_var), after checking that x is finite with positive lengths."""
+        if not np.isfinite(x).all():
+            bad = ~np.isfinite(x)
             i, j = np.argwhere(bad)[0]
             raise SGRError(f"x[{i}, {j}]: not a finite number ({x[i, j]!r}); "
                            f"{int(bad.sum())} such entries in the population")
-        psi_len = self.psi_from_x(x)[:, -1, :]
-        if np.any(psi_len <= 0):
+        psi = self.psi_from_x(x)
+        psi_len = psi[:, -1, :]
+        if not (psi_len > 0).all():
             i, j = np.argwhere(psi_len <= 0)[0]
             raise SGRError(f"x[{i}]: link length l_{j + 1} = {psi_len[i, j]!r} cm is not "
                            "positive")
+        return psi
 
     @property
     def options(self) -> dict[str, Any]:
@@ -175,18 +193,20 @@ class SGRProblem(Problem):
                 "round_decimals": self.round_decimals,
                 "full_sweep_at_eps": self.full_sweep_at_eps, "sweep_step": self.sweep_step}
 
-    def _objectives(self, psi: np.ndarray) -> tuple[Evaluation, np.ndarray, np.ndarray,
-                                                    np.ndarray]:
+    def _objectives(self, psi: np.ndarray, nodes: bool = True
+                    ) -> tuple[Evaluation, np.ndarray, np.ndarray, np.ndarray]:
         """(evaluation, F (N, 5), G (N, 9·|t|), static penalty (N,)) of ψ (N, 2|t|+1, n)."""
-        ev = self.evaluate_psi(psi)
+        ev = self.evaluate_psi(psi, nodes=nodes)
         F = aggregate(ev.ik, ev.eps, ev.nbar, ev.l_cut, ev.und, psi[:, -1, :])
         G = ev.g.reshape(psi.shape[0], -1)
         return ev, F, G, static_penalty(G, self.R)
 
     def _evaluate(self, x: np.ndarray, out: dict, *args: Any, **kwargs: Any) -> None:
         x = np.atleast_2d(np.asarray(x, dtype=float))
-        self._check_x(x)
-        ev, out["F"], out["G"], out["sgr_penalty"] = self._objectives(self.psi_from_x(x))
+        psi = self._check_x(x)
+        ev, out["F"], out["G"], out["sgr_penalty"] = self._objectives(psi, nodes=False)
+        if not getattr(self, "_phenotype_out", True):
+            return
         out["sgr_eps"] = ev.eps
         out["sgr_n_bar"] = ev.nbar
         out["sgr_theta_eps"] = ev.theta_eps
@@ -199,8 +219,7 @@ class SGRProblem(Problem):
         if x.ndim != 1:
             raise SGRError(f"x: decode takes one decision vector ({self.n_var},), "
                            f"got shape {x.shape}")
-        self._check_x(x[None])
-        psi = self.psi_from_x(x)
+        psi = self._check_x(x[None])[0]
         ev, F, G, pen = self._objectives(psi[None])
         return decode_design(self.task, x, psi, ev, F[0], G[0], float(pen[0]), self._ends,
                              problem=self.options)

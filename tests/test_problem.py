@@ -97,13 +97,23 @@ def test_penalty_layout_target_major(problem1):
     assert np.any(out["sgr_penalty"] > 0) and np.any(out["sgr_penalty"] == 0)
 
 
-def test_population_carries_phenotype(problem1):
-    pop = Population.new(X=_random_x(problem1, 10))
-    Evaluator().eval(problem1, pop)
+def test_population_carries_penalty_and_phenotype_on_request(problem1):
+    X = _random_x(problem1, 10)
+    pop = Population.new(X=X)
+    Evaluator().eval(problem1, pop)  # what an optimisation does: F, G and the penalty only
     assert pop.get("sgr_penalty").shape == (10,)
+    np.testing.assert_array_equal(pop.get("CV")[:, 0] == 0, pop.get("sgr_penalty") == 0)
+    assert all(v is None for v in pop.get("sgr_eps"))
+    pop = Population.new(X=X)
+    Evaluator(evaluate_values_of=["F", "G", "sgr_eps", "sgr_theta_eps"]).eval(problem1, pop)
     assert pop.get("sgr_theta_eps").shape == (10, 2, 2)
     assert pop[0].get("sgr_eps").shape == (2,)
-    np.testing.assert_array_equal(pop.get("CV")[:, 0] == 0, pop.get("sgr_penalty") == 0)
+    full = problem1.evaluate(X, return_as_dictionary=True)
+    np.testing.assert_array_equal(pop.get("sgr_eps"), full["sgr_eps"])
+    np.testing.assert_array_equal(pop.get("F"), full["F"])
+    lean = problem1.evaluate(X, return_values_of=["F", "G"], return_as_dictionary=True)
+    assert sorted(lean) == ["F", "G", "sgr_penalty"]
+    np.testing.assert_array_equal(lean["G"], full["G"])
 
 
 def test_decode_matches_evaluate(problem1):
