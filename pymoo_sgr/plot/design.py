@@ -1,0 +1,39 @@
+"""The solution figure (the paper's): a design in its task, isometric and top views."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from matplotlib.figure import Figure
+
+from ..design import Design
+from .scene import PlotError, scene_figure
+
+
+def design_caption(design: Design) -> str:
+    """Two lines: the task and feasibility, then the objectives (cm, %)."""
+    o = design.objectives
+    state = "feasible" if design.feasible else f"INFEASIBLE (penalty {design.penalty:g})"
+    return (f"{design.task.name}: {state}\n"
+            f"IK {o['IK']:.3f} cm | LtS {o['LtS']:.0f} | UND {o['UND']:.0f} % | "
+            f"LoS {o['LoS']:.0f} | LEN {o['LEN']:.2f} cm")
+
+
+def plot_design(design: Design, *, views: Sequence[str] | str = ("iso", "top"),
+                title: str | None = None, figsize: tuple[float, float] | None = None,
+                fig: Figure | None = None) -> Figure:
+    """The design in its task: one 3D view per name in ``views`` (see ``scene.VIEWS``).
+
+    Obstacles, targets (approach arrow, orientation segment), the home base and every
+    configuration's everted links (nodes marked, folded links hidden, link n̄ at its
+    everted length l_n̄) in the target's colour; equal scaling, z down. The title is
+    ``title`` above the caption (objectives and feasibility). Returns the Figure (not
+    registered with pyplot unless ``fig`` is a pyplot figure): save it with
+    ``fig.savefig("design.png")`` (or .svg, .pdf).
+    """
+    if not isinstance(design, Design):
+        raise PlotError(f"design: expected a pymoo_sgr Design, got {type(design).__name__}")
+    caption = design_caption(design)
+    return scene_figure(design.task, design.configurations, views=views,
+                        title=f"{title}\n{caption}" if title else caption,
+                        figsize=figsize, fig=fig)
