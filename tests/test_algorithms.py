@@ -220,3 +220,30 @@ def test_bbbc_mass_centre_weights_by_inverse_f1(task2):
     pop = algo.pop
     w = 1.0 / (pop.get("F")[:, 0] + static_penalty(task2, pop))
     np.testing.assert_allclose(algo.big_crunch(pop), w @ pop.get("X") / w.sum())
+
+
+@pytest.mark.parametrize("cls", [PSO, DE, BBBC])
+@pytest.mark.parametrize("mode", ["adaptive", "feasibility"])
+def test_penalty_modes_with_every_algorithm(cls, mode):
+    """The survival's penalty mode reaches the comparisons of PSO, DE and BBBC too."""
+    from pymoo_sgr import ConvergenceCallback, RankPartitioning
+
+    problem = SGRProblem(paper_task(1))
+    cb = ConvergenceCallback()
+    algo = cls(pop_size=20, survival=RankPartitioning(penalty=mode))
+    res = run(problem, algo, n_gen=14, seed=2, callback=cb)
+    assert res.X is not None and res.F.shape == (5,)
+    mult = cb.data["penalty_multiplier"]
+    if mode == "adaptive":  # λ0 = 50 until the window of 10 bests is full (SPEC §8)
+        assert mult[:10] == [50.0] * 10
+        for prev, cur in zip(mult, mult[1:], strict=False):  # only the rule's three moves
+            assert cur in (prev, pytest.approx(max(1.0, prev / 1.75)),
+                           pytest.approx(1.05 * prev)), (prev, cur)
+        alg = res.algorithm  # the logged factor is the one the survival ranks with
+        assert alg.survival.penalty_multiplier(alg) == pytest.approx(mult[-1])
+    else:
+        assert set(mult) == {1.0}
+        # feasibility first: once a feasible design is the optimum it stays feasible
+        feas = cb.data["feasible"]
+        first = feas.index(True) if True in feas else len(feas)
+        assert all(feas[first:])
