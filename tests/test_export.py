@@ -142,3 +142,15 @@ def test_cutlist_matches_the_phenotype(which, request, tmp_path):
         back = list(csv.DictReader(fh))
     assert len(back) == len(rows)
     assert float(back[-1]["length_cm"]) == rows[-1]["length_cm"]
+
+
+def test_written_files_get_the_usual_permissions(design, tmp_path):
+    import os
+
+    mask = os.umask(0o022)
+    try:
+        for path in (save_design(design, tmp_path / "d.json"),
+                     write_cutlist(design, tmp_path / "c.csv")):
+            assert path.stat().st_mode & 0o777 == 0o644, path
+    finally:
+        os.umask(mask)
