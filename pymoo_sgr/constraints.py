@@ -26,6 +26,10 @@ from .geometry import (
 #: Constraints per configuration; G[:, N_G·i + k − 1] is g_k of target i.
 N_G = 9
 
+#: Degrees within which the steering sweep's stop test needs the exact acos (see
+#: _steer_hits).
+_SWEEP_MARGIN = 1e-4
+
 #: Penalty terms that are rounded up before weighting (g1..g5, SPEC §8).
 _CEILED = np.array([True] * 5 + [False] * 4)
 
@@ -96,7 +100,14 @@ def _steer_hits(Q, j, d1x, d1y, d1z, sweep, lmin, step, cyls, cand):
     r10, r11, r12 = kx * ky * v + kz * s, ky * ky * v + c, ky * kz * v - kx * s
     r20, r21, r22 = kx * kz * v - ky * s, ky * kz * v + kx * s, kz * kz * v + c
     ux, uy, uz = ax, ay, az
-    while _acos_deg(ux * ax + uy * ay + uz * az) + step <= total:
+    # After m rotations the stub has turned m·step degrees up to floating-point noise
+    # (acos near 0 is the worst: ~1e-6 deg), so the original's test is decided without
+    # an acos unless m·step + step is within _SWEEP_MARGIN of the total.
+    m = 0
+    while ((m + 1) * step < total - _SWEEP_MARGIN) or (
+            (m + 1) * step <= total + _SWEEP_MARGIN
+            and _acos_deg(ux * ax + uy * ay + uz * az) + step <= total):
+        m += 1
         ux, uy, uz = (
             r00 * ux + r01 * uy + r02 * uz,
             r10 * ux + r11 * uy + r12 * uz,
