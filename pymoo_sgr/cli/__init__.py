@@ -1,0 +1,49 @@
+"""The ``pymoo-sgr`` command line: ``optimize``, ``tasks``, ``plot`` and ``study``.
+
+Each sub-command lives in its own module with ``register(subparsers)``, which adds its parser
+and sets ``func`` (``func(args) -> int``). Exit codes: 0 success, 1 failure, 2 usage error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from pymoo_sgr.errors import SGRError
+
+EXIT_OK, EXIT_FAILURE, EXIT_USAGE = 0, 1, 2
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The top-level parser with every sub-command registered."""
+    from pymoo_sgr import __version__
+    from pymoo_sgr.cli import optimize, plot, study, tasks
+
+    parser = argparse.ArgumentParser(
+        prog="pymoo-sgr",
+        description="Design soft growing robot manipulators (cm, degrees) with pymoo.",
+    )
+    parser.add_argument("--version", action="version", version=f"pymoo-sgr {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for module in (optimize, tasks, plot, study):
+        module.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit code (also used by the console script)."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except SGRError as exc:
+        print(f"pymoo-sgr {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_FAILURE
+    except KeyboardInterrupt:
+        print(f"pymoo-sgr {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,212 @@
+"""``pymoo-sgr optimize TASK``: one optimisation run → design.json, cutlist.csv, design.png,
+log.csv in an output folder, and the design summary on stdout."""
+
+from __future__ import annotations
+
+import argparse
+import re
+import shlex
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+#: Algorithm-specific options: flag dest -> algorithms that accept it.
+_ALGO_OPTIONS: dict[str, tuple[str, ...]] = {
+    "alpha": ("GA",), "prob_mut": ("GA",),
+    "w": ("PSO",), "c1": ("PSO",), "c2": ("PSO",),
+    "variant": ("DE",), "F": ("DE",), "CR": ("DE",),
+    "centre": ("BBBC",),
+    "elitist": ("PSO", "DE", "BBBC"),
+}
+_OUTPUTS = ("design.json", "cutlist.csv", "design.png", "log.csv", "design.html")
+
+
+def _prob_mut(text: str) -> float | str:
+    if text == "dynamic":
+        return text
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a probability or 'dynamic', got {text!r}") from None
+    if not 0.0 <= v <= 1.0:
+        raise argparse.ArgumentTypeError(f"expected a probability in [0, 1], got {text!r}")
+    return v
+
+
+def _positive_int(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
+    return v
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``optimize`` sub-command."""
+    p = sub.add_parser(
+        "optimize", help="design a robot for a task (writes design.json, cutlist.csv, "
+        "design.png, log.csv)",
+        description="Optimise a robot design for TASK (a task file or paper:1|2|3). With no "
+        "options: the paper's GA (α = 0.5, dynamic mutation, μ+λ Rank Partitioning) at the "
+        "paper's budget N = 500, G = 500 (about 10–30 s). Lengths in cm, angles in degrees.",
+    )
+    p.add_argument("task", metavar="TASK", help="task file (.yaml/.json) or paper:1|2|3")
+    p.add_argument("--algorithm", "-a", type=str.upper, default="GA",
+                   choices=("GA", "PSO", "DE", "BBBC"), metavar="{ga,pso,de,bbbc}",
+                   help="algorithm (default ga)")
+    p.add_argument("--setting", type=int, metavar="ID",
+                   help="use setting ID (1-58) of the paper's study (see `pymoo-sgr study`); "
+                   "overrides --algorithm and its parameters")
+    p.add_argument("--pop", type=_positive_int, default=500, metavar="N",
+                   help="population size (default 500)")
+    p.add_argument("--gen", type=_positive_int, default=500, metavar="G",
+                   help="generations (default 500)")
+    p.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
+    p.add_argument("--out", type=Path, metavar="DIR",
+                   help="output folder (default: a new folder designs/<task>-<alg>-seed<S>)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace the results already in --out")
+    p.add_argument("--display", choices=("table", "progress", "none"), default="table",
+                   help="per-generation table (pymoo's verbose output), a progress bar, or "
+                   "nothing (default table)")
+    p.add_argument("--html", action="store_true",
+                   help="also write design.html, an interactive 3D view (needs plotly)")
+    p.add_argument("--no-plot", action="store_true", help="do not draw design.png")
+    g = p.add_argument_group("GA")
+    g.add_argument("--alpha", type=float, help="BLX-α (default 0.5)")
+    g.add_argument("--prob-mut", type=_prob_mut, dest="prob_mut",
+                   help="mutation probability per individual or 'dynamic' (default dynamic)")
+    g = p.add_argument_group("PSO")
+    g.add_argument("--w", type=float, help="inertia ω (default 0.8)")
+    g.add_argument("--c1", type=float, help="cognitive coefficient (default 2.5)")
+    g.add_argument("--c2", type=float, help="social coefficient (default 2.5)")
+    g = p.add_argument_group("DE")
+    g.add_argument("--variant", help="rand/1, best/1, rand/2, best/2, current-to-best/1, "
+                   "current-to-rand/1 (default rand/1)")
+    g.add_argument("--F", type=float, dest="F", help="scaling factor F (default 0.5)")
+    g.add_argument("--CR", type=float, dest="CR", help="crossover rate (default 1.0)")
+    g = p.add_argument_group("BBBC")
+    g.add_argument("--centre", choices=("best", "mass"),
+                   help="big-crunch centre (default best)")
+    g = p.add_argument_group("PSO, DE, BBBC")
+    g.add_argument("--elitist", action=argparse.BooleanOptionalAction, default=None,
+                   help="μ+λ survival instead of replacement (default: off, as in the paper)")
+    p.set_defaults(func=run, _parser=p)
+
+
+def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
+    """(pymoo algorithm, provenance dict); usage errors exit with code 2."""
+    from pymoo_sgr.algorithms import BBBC, DE, GA, PSO, paper_settings
+
+    parser: argparse.ArgumentParser = args._parser
+    given = {k: getattr(args, k) for k in _ALGO_OPTIONS if getattr(args, k) is not None}
+    if args.setting is not None:
+        settings = paper_settings()
+        if not 1 <= args.setting <= len(settings):
+            parser.error(f"--setting: expected an id in 1..{len(settings)}, got {args.setting}")
+        if given:
+            parser.error("--setting fixes the algorithm's parameters; drop "
+                         + ", ".join(f"--{k.replace('_', '-')}" for k in given))
+        s = settings[args.setting - 1]
+        info = {"algorithm": s.algorithm, "setting_id": s.id, "setting_name": s.name,
+                "params": dict(s.params)}
+        return s.build(pop_size=args.pop), info
+    wrong = [k for k in given if args.algorithm not in _ALGO_OPTIONS[k]]
+    if wrong:
+        parser.error(", ".join(f"--{k.replace('_', '-')}" for k in wrong)
+                     + f" does not apply to {args.algorithm}")
+    cls = {"GA": GA, "PSO": PSO, "DE": DE, "BBBC": BBBC}[args.algorithm]
+    try:
+        algorithm = cls(pop_size=args.pop, **given)
+    except ValueError as exc:
+        parser.error(f"{args.algorithm}: {exc}")
+    return algorithm, {"algorithm": args.algorithm, "params": given}
+
+
+def _slug(text: str) -> str:
+    return re.sub(r"[^A-Za-z0-9]+", "-", text).strip("-").lower() or "task"
+
+
+def _out_dir(args: argparse.Namespace, task_name: str, algorithm: str) -> Path:
+    if args.out is not None:
+        taken = [n for n in _OUTPUTS if (args.out / n).exists()]
+        if taken and not args.overwrite:
+            args._parser.error(f"--out {args.out}: already holds {', '.join(taken)}; "
+                               "choose another folder or pass --overwrite")
+        return args.out
+    base = Path("designs") / f"{_slug(task_name)}-{algorithm.lower()}-seed{args.seed}"
+    out, k = base, 1
+    while out.exists():
+        k += 1
+        out = base.with_name(f"{base.name}-{k}")
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the optimisation and write the results; returns the exit code."""
+    from pymoo.optimize import minimize
+
+    from pymoo_sgr.export import save_design, write_cutlist
+    from pymoo_sgr.problem import SGRProblem
+    from pymoo_sgr.task import resolve_task
+    from pymoo_sgr.versions import versions
+
+    task = resolve_task(args.task)
+    algorithm, info = _algorithm(args)
+    out = _out_dir(args, task.name, info["algorithm"])
+    out.mkdir(parents=True, exist_ok=True)
+    problem = SGRProblem(task)
+    log = _log_callback(out / "log.csv", args.gen, args.display == "progress")
+    t0 = time.perf_counter()
+    res = minimize(problem, algorithm, ("n_gen", args.gen), seed=args.seed,
+                   verbose=args.display == "table", callback=log)
+    wall = time.perf_counter() - t0
+    design = replace(problem.decode(res.X), meta={
+        **info, "task_spec": str(args.task), "pop_size": args.pop, "n_gen": args.gen,
+        "seed": args.seed, "n_eval": int(res.algorithm.evaluator.n_eval),
+        "wall_time_s": round(wall, 3), "versions": versions(),
+        "command": ("pymoo-sgr " + shlex.join(sys.argv[1:])) if sys.argv[1:] else None,
+    })
+    written = [save_design(design, out / "design.json"), write_cutlist(design, out / "cutlist.csv"),
+               out / "log.csv"]
+    if not args.no_plot:
+        written.append(_plot(design, out / "design.png"))
+    if args.html:
+        from pymoo_sgr.plot import design_html
+
+        design_html(design, out / "design.html")
+        written.append(out / "design.html")
+    print(design.summary())
+    print(f"({args.gen} generations of {args.pop}, {info['algorithm']}, seed {args.seed}, "
+          f"{wall:.1f} s)")
+    print("wrote " + ", ".join(str(p) for p in written))
+    return 0
+
+
+def _plot(design: Any, path: Path) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from pymoo_sgr.plot import plot_design
+
+    fig = plot_design(design)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
+def _log_callback(path: Path, n_gen: int, progress: bool) -> Any:
+    from pymoo_sgr.callbacks import ConvergenceCallback
+
+    if not progress:
+        return ConvergenceCallback(path, fmt="csv")
+    from pymoo_sgr.cli._progress import ProgressLog
+
+    return ProgressLog(path, n_gen)

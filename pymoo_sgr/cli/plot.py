@@ -1,0 +1,56 @@
+"""``pymoo-sgr plot DESIGN.json``: re-draw a saved design (and optionally its log)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``plot`` sub-command."""
+    p = sub.add_parser("plot", help="re-draw a saved design",
+                       description="Draw DESIGN (a design.json written by `pymoo-sgr "
+                       "optimize`): isometric and top views. The image format follows the "
+                       "suffix of --out (PNG, SVG, PDF).")
+    p.add_argument("design", metavar="DESIGN", type=Path, help="design.json")
+    p.add_argument("--out", "-o", type=Path,
+                   help="image file (default: design.png next to DESIGN)")
+    p.add_argument("--log", type=Path, help="also draw this convergence log (log.csv) to "
+                   "convergence.png next to --out")
+    p.add_argument("--html", action="store_true",
+                   help="also write an interactive 3D view (.html next to --out; needs plotly)")
+    p.add_argument("--verify", action="store_true",
+                   help="re-evaluate the design and fail if the file disagrees")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Draw the design; returns the exit code."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from pymoo_sgr.export import load_design
+    from pymoo_sgr.plot import plot_convergence, plot_design
+
+    design = load_design(args.design, verify=args.verify)
+    out = args.out or args.design.with_name("design.png")
+    fig = plot_design(design)
+    fig.savefig(out, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    written = [out]
+    if args.log is not None:
+        fig = plot_convergence(args.log)
+        conv = out.with_name("convergence.png")
+        fig.savefig(conv, dpi=120, bbox_inches="tight")
+        plt.close(fig)
+        written.append(conv)
+    if args.html:
+        from pymoo_sgr.plot import design_html
+
+        html = out.with_suffix(".html")
+        design_html(design, html)
+        written.append(html)
+    print("wrote " + ", ".join(str(p) for p in written))
+    return 0

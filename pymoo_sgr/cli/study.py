@@ -1,0 +1,146 @@
+"""``pymoo-sgr study run | status | analyze``: the paper's experiment (or any grid of tasks ×
+settings × runs) on dask.distributed, resumable, and its report."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import sys
+
+from pymoo_sgr.cli import EXIT_FAILURE, EXIT_OK
+
+_RANGE = re.compile(r"^(\d+)(?:-(\d+))?$")
+
+
+def parse_settings(text: str) -> list[int]:
+    """``"1,13,47"`` or ranges ``"1-12,40"`` → setting ids (in the order given)."""
+    ids: list[int] = []
+    for part in text.split(","):
+        m = _RANGE.match(part.strip())
+        if not m:
+            raise argparse.ArgumentTypeError(
+                f"expected comma-separated setting ids or ranges like 1,13,40-57; got {text!r}")
+        lo = int(m.group(1))
+        hi = int(m.group(2)) if m.group(2) else lo
+        if hi < lo:
+            raise argparse.ArgumentTypeError(f"empty range {part.strip()!r} in {text!r}")
+        ids.extend(range(lo, hi + 1))
+    return ids
+
+
+def _positive(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {v}")
+    return v
+
+
+def _non_negative(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {v}")
+    return v
+
+
+def _run(args: argparse.Namespace) -> int:
+    from pymoo_sgr.study import StudySpec, run_study
+
+    spec = StudySpec(tasks=args.tasks, settings=args.settings, runs=args.runs,
+                     pop_size=args.pop, n_gen=args.gen, root_seed=args.seed,
+                     max_attempts=args.max_attempts)
+    summary = run_study(args.directory, spec, workers=args.workers, scheduler=args.scheduler,
+                        serial=args.serial, progress=not args.no_progress)
+    print(f"study {args.directory}: {summary.done}/{summary.total} runs done "
+          f"({summary.completed} in this session, {summary.elapsed:.1f} s)")
+    if summary.failed:
+        n = len(summary.failed)
+        print(f"pymoo-sgr study run: {n} run(s) failed every attempt "
+              f"({', '.join(summary.failed[:5])}{', ...' if n > 5 else ''}); see their "
+              f".failed.json; run the same command again to retry them", file=sys.stderr)
+    return EXIT_OK if summary.ok else EXIT_FAILURE
+
+
+def _status(args: argparse.Namespace) -> int:
+    from pymoo_sgr.study import format_status, study_status
+
+    status = study_status(args.directory)
+    print(json.dumps(status, indent=1) if args.json else format_status(status))
+    return EXIT_OK
+
+
+def _analyze(args: argparse.Namespace) -> int:
+    from pymoo_sgr.study import analyze
+
+    try:
+        path = analyze(args.directory, args.out)
+    except ImportError as exc:
+        print(f"pymoo-sgr study analyze: the analysis is not available ({exc})",
+              file=sys.stderr)
+        return EXIT_FAILURE
+    print(path)
+    return EXIT_OK
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add ``study`` with its sub-commands ``run``, ``status`` and ``analyze``."""
+    p = sub.add_parser(
+        "study", help="run, inspect and analyse a study (tasks × settings × runs)",
+        description="A study: every task × every algorithm setting × runs, each run one "
+                    "minimize() with its own seed, one JSON record per run under DIR/runs. "
+                    "The defaults are the paper's experiment (3 tasks, 58 settings, 50 runs, "
+                    "N = 500, G = 500).")
+    ssub = p.add_subparsers(dest="study_command", metavar="SUBCOMMAND", required=True)
+
+    r = ssub.add_parser(
+        "run", help="run or resume a study in DIR",
+        description="Run the study in DIR, or resume it: finished runs are skipped; "
+                    "failed, half-written and missing runs are (re)run. A resume needs the "
+                    "same options as the first call. Runs on a local dask cluster (one "
+                    "single-threaded worker per core) unless --scheduler or --serial.")
+    r.add_argument("directory", metavar="DIR", help="the study directory (created if needed)")
+    r.add_argument("--tasks", nargs="+", default=["paper:1", "paper:2", "paper:3"],
+                   metavar="TASK", help="'paper:1'..'paper:3' or task files (.yaml/.json); "
+                                        "default: the three paper tasks")
+    r.add_argument("--settings", type=parse_settings, default=None, metavar="IDS",
+                   help="ids of the paper's settings, e.g. 1,13,47 or 1-12 (default: all "
+                        "58: GA 1-12, PSO 13-39, DE 40-57, BBBC 58)")
+    r.add_argument("--runs", type=_positive, default=50, help="runs per task and setting "
+                                                              "(default: 50)")
+    r.add_argument("--pop", type=_positive, default=500, metavar="N",
+                   help="population size N (default: 500)")
+    r.add_argument("--gen", type=_positive, default=500, metavar="G",
+                   help="generations G (default: 500)")
+    r.add_argument("--seed", type=_non_negative, default=0,
+                   help="root seed of every run's seed (default: 0)")
+    r.add_argument("--workers", type=_positive, default=None, metavar="K",
+                   help="workers of the local cluster (default: one per core)")
+    r.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="use the existing dask cluster at ADDRESS (tcp://HOST:PORT)")
+    r.add_argument("--serial", action="store_true", help="run in this process, without dask")
+    r.add_argument("--max-attempts", type=_positive, default=3, dest="max_attempts",
+                   help="attempts per run before it is recorded as failed (default: 3)")
+    r.add_argument("--no-progress", action="store_true", dest="no_progress",
+                   help="do not print the progress line")
+    r.set_defaults(func=_run)
+
+    s = ssub.add_parser("status", help="what DIR holds: done / expected runs, failures",
+                        description="Per task × algorithm: done / expected runs, failed, "
+                                    "corrupt and missing runs, mean wall time.")
+    s.add_argument("directory", metavar="DIR")
+    s.add_argument("--json", action="store_true", help="print the status as JSON")
+    s.set_defaults(func=_status)
+
+    a = ssub.add_parser("analyze", help="write the report (ranks, tables, tests, figures)",
+                        description="Analyse the runs in DIR (works on a partial study) into "
+                                    "DIR/report and print the report's path.")
+    a.add_argument("directory", metavar="DIR")
+    a.add_argument("--out", default=None, metavar="FOLDER",
+                   help="where to write the report (default: DIR/report)")
+    a.set_defaults(func=_analyze)

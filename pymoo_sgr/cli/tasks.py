@@ -1,0 +1,106 @@
+"""``pymoo-sgr tasks list|show|validate|plot``: the paper tasks and any task file."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from pymoo_sgr.errors import TaskError
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``tasks`` sub-command and its own sub-commands."""
+    p = sub.add_parser("tasks", help="list, show, validate or plot tasks",
+                       description="The paper's tasks and task files (cm, degrees).")
+    tsub = p.add_subparsers(dest="tasks_command", metavar="ACTION", required=True)
+
+    q = tsub.add_parser("list", help="the paper's tasks", description="List the paper's "
+                        "tasks (use them as paper:1, paper:2, paper:3).")
+    q.set_defaults(func=_list)
+
+    q = tsub.add_parser("show", help="print a task as a task file",
+                        description="Print TASK (paper:K or a file) in the task-file schema "
+                        "with a one-line summary on stderr.")
+    q.add_argument("task", metavar="TASK")
+    q.add_argument("--format", choices=("yaml", "json"), default="yaml")
+    q.set_defaults(func=_show)
+
+    q = tsub.add_parser("validate", help="check task files",
+                        description="Check task files; prints one line per problem and exits "
+                        "with 1 if any file is invalid.")
+    q.add_argument("files", metavar="FILE", nargs="+")
+    q.set_defaults(func=_validate)
+
+    q = tsub.add_parser("plot", help="draw a task (isometric and top views)",
+                        description="Draw TASK (paper:K or a file) to an image "
+                        "(PNG, SVG or PDF by the suffix of --out).")
+    q.add_argument("task", metavar="TASK")
+    q.add_argument("--out", "-o", type=Path, help="image file (default <task name>.png)")
+    q.set_defaults(func=_plot)
+
+
+def describe(task: Any) -> str:
+    """One line: name, targets, obstacles, link budget and bounds (cm, degrees)."""
+    lo, hi = task.length_bounds
+    return (f"{task.name}: {task.n_targets} targets, {len(task.obstacles)} cylinders, "
+            f"{task.n_links} links of {lo:g}–{hi:g} cm, joints θx {task.angle_bounds_x[0]:g}"
+            f"..{task.angle_bounds_x[1]:g}°, θy {task.angle_bounds_y[0]:g}.."
+            f"{task.angle_bounds_y[1]:g}°")
+
+
+def _list(args: argparse.Namespace) -> int:
+    from pymoo_sgr.task import PAPER_TASK_IDS, paper_task
+
+    for k in PAPER_TASK_IDS:
+        task = paper_task(k)
+        print(f"paper:{k}  {describe(task)}")
+        if task.description:
+            print(f"          {task.description.strip().splitlines()[0]}")
+    return 0
+
+
+def _show(args: argparse.Namespace) -> int:
+    from pymoo_sgr.task import dumps_task, resolve_task
+
+    task = resolve_task(args.task)
+    print(describe(task), file=sys.stderr)
+    sys.stdout.write(dumps_task(task, args.format))
+    return 0
+
+
+def _validate(args: argparse.Namespace) -> int:
+    from pymoo_sgr.task import load_task
+
+    bad = 0
+    for f in args.files:
+        try:
+            task = load_task(f)
+        except TaskError as exc:
+            bad += 1
+            for problem in exc.problems:
+                print(f"{f}: {problem}")
+        else:
+            print(f"{f}: ok ({describe(task)})")
+    if bad:
+        print(f"{bad} of {len(args.files)} task file(s) invalid", file=sys.stderr)
+    return 1 if bad else 0
+
+
+def _plot(args: argparse.Namespace) -> int:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from pymoo_sgr.plot import plot_task
+    from pymoo_sgr.task import resolve_task
+
+    task = resolve_task(args.task)
+    out = args.out or Path(f"{task.name}.png")
+    fig = plot_task(task)
+    fig.savefig(out, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    print(f"wrote {out}")
+    return 0

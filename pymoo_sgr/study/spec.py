@@ -1,0 +1,333 @@
+"""What a study is: tasks × settings × runs at one budget (N, G) and a root seed.
+
+:class:`StudySpec` validates and resolves its inputs once; its :meth:`~StudySpec.manifest`
+is the ``manifest.json`` of the on-disk contract, and :func:`manifest_differences` tells a
+resume with the same spec from a clash with a different one.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import json
+import numbers
+import os
+import platform
+import re
+from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from pymoo_sgr.algorithms import Setting, paper_settings
+from pymoo_sgr.errors import SGRError
+from pymoo_sgr.task import Task, paper_task, resolve_task, task_from_dict, task_to_dict
+
+from .seeds import seed_from_hash, task_digest
+
+__all__ = [
+    "PAPER_TASKS",
+    "SPEC_FIELDS",
+    "StudySpec",
+    "StudySpecError",
+    "StudyTask",
+    "RunJob",
+    "manifest_differences",
+    "software_versions",
+]
+
+#: The paper's tasks, the default of a study.
+PAPER_TASKS = ("paper:1", "paper:2", "paper:3")
+#: Manifest fields that define a study (a resume needs all of them identical).
+SPEC_FIELDS = ("schema", "kind", "tasks", "settings", "runs", "pop_size", "n_gen", "root_seed")
+MANIFEST_SCHEMA = 1
+MANIFEST_KIND = "pymoo_sgr.study"
+_PAPER_SPEC = re.compile(r"^\s*paper(?:\s*:\s*|-task-)(\S+?)\s*$", re.IGNORECASE)
+_ALGORITHMS = ("GA", "PSO", "DE", "BBBC")
+
+
+class StudySpecError(SGRError, ValueError):
+    """An invalid study specification (the message names the field)."""
+
+
+def software_versions() -> dict[str, str]:
+    """Versions of pymoo_sgr, pymoo, numpy and python (recorded in manifest and records)."""
+    import importlib.metadata as md
+
+    import numpy
+    import pymoo
+
+    import pymoo_sgr
+
+    pymoo_version = getattr(pymoo, "__version__", None)
+    if pymoo_version is None:
+        try:
+            pymoo_version = md.version("pymoo")
+        except md.PackageNotFoundError:  # pragma: no cover - pymoo is a dependency
+            pymoo_version = "unknown"
+    return {"pymoo_sgr": pymoo_sgr.__version__, "pymoo": str(pymoo_version),
+            "numpy": numpy.__version__, "python": platform.python_version()}
+
+
+def now_iso() -> str:
+    """The current time, ISO 8601 in UTC, seconds precision."""
+    return _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
+
+
+def _slugify(text: str) -> str:
+    s = re.sub(r"[^A-Za-z0-9._-]+", "-", text).strip("-._")
+    return s or "task"
+
+
+@dataclass(frozen=True)
+class StudyTask:
+    """One task of a study: ``key`` (as the user named it), ``slug`` (its folder under
+    ``runs/``), ``name`` (the task's own name) and the validated :class:`Task`."""
+
+    key: str
+    slug: str
+    name: str
+    task: Task = field(repr=False, compare=False)
+    digest: str = field(repr=False, default="")
+
+    def __post_init__(self) -> None:
+        if not self.digest:
+            object.__setattr__(self, "digest", task_digest(self.task))
+
+    @classmethod
+    def resolve(cls, spec: str | os.PathLike[str] | Task | StudyTask) -> StudyTask:
+        """From "paper:K", a task file path or a :class:`Task`.
+
+        "paper:K" → key "paper:K", slug "paper-K"; a file → key = the path as given, slug =
+        file stem + "-" + 8 hex digits of the task's SHA-256; a Task → key "task:<slug>",
+        slug = its name + the same 8 digits.
+        """
+        if isinstance(spec, StudyTask):
+            return spec
+        m = _PAPER_SPEC.match(spec) if isinstance(spec, str) else None
+        if m:
+            task = paper_task(spec)  # raises TaskError for an unknown number
+            k = int(m.group(1))
+            return cls(f"paper:{k}", f"paper-{k}", task.name, task, task_digest(task))
+        task = resolve_task(spec)
+        digest = task_digest(task)
+        if isinstance(spec, Task):
+            slug = f"{_slugify(task.name)}-{digest[:8]}"
+            return cls(f"task:{slug}", slug, task.name, task, digest)
+        path = os.fspath(spec)
+        return cls(path, f"{_slugify(Path(path).stem)}-{digest[:8]}", task.name, task, digest)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The manifest entry: key, slug, name and the task in file-schema form."""
+        return {"key": self.key, "slug": self.slug, "name": self.name,
+                "task": task_to_dict(self.task)}
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> StudyTask:
+        """Back from a manifest entry."""
+        task = task_from_dict(d["task"])
+        return cls(str(d["key"]), str(d["slug"]), str(d["name"]), task, task_digest(task))
+
+
+@dataclass(frozen=True)
+class RunJob:
+    """One run of a study: the task, the setting, the run index (1-based) and its seed."""
+
+    task: StudyTask
+    setting: Setting
+    run: int
+    seed: int
+
+    @property
+    def key(self) -> tuple[str, int, int]:
+        """(task slug, setting id, run): where its record lives."""
+        return (self.task.slug, self.setting.id, self.run)
+
+    @property
+    def label(self) -> str:
+        """A short name, e.g. ``paper-1/s013/r007``."""
+        return f"{self.task.slug}/s{self.setting.id:03d}/r{self.run:03d}"
+
+
+def _int_field(name: str, value: Any, minimum: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum:
+        raise StudySpecError(f"{name}: expected an integer >= {minimum}, got {value!r}")
+    return int(value)
+
+
+def _resolve_settings(items: Sequence[Setting | int] | None) -> tuple[Setting, ...]:
+    paper = {s.id: s for s in paper_settings()}
+    if items is None:
+        return tuple(paper.values())
+    if isinstance(items, (str, bytes, Setting)) or not isinstance(items, Sequence):
+        raise StudySpecError(f"settings: expected a list of setting ids or Settings, "
+                             f"got {items!r}")
+    if len(items) == 0:
+        raise StudySpecError("settings: the list is empty")
+    out: list[Setting] = []
+    for i, s in enumerate(items):
+        if isinstance(s, Setting):
+            if isinstance(s.id, bool) or not isinstance(s.id, numbers.Integral) or s.id < 1:
+                raise StudySpecError(f"settings[{i}].id: expected an integer >= 1, got {s.id!r}")
+            if s.algorithm not in _ALGORITHMS:
+                raise StudySpecError(f"settings[{i}].algorithm: expected one of "
+                                     f"{list(_ALGORITHMS)}, got {s.algorithm!r}")
+            try:
+                json.dumps(s.params, allow_nan=False)
+            except (TypeError, ValueError) as exc:
+                raise StudySpecError(f"settings[{i}].params: not JSON-serialisable "
+                                     f"({exc})") from None
+            out.append(s)
+        elif isinstance(s, numbers.Integral) and not isinstance(s, bool):
+            if int(s) not in paper:
+                raise StudySpecError(f"settings: unknown setting id {s} (the paper's settings "
+                                     f"are {min(paper)}..{max(paper)})")
+            out.append(paper[int(s)])
+        else:
+            raise StudySpecError(f"settings[{i}]: expected a setting id or a Setting, got {s!r}")
+    seen: set[int] = set()
+    for s in out:
+        if s.id in seen:
+            raise StudySpecError(f"settings: setting id {s.id} appears more than once")
+        seen.add(s.id)
+    return tuple(out)
+
+
+def _resolve_tasks(items: Any) -> tuple[StudyTask, ...]:
+    if isinstance(items, (str, bytes, os.PathLike, Task)) or not isinstance(items, Sequence):
+        raise StudySpecError(f"tasks: expected a list of task specs ('paper:1', a task file "
+                             f"or a Task), got {items!r}")
+    if len(items) == 0:
+        raise StudySpecError("tasks: the list is empty")
+    out: list[StudyTask] = []
+    for i, t in enumerate(items):
+        try:
+            st = StudyTask.resolve(t)
+        except SGRError as exc:
+            raise StudySpecError(f"tasks[{i}]: {exc}") from None
+        for j, other in enumerate(out):
+            if other.slug == st.slug or other.digest == st.digest:
+                raise StudySpecError(f"tasks[{i}] ({st.key!r}) is the same task as tasks[{j}] "
+                                     f"({other.key!r})")
+        out.append(st)
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class StudySpec:
+    """A study: every task × every setting × ``runs`` runs of N = ``pop_size``, G = ``n_gen``.
+
+    Args:
+        tasks: "paper:K", task file paths (YAML/JSON) or :class:`Task` objects; default
+            the paper's three tasks. Resolved to :class:`StudyTask` on construction.
+        settings: :class:`Setting` objects or ids of ``paper_settings()``; default all 58.
+        runs: runs per (task, setting), numbered 1..runs (paper: 50).
+        pop_size: population size N (paper: 500). n_gen: generations G (paper: 500).
+        root_seed: the root of every run's seed (see :mod:`pymoo_sgr.study.seeds`).
+        max_attempts: attempts per run before it is recorded as failed (not part of the
+            manifest: a resume may change it).
+
+    Raises:
+        StudySpecError: naming the offending field.
+    """
+
+    tasks: Sequence[Any] = PAPER_TASKS
+    settings: Sequence[Setting | int] | None = None
+    runs: int = 50
+    pop_size: int = 500
+    n_gen: int = 500
+    root_seed: int = 0
+    max_attempts: int = 3
+
+    def __post_init__(self) -> None:
+        for name, minimum in (("runs", 1), ("pop_size", 1), ("n_gen", 1), ("root_seed", 0),
+                              ("max_attempts", 1)):
+            object.__setattr__(self, name, _int_field(name, getattr(self, name), minimum))
+        object.__setattr__(self, "tasks", _resolve_tasks(self.tasks))
+        settings = _resolve_settings(self.settings)
+        for s in settings:
+            try:
+                s.build(pop_size=self.pop_size)
+            except Exception as exc:  # noqa: BLE001 - any build error is a spec error
+                raise StudySpecError(f"settings: setting {s.id} ({s.name}) cannot be built "
+                                     f"with pop_size={self.pop_size}: {exc}") from None
+        object.__setattr__(self, "settings", settings)
+
+    @property
+    def n_total(self) -> int:
+        """Number of runs in the study."""
+        return len(self.tasks) * len(self.settings) * self.runs
+
+    def jobs(self) -> Iterator[RunJob]:
+        """Every run, run index outermost (then task, then setting).
+
+        That order fills the study block by block: an interrupted study has (nearly) the
+        same runs for every setting, which is what Friedman's test (runs as blocks) needs.
+        """
+        hashes = [int(t.digest[:8], 16) for t in self.tasks]  # = task_hash(t.task)
+        for run in range(1, self.runs + 1):
+            for t, h in zip(self.tasks, hashes, strict=True):
+                for s in self.settings:
+                    yield RunJob(t, s, run, seed_from_hash(self.root_seed, h, s.id, run))
+
+    def manifest(self) -> dict[str, Any]:
+        """``manifest.json`` (schema 1) of this spec, with creation time and versions."""
+        return {
+            "schema": MANIFEST_SCHEMA, "kind": MANIFEST_KIND,
+            "tasks": [t.to_dict() for t in self.tasks],
+            "settings": [{"id": s.id, "algorithm": s.algorithm, "name": s.name,
+                          "params": dict(s.params)} for s in self.settings],
+            "runs": self.runs, "pop_size": self.pop_size, "n_gen": self.n_gen,
+            "root_seed": self.root_seed,
+            "created": now_iso(), "versions": software_versions(),
+        }
+
+    @classmethod
+    def from_manifest(cls, manifest: Mapping[str, Any], max_attempts: int = 3) -> StudySpec:
+        """The spec a manifest describes (to resume a study from its directory alone)."""
+        try:
+            tasks = [StudyTask.from_dict(d) for d in manifest["tasks"]]
+            settings = [Setting(int(d["id"]), str(d["algorithm"]), str(d["name"]),
+                                dict(d.get("params", {}))) for d in manifest["settings"]]
+            return cls(tasks=tasks, settings=settings, runs=manifest["runs"],
+                       pop_size=manifest["pop_size"], n_gen=manifest["n_gen"],
+                       root_seed=manifest["root_seed"], max_attempts=max_attempts)
+        except (KeyError, TypeError) as exc:
+            raise StudySpecError(f"manifest: missing or malformed field {exc}") from None
+
+
+def _short(items: list[Any], limit: int = 8) -> str:
+    text = ", ".join(map(str, items[:limit]))
+    return f"[{text}{', ...' if len(items) > limit else ''}] ({len(items)})"
+
+
+def manifest_differences(existing: Mapping[str, Any], new: Mapping[str, Any]) -> list[str]:
+    """What differs between two manifests in the fields that define a study.
+
+    ``created`` and ``versions`` are not compared. Returns one line per differing field,
+    e.g. ``"runs: 50 in the manifest, 3 now"``; empty if the studies are the same.
+    """
+    a = json.loads(json.dumps({k: existing.get(k) for k in SPEC_FIELDS}))
+    b = json.loads(json.dumps({k: new.get(k) for k in SPEC_FIELDS}))
+    out: list[str] = []
+    for k in SPEC_FIELDS:
+        if a[k] == b[k]:
+            continue
+        if k == "tasks" and isinstance(a[k], list) and isinstance(b[k], list):
+            ka = [t.get("key") for t in a[k]]
+            kb = [t.get("key") for t in b[k]]
+            if ka != kb:
+                out.append(f"tasks: {_short(ka)} in the manifest, {_short(kb)} now")
+            else:
+                changed = [t["key"] for t, u in zip(a[k], b[k], strict=True) if t != u]
+                out.append(f"tasks: the content of {', '.join(map(repr, changed))} changed")
+        elif k == "settings" and isinstance(a[k], list) and isinstance(b[k], list):
+            ia = [s.get("id") for s in a[k]]
+            ib = [s.get("id") for s in b[k]]
+            if ia != ib:
+                out.append(f"settings: ids {_short(ia)} in the manifest, {_short(ib)} now")
+            else:
+                changed = [s["id"] for s, u in zip(a[k], b[k], strict=True) if s != u]
+                out.append(f"settings: setting(s) {changed} differ (name or params)")
+        else:
+            out.append(f"{k}: {a[k]!r} in the manifest, {b[k]!r} now")
+    return out

@@ -1,0 +1,265 @@
+"""The study directory on disk: the manifest and one JSON record per run.
+
+Layout (see the study contract)::
+
+    DIR/manifest.json
+    DIR/runs/<task_slug>/s<setting:03d>/r<run:03d>.json          a finished run
+    DIR/runs/<task_slug>/s<setting:03d>/r<run:03d>.failed.json   failed every attempt
+
+Every file is written atomically (a temporary file in the same folder, fsync, then
+``os.replace``), so a reader sees either the whole file or none of it. Temporary files
+(``.<name>.<random>.tmp``) never count. A record that does not parse or does not match
+its path (e.g. truncated by hand) is *corrupt*: listed by :func:`scan`, skipped by
+:func:`iter_records`, and re-run on resume.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import os
+import re
+import secrets
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pymoo_sgr.errors import SGRError
+
+__all__ = [
+    "MANIFEST",
+    "RUNS",
+    "RunIndex",
+    "StoreError",
+    "failed_path",
+    "iter_records",
+    "jsonable",
+    "read_manifest",
+    "record_path",
+    "scan",
+    "study_lock",
+    "write_json_atomic",
+]
+
+MANIFEST = "manifest.json"
+RUNS = "runs"
+TMP_SUFFIX = ".tmp"
+_RECORD = re.compile(r"^r(\d{3,})(\.failed)?\.json$")
+_SETTING = re.compile(r"^s(\d{3,})$")
+_REQUIRED_OK = ("task_slug", "setting_id", "run", "seed", "x", "F", "G", "penalty",
+                "feasible", "objectives")
+
+
+class StoreError(SGRError):
+    """A study directory that cannot be read (no manifest, corrupt manifest, locked)."""
+
+
+# ------------------------------------------------------------------------ writing
+def jsonable(obj: Any) -> Any:
+    """``obj`` with numpy scalars/arrays as Python values and NaN/±inf as None."""
+    if isinstance(obj, Mapping):
+        return {str(k): jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return jsonable(obj.tolist())
+    if isinstance(obj, (bool, np.bool_)):
+        return bool(obj)
+    if isinstance(obj, (int, np.integer)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        v = float(obj)
+        return v if math.isfinite(v) else None
+    return obj
+
+
+def write_json_atomic(path: str | os.PathLike[str], obj: Any) -> None:
+    """Write ``obj`` as JSON to ``path`` atomically (temp file in the same folder + fsync +
+    ``os.replace``). NaN and ±inf are written as null."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    text = json.dumps(jsonable(obj), allow_nan=False, ensure_ascii=False) + "\n"
+    tmp = path.parent / f".{path.name}.{secrets.token_hex(6)}{TMP_SUFFIX}"
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)  # umask applies
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+    _fsync_dir(path.parent)
+
+
+def _fsync_dir(folder: Path) -> None:
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:  # pragma: no cover - e.g. Windows
+        return
+    try:
+        os.fsync(fd)
+    except OSError:  # pragma: no cover
+        pass
+    finally:
+        os.close(fd)
+
+
+# ------------------------------------------------------------------------ paths
+def record_path(directory: str | os.PathLike[str], task_slug: str, setting_id: int,
+                run: int) -> Path:
+    """``DIR/runs/<task_slug>/s<setting:03d>/r<run:03d>.json``."""
+    return Path(directory) / RUNS / task_slug / f"s{setting_id:03d}" / f"r{run:03d}.json"
+
+
+def failed_path(directory: str | os.PathLike[str], task_slug: str, setting_id: int,
+                run: int) -> Path:
+    """``DIR/runs/<task_slug>/s<setting:03d>/r<run:03d>.failed.json``."""
+    return record_path(directory, task_slug, setting_id, run).with_suffix(".failed.json")
+
+
+# ------------------------------------------------------------------------ reading
+def read_manifest(directory: str | os.PathLike[str]) -> dict[str, Any]:
+    """The study's manifest.
+
+    Raises:
+        StoreError: if ``DIR/manifest.json`` is missing or not a study manifest.
+    """
+    path = Path(directory) / MANIFEST
+    if not path.is_file():
+        raise StoreError(f"{directory}: not a study directory (no {MANIFEST})")
+    try:
+        manifest = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:
+        raise StoreError(f"{path}: cannot read the manifest ({exc})") from None
+    if not isinstance(manifest, dict) or manifest.get("kind") != "pymoo_sgr.study":
+        raise StoreError(f"{path}: not a pymoo_sgr study manifest")
+    if manifest.get("schema") != 1:
+        raise StoreError(f"{path}: unsupported manifest schema {manifest.get('schema')!r} "
+                         f"(this version reads schema 1)")
+    return manifest
+
+
+def _load(path: Path) -> dict[str, Any] | None:
+    try:
+        obj = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    return obj if isinstance(obj, dict) else None
+
+
+def _valid(obj: dict[str, Any] | None, key: tuple[str, int, int], failed: bool) -> bool:
+    if obj is None or obj.get("schema") != 1:
+        return False
+    if obj.get("status") != ("failed" if failed else "ok"):
+        return False
+    if (obj.get("task_slug"), obj.get("setting_id"), obj.get("run")) != key:
+        return False
+    return failed or all(k in obj for k in _REQUIRED_OK)
+
+
+Key = tuple[str, int, int]
+
+
+@dataclass
+class RunIndex:
+    """What a study directory holds, by (task slug, setting id, run).
+
+    done: valid records; failed: valid ``.failed.json`` (without a valid record);
+    corrupt: files that do not parse or do not match their path; temp: stray temporary
+    files (never counted); wall_time: seconds of each valid record (None if absent).
+    """
+
+    done: dict[Key, Path] = field(default_factory=dict)
+    failed: dict[Key, Path] = field(default_factory=dict)
+    corrupt: dict[Key, list[Path]] = field(default_factory=dict)
+    temp: list[Path] = field(default_factory=list)
+    wall_time: dict[Key, float | None] = field(default_factory=dict)
+
+
+def scan(directory: str | os.PathLike[str], load: bool = True) -> RunIndex:
+    """Index the run files under ``DIR/runs`` (parsing each one unless ``load=False``)."""
+    index = RunIndex()
+    root = Path(directory) / RUNS
+    if not root.is_dir():
+        return index
+    for task_dir in sorted(p for p in root.iterdir() if p.is_dir()):
+        for set_dir in sorted(p for p in task_dir.iterdir() if p.is_dir()):
+            ms = _SETTING.match(set_dir.name)
+            for f in sorted(set_dir.iterdir()):
+                if f.name.endswith(TMP_SUFFIX):
+                    index.temp.append(f)
+                    continue
+                mr = _RECORD.match(f.name)
+                if not (ms and mr and f.is_file()):
+                    continue
+                key = (task_dir.name, int(ms.group(1)), int(mr.group(1)))
+                is_failed = mr.group(2) is not None
+                obj = _load(f) if load else None
+                if load and not _valid(obj, key, is_failed):
+                    index.corrupt.setdefault(key, []).append(f)
+                elif is_failed:
+                    index.failed[key] = f
+                else:
+                    index.done[key] = f
+                    wt = obj.get("wall_time") if obj else None
+                    index.wall_time[key] = float(wt) if isinstance(wt, (int, float)) else None
+    for key in index.done:  # a success supersedes an earlier failure
+        index.failed.pop(key, None)
+        index.corrupt.pop(key, None)
+    return index
+
+
+def iter_records(directory: str | os.PathLike[str],
+                 include_failed: bool = False) -> Iterator[dict[str, Any]]:
+    """The valid run records of the study's grid, sorted by task (manifest order), setting
+    (manifest order) and run. Corrupt files and runs outside the manifest's grid are skipped;
+    ``include_failed`` also yields the ``.failed.json`` of runs that have no record."""
+    manifest = read_manifest(directory)
+    task_pos = {t["slug"]: i for i, t in enumerate(manifest["tasks"])}
+    set_pos = {s["id"]: i for i, s in enumerate(manifest["settings"])}
+    n_runs = int(manifest["runs"])
+    index = scan(directory)
+    files = dict(index.done)
+    if include_failed:
+        files.update({k: p for k, p in index.failed.items() if k not in files})
+    keys = [k for k in files if k[0] in task_pos and k[1] in set_pos and 1 <= k[2] <= n_runs]
+    keys.sort(key=lambda k: (task_pos[k[0]], set_pos[k[1]], k[2]))
+    for k in keys:
+        obj = _load(files[k])
+        if obj is not None:  # changed under our feet: skip rather than crash
+            yield obj
+
+
+# ------------------------------------------------------------------------ locking
+@contextlib.contextmanager
+def study_lock(directory: str | os.PathLike[str]) -> Iterator[None]:
+    """Hold an exclusive lock on ``DIR/.lock`` (released when the process ends, even when
+    killed), so that two drivers never run the same study at once."""
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - Windows: no lock
+        yield
+        return
+    path = Path(directory) / ".lock"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "a+") as fh:
+        try:
+            fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise StoreError(f"{directory}: another `study run` is using this study "
+                             f"directory") from None
+        try:
+            fh.seek(0)
+            fh.truncate()
+            fh.write(f"{os.getpid()}\n")
+            fh.flush()
+            yield
+        finally:
+            fcntl.flock(fh.fileno(), fcntl.LOCK_UN)

@@ -1,0 +1,198 @@
+"""The ``pymoo-sgr`` command line end to end: optimize, tasks, plot; exit codes 0 / 1 / 2."""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+
+import matplotlib.image as mpimg
+import numpy as np
+import pytest
+
+from pymoo_sgr import SGRProblem, load_design, paper_task
+from pymoo_sgr.cli import main
+from pymoo_sgr.task import dumps_task, loads_task
+
+
+def run(capsys, *argv: str) -> tuple[int, str, str]:
+    """(exit code, stdout, stderr) of ``pymoo-sgr argv`` in-process."""
+    try:
+        code = main(list(argv))
+    except SystemExit as exc:  # argparse usage errors and --help
+        code = exc.code
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+@pytest.fixture(scope="module")
+def optimized(tmp_path_factory):
+    """One small optimize run of paper Task 1 (written through the real CLI)."""
+    out = tmp_path_factory.mktemp("opt") / "t1"
+    code = main(["optimize", "paper:1", "--pop", "30", "--gen", "6", "--seed", "4",
+                 "--out", str(out), "--display", "none"])
+    assert code == 0
+    return out
+
+
+def test_optimize_writes_design_cutlist_log_and_picture(optimized):
+    for name in ("design.json", "cutlist.csv", "log.csv", "design.png"):
+        assert (optimized / name).stat().st_size > 0, name
+    design = load_design(optimized / "design.json", verify=True)
+    assert design.task == paper_task(1)
+    meta = design.meta
+    assert (meta["algorithm"], meta["pop_size"], meta["n_gen"], meta["seed"]) == ("GA", 30, 6, 4)
+    assert meta["n_eval"] == 30 * 6 and set(meta["versions"]) >= {"pymoo_sgr", "pymoo"}
+    with (optimized / "log.csv").open() as fh:
+        log = list(csv.DictReader(fh))
+    assert [int(r["n_gen"]) for r in log] == list(range(1, 7))
+    assert float(log[-1]["IK"]) == pytest.approx(design.objectives["IK"])
+    with (optimized / "cutlist.csv").open() as fh:
+        cut = list(csv.DictReader(fh))
+    assert len(cut) == design.n_used_links
+    img = mpimg.imread(optimized / "design.png")
+    assert img.ndim == 3 and min(img.shape[:2]) > 200
+
+
+def test_optimize_is_reproducible_and_matches_the_python_api(optimized, tmp_path, capsys):
+    from pymoo.optimize import minimize
+
+    from pymoo_sgr import GA
+
+    code, out, _ = run(capsys, "optimize", "paper:1", "--pop", "30", "--gen", "6", "--seed",
+                       "4", "--out", str(tmp_path / "again"), "--display", "none", "--no-plot")
+    assert code == 0 and "Design for paper-task-1" in out
+    a = json.loads((optimized / "design.json").read_text())
+    b = json.loads((tmp_path / "again" / "design.json").read_text())
+    assert a["x"] == b["x"] and a["objectives"] == b["objectives"]
+    problem = SGRProblem(paper_task(1))
+    res = minimize(problem, GA(pop_size=30), ("n_gen", 6), seed=4)
+    np.testing.assert_array_equal(np.asarray(a["x"]), res.X)
+
+
+@pytest.mark.parametrize("algorithm", ["pso", "de", "bbbc"])
+def test_optimize_other_algorithms(algorithm, tmp_path, capsys):
+    extra = {"pso": ["--w", "0.6", "--c1", "2.5", "--c2", "0.5"],
+             "de": ["--variant", "current-to-best/1", "--F", "0.75"],
+             "bbbc": ["--centre", "mass", "--elitist"]}[algorithm]
+    code, out, _ = run(capsys, "optimize", "paper:2", "-a", algorithm, *extra, "--pop", "12",
+                       "--gen", "3", "--out", str(tmp_path), "--display", "none", "--no-plot")
+    assert code == 0, out
+    meta = load_design(tmp_path / "design.json").meta
+    assert meta["algorithm"] == algorithm.upper()
+    assert set(meta["params"]) == {e[2:] for e in extra if e.startswith("--")}
+
+
+def test_optimize_paper_setting_and_progress(tmp_path, capsys):
+    code, _, err = run(capsys, "optimize", "paper:1", "--setting", "47", "--pop", "10",
+                       "--gen", "4", "--out", str(tmp_path), "--display", "progress",
+                       "--no-plot")
+    assert code == 0
+    meta = load_design(tmp_path / "design.json").meta
+    assert (meta["setting_id"], meta["algorithm"]) == (47, "DE")
+    assert "gen 4/4" in err
+
+
+def test_optimize_task_file_and_default_out_dir(tmp_path, capsys, monkeypatch):
+    path = tmp_path / "mine.yaml"
+    path.write_text(dumps_task(paper_task(1)).replace("paper-task-1", "my shelf"))
+    monkeypatch.chdir(tmp_path)
+    for expected in ("designs/my-shelf-ga-seed1", "designs/my-shelf-ga-seed1-2"):
+        code, out, _ = run(capsys, "optimize", str(path), "--pop", "10", "--gen", "2",
+                           "--display", "none", "--no-plot")
+        assert code == 0 and f"wrote {expected}/design.json" in out
+    assert (tmp_path / "designs/my-shelf-ga-seed1/design.json").exists()
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["--w", "0.5"], "--w does not apply to GA"),
+    (["--setting", "99"], "--setting: expected an id in 1..58"),
+    (["--setting", "3", "--alpha", "0.4"], "--setting fixes the algorithm's parameters"),
+    (["--pop", "0"], "expected a positive integer"),
+    (["--prob-mut", "1.5"], "expected a probability in [0, 1]"),
+    (["-a", "nsga2"], "invalid choice"),
+    (["-a", "de", "--variant", "best/9"], "DE:"),
+])
+def test_optimize_usage_errors_exit_2(argv, message, capsys):
+    code, _, err = run(capsys, "optimize", "paper:1", *argv)
+    assert code == 2 and message in err
+
+
+def test_optimize_refuses_to_overwrite(optimized, capsys):
+    code, _, err = run(capsys, "optimize", "paper:1", "--out", str(optimized))
+    assert code == 2 and "already holds design.json" in err and "--overwrite" in err
+
+
+def test_optimize_bad_task_exits_1(tmp_path, capsys):
+    code, _, err = run(capsys, "optimize", str(tmp_path / "missing.yaml"))
+    assert code == 1 and "no such task file" in err
+    code, _, err = run(capsys, "optimize", "paper:7")
+    assert code == 1 and "paper task: expected one of [1, 2, 3]" in err
+
+
+def test_tasks_list_and_show(capsys):
+    code, out, _ = run(capsys, "tasks", "list")
+    assert code == 0
+    assert [line.split()[0] for line in out.splitlines() if line.startswith("paper:")] == [
+        "paper:1", "paper:2", "paper:3"]
+    assert "8 targets, 16 cylinders" in out
+    code, out, err = run(capsys, "tasks", "show", "paper:2")
+    assert code == 0 and loads_task(out) == paper_task(2) and "4 targets" in err
+    code, out, _ = run(capsys, "tasks", "show", "paper:3", "--format", "json")
+    assert code == 0 and json.loads(out)["name"] == "paper-task-3"
+
+
+def test_tasks_validate_good_and_broken_files(tmp_path, capsys):
+    good = tmp_path / "good.yaml"
+    good.write_text(dumps_task(paper_task(1)))
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(dumps_task(paper_task(1)).replace("n_links: 20", "n_links: -3")
+                   .replace("radius: 12.5", "radius: -1", 1))
+    code, out, _ = run(capsys, "tasks", "validate", str(good))
+    assert code == 0 and out.startswith(f"{good}: ok")
+    code, out, err = run(capsys, "tasks", "validate", str(good), str(bad))
+    assert code == 1 and "1 of 2 task file(s) invalid" in err
+    lines = [line for line in out.splitlines() if line.startswith(str(bad))]
+    assert len(lines) == 2, out  # one clear line per problem, each naming the field
+    assert any("n_links: expected an integer >= 2, got -3" in line for line in lines)
+    assert any("radius" in line for line in lines)
+    not_yaml = tmp_path / "x.yaml"
+    not_yaml.write_text("targets: [1, 2\n")
+    code, out, _ = run(capsys, "tasks", "validate", str(not_yaml))
+    assert code == 1 and out.count("\n") == 1
+
+
+def test_tasks_plot(tmp_path, capsys):
+    out = tmp_path / "t3.svg"
+    code, stdout, _ = run(capsys, "tasks", "plot", "paper:3", "--out", str(out))
+    assert code == 0 and out.read_text().lstrip().startswith("<?xml")
+
+
+def test_plot_redraws_a_saved_design(optimized, tmp_path, capsys):
+    png = tmp_path / "again.png"
+    code, out, _ = run(capsys, "plot", str(optimized / "design.json"), "--out", str(png),
+                       "--log", str(optimized / "log.csv"), "--verify")
+    assert code == 0
+    assert mpimg.imread(png).ndim == 3 and (tmp_path / "convergence.png").stat().st_size > 0
+    broken = tmp_path / "broken.json"
+    broken.write_text("{}")
+    code, _, err = run(capsys, "plot", str(broken))
+    assert code == 1 and "schema: missing" in err
+
+
+def test_help_everywhere_and_usage_exit_code(capsys):
+    for argv in (["--help"], ["optimize", "--help"], ["tasks", "--help"],
+                 ["tasks", "validate", "--help"], ["plot", "--help"], ["study", "--help"]):
+        code, out, _ = run(capsys, *argv)
+        assert code == 0 and "usage: pymoo-sgr" in out, argv
+    code, _, err = run(capsys)
+    assert code == 2 and "required" in err
+    code, _, _ = run(capsys, "frobnicate")
+    assert code == 2
+
+
+def test_console_script_entry_point():
+    res = subprocess.run([sys.executable, "-m", "pymoo_sgr.cli", "tasks", "list"],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0 and "paper:3" in res.stdout
