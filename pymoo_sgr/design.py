@@ -26,16 +26,21 @@ CONSTRAINTS: tuple[str, ...] = (
 class Configuration:
     """The robot as it reaches one target (the phenotype, SPEC §5). 1-based indices.
 
-    joint_angles: (n, 2) (θx, θy) in degrees as built — the genotype's angles before
-        joint ε, θε at ε and 0 after it.
-    everted_lengths: (n,) cm — links before n̄ fully everted, l_n̄ for link n̄, 0 after
-        (folded).
-    nodes: (n+1, 3) cm, q_1 = home base ... q_{n+1}; folded links collapse onto the tip.
-    eps: ε, the node closest to the orientation segment; n_bar: n̄, the last everted
-        link; l_cut: l_n̄ (cm); reached: whether the tip reaches the target; ik: distance
-        of node ε to the orientation segment (cm); und: the undulation in [0, 1];
-        constraints: g1..g9 (0 = satisfied); segment: (2, 3) the orientation segment
-        (target, far end).
+    Attributes:
+        target: 0-based index of the target.
+        joint_angles: (n, 2) (θx, θy) in degrees as built — the genotype's angles before
+            joint ε, θε at ε and 0 after it.
+        everted_lengths: (n,) cm — links before n̄ fully everted, l_n̄ for link n̄, 0 after
+            (folded).
+        nodes: (n+1, 3) cm, q_1 = home base ... q_{n+1}; folded links collapse onto the tip.
+        eps: ε, the node closest to the orientation segment.
+        n_bar: n̄, the last everted link.
+        l_cut: l_n̄ (cm), how far link n̄ is everted.
+        reached: whether the tip reaches the target.
+        ik: distance of node ε to the orientation segment (cm).
+        und: the undulation in [0, 1].
+        constraints: g1..g9 (0 = satisfied).
+        segment: (2, 3) the orientation segment (target, far end).
     """
 
     target: int
@@ -61,14 +66,20 @@ class Configuration:
 class Design:
     """A decoded solution of an SGRProblem.
 
-    x: decision vector; psi: the paper's (2|t|+1) × n matrix ψ; link_lengths: (n,) cm,
-    the design lengths l_1..l_n; objectives: IK, LtS, UND, LoS, LEN; G: (9·|t|,);
-    penalty: the static penalty; configurations: one per target; problem: the
-    SGRProblem options it was evaluated with (R, fixed_in_x, ...); meta: provenance
-    (algorithm, settings, seed, versions, ...) when known.
-
     Save and load it with :func:`pymoo_sgr.save_design` / :func:`pymoo_sgr.load_design`;
     :func:`pymoo_sgr.write_cutlist` writes the cut list.
+
+    Attributes:
+        task: the task it solves.
+        x: the decision vector.
+        psi: the paper's (2|t|+1) × n matrix ψ.
+        link_lengths: (n,) cm, the design lengths l_1..l_n.
+        objectives: IK, LtS, UND, LoS, LEN.
+        G: (9·|t|,) the constraints, target-major.
+        penalty: the static penalty.
+        configurations: one per target.
+        problem: the SGRProblem options it was evaluated with (R, fixed_in_x, ...).
+        meta: provenance (algorithm, settings, seed, versions, ...) when known.
     """
 
     task: Task

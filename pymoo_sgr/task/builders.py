@@ -113,8 +113,10 @@ def wall(
     cylinders, evenly spaced). A zero-length wall is one cylinder.
 
     Args:
-        start_xy, end_xy: the axis positions (x, y) of the first and last cylinder (cm).
-        radius, height: of every cylinder (cm, > 0).
+        start_xy: the axis position (x, y) of the first cylinder (cm).
+        end_xy: the axis position (x, y) of the last cylinder (cm).
+        radius: of every cylinder (cm, > 0).
+        height: of every cylinder (cm, > 0).
         z_base: floor-side end of every cylinder (cm); it occupies [z_base − height, z_base].
         spacing: maximum centre distance (cm, > 0); mutually exclusive with ``count``.
         count: exact number of cylinders (>= 2 unless start == end).
@@ -159,8 +161,13 @@ def wall_with_hole(
       above it, the lintel (z in [z_base − height, z_lo]); a part of zero height is left out.
 
     Args:
-        start_xy, end_xy, radius, height, z_base, spacing, count: as for :func:`wall`
-            (start and end must differ).
+        start_xy: as for :func:`wall` (start and end must differ).
+        end_xy: as for :func:`wall`.
+        radius: as for :func:`wall`.
+        height: as for :func:`wall`.
+        z_base: as for :func:`wall`.
+        spacing: as for :func:`wall`.
+        count: as for :func:`wall`.
         hole_center_xy: (x, y) of the opening's centre; must lie on the wall (within
             ``radius`` of its axis line).
         hole_width: clear width of the opening (cm, > 0).
@@ -232,7 +239,10 @@ def box_around(
     Args:
         target_or_xy: a :class:`Target` (its x, y are used) or an (x, y) / (x, y, z) point.
         half_size: distance from the centre to each wall's axis (cm, > 0).
-        radius, height, z_base, spacing: as for :func:`wall`.
+        radius: as for :func:`wall`.
+        height: as for :func:`wall`.
+        z_base: as for :func:`wall`.
+        spacing: as for :func:`wall`.
         open_side: ``"+x"``, ``"-x"``, ``"+y"``, ``"-y"`` or None (closed box).
     """
     args = _Args()

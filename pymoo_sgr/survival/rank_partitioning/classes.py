@@ -74,8 +74,10 @@ class RankPartitioning(Survival):
         R: penalty factor. None uses the problem's own static penalty (``sgr_penalty``,
             SGRProblem's option ``R``, default 100); a number rescales it. Problems without
             ``sgr_penalty`` are penalised with R·CV (R = 100 when None).
-        lambda0, window, beta_feasible, beta_infeasible: adaptive-penalty settings (SPEC
-            §8: 50, 10, 1.75, 1.05). λ never drops below 1.
+        lambda0: initial adaptive-penalty factor λ₀ (SPEC §8: 50); λ never drops below 1.
+        window: generations of best individuals the adaptive rule looks at (10).
+        beta_feasible: λ ← λ / beta_feasible when the window's bests are all feasible (1.75).
+        beta_infeasible: λ ← beta_infeasible · λ when they are all infeasible (1.05).
     """
 
     def __init__(

@@ -132,11 +132,12 @@ def _spec_cached(priority: tuple, bins: tuple) -> RankingSpec:
 def ranking_spec(priority: Priority = None, bins: Bins = None) -> RankingSpec:
     """Validate and freeze Rank Partitioning settings.
 
-    priority: objectives (names from :data:`OBJECTIVES`, case-insensitive, or F columns),
-        most important first; default :data:`DEFAULT_PRIORITY`. Objectives left out are
-        not used for ranking.
-    bins: bin size per objective, merged over :data:`DEFAULT_BINS`; ``None`` as a value
-        switches binning off for that objective.
+    Args:
+        priority: objectives (names from :data:`OBJECTIVES`, case-insensitive, or F columns),
+            most important first; default :data:`DEFAULT_PRIORITY`. Objectives left out
+            are not used for ranking.
+        bins: bin size per objective, merged over :data:`DEFAULT_BINS`; ``None`` as a
+            value switches binning off for that objective.
     """
     if isinstance(priority, str):
         raise RankPartitioningError("priority must be a sequence of objectives, not a string")
