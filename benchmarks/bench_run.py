@@ -1,16 +1,16 @@
 """One paper-scale run per algorithm and task (SPEC §10), against a zero-cost problem.
 
     python benchmarks/bench_run.py [--algorithms GA PSO DE BBBC] [--tasks 1 2 3]
-        [--pop 500] [--gen 500] [--seed 1]
+        [--pop 500] [--gen 500] [--seed 1] [--threads 1]
 
 The algorithms run with their paper defaults (DE: best/1); GA rows carry the targets.
 
 For each task: the wall time of ``minimize(SGRProblem(paper_task(k)), GA(pop_size=N),
-("n_gen", G), seed=...)`` on one core (numba kernels compiled beforehand), the best
-design's IK / LtS / UND / LoS / LEN / feasibility, and the ratio of the wall time to the
-same GA on a problem of the same shape whose evaluation costs nothing (the cost of pymoo
-and the operators); ratio* uses a zero-cost problem that also returns the problem's extra
-outputs, so it measures the evaluation kernels alone. Targets: Task 3 ≤ 40 s; ratio ≤ 1.5.
+("n_gen", G), seed=...)`` on one core (numba kernels compiled beforehand; ``--threads
+2`` lets the evaluation use two numba threads, SGRProblem(threads=2)), the best design's
+IK / LtS / UND / LoS / LEN / feasibility, and the ratio of the wall time to the same GA on
+a problem of the same shape whose evaluation costs nothing (the cost of pymoo and the
+operators). Targets: Task 3 ≤ 40 s; ratio ≤ 1.5.
 The best designs are printed next to the paper's rank-1 designs (IK, LtS, UND, LoS, LEN).
 """
 
@@ -18,10 +18,12 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 import time
 from pathlib import Path
 
-os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+_THREADS = sys.argv[sys.argv.index("--threads") + 1] if "--threads" in sys.argv else "1"
+os.environ.setdefault("NUMBA_NUM_THREADS", _THREADS)
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("MKL_NUM_THREADS", "1")
@@ -99,13 +101,16 @@ def main() -> None:
     ap.add_argument("--pop", type=int, default=500)
     ap.add_argument("--gen", type=int, default=500)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--threads", type=int, default=1,
+                    help="numba threads for the evaluation (default 1: one core)")
     ap.add_argument("--no-baseline", action="store_true", help="skip the zero-cost runs")
     ap.add_argument("--reference", type=Path,
                     default=Path(__file__).resolve().parents[2] / "shared" / "reference",
                     help="directory of the original's stored_runs_task*.npz (optional)")
     args = ap.parse_args()
 
-    print(f"N = {args.pop}, G = {args.gen}, seed = {args.seed}, one core "
+    cores = "one core" if args.threads == 1 else f"evaluation on {args.threads} threads"
+    print(f"N = {args.pop}, G = {args.gen}, seed = {args.seed}, {cores} "
           f"(NUMBA_NUM_THREADS={os.environ['NUMBA_NUM_THREADS']})")
     head = (f"{'alg':>4} | {'task':>4} | {'wall s':>7} | {'zero s':>7} | {'ratio':>5} | "
             f"{'IK':>6} | "
@@ -113,7 +118,7 @@ def main() -> None:
     print(head)
     print("-" * len(head))
     for alg, k in ((a, k) for a in args.algorithms for k in args.tasks):
-        problem = SGRProblem(paper_task(k))
+        problem = SGRProblem(paper_task(k), threads=args.threads)
         problem.evaluate(np.random.default_rng(0).uniform(problem.xl, problem.xu,
                                                           (2, problem.n_var)))  # compile
         wall, res = timed_run(problem, args.pop, args.gen, args.seed, alg)

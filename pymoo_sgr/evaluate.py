@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from ._numba_cache import ensure_consistent_cache
 
@@ -43,24 +43,48 @@ class Evaluation:
 
 
 @njit(cache=True)
-def _evaluate_kernel(ang, lens, targets, ends, cyls, p0, R0, bounds, lmin, zlim,
-                     round_scale, full_sweep, step, ph_out, und_out, g_out, q_out,
-                     store_nodes):
-    N, T, n = ang.shape[0], ang.shape[1], ang.shape[2]
-    Qs = np.empty((n + 1, 3))
+def _evaluate_range(lo, hi, ang, lens, targets, ends, cyls, p0, R0, bounds, lmin, zlim,
+                    round_scale, full_sweep, step, ph_out, und_out, g_out, q_out,
+                    store_nodes):
+    """Individuals lo..hi−1 × every target, with scratch arrays of its own."""
+    T, n = ang.shape[1], ang.shape[2]
     P = np.empty((n + 1, 3))
     R = np.empty((n + 1, 3, 3))
     M = np.empty((3, 3))
+    Qs = np.empty((n + 1, 3))
     cand = np.empty(max(cyls.shape[0], 1), dtype=np.int64)
-    for i in range(N):
+    for i in range(lo, hi):
         for k in range(T):
             forward_kinematics(ang[i, k], lens[i], p0, R0, P, R, M)
             Q = q_out[i, k] if store_nodes else Qs
             ph = ph_out[i, k]
             phenotype(P, R, lens[i], targets[k], ends[k], round_scale, Q, M, ph)
             und_out[i, k] = undulation(Q, int(ph[0]))
-            config_constraints(P, Q, lens[i], ph, targets[k], ends[k], cyls, bounds, lmin,
-                               zlim, full_sweep, step, cand, g_out[i, k])
+            config_constraints(P, Q, lens[i], ph, targets[k], ends[k], cyls, bounds,
+                               lmin, zlim, full_sweep, step, cand, g_out[i, k])
+
+
+@njit(cache=True)
+def _evaluate_kernel(ang, lens, targets, ends, cyls, p0, R0, bounds, lmin, zlim,
+                     round_scale, full_sweep, step, ph_out, und_out, g_out, q_out,
+                     store_nodes):
+    """The whole population on the calling thread."""
+    _evaluate_range(0, ang.shape[0], ang, lens, targets, ends, cyls, p0, R0, bounds, lmin,
+                    zlim, round_scale, full_sweep, step, ph_out, und_out, g_out, q_out,
+                    store_nodes)
+
+
+@njit(cache=True, parallel=True)
+def _evaluate_kernel_parallel(ang, lens, targets, ends, cyls, p0, R0, bounds, lmin, zlim,
+                              round_scale, full_sweep, step, ph_out, und_out, g_out, q_out,
+                              store_nodes, n_chunks):
+    """The population in n_chunks contiguous chunks on numba's threads. Each pair is
+    computed by the same serial code, so results do not depend on the thread count."""
+    N = ang.shape[0]
+    for c in prange(n_chunks):
+        _evaluate_range(c * N // n_chunks, (c + 1) * N // n_chunks, ang, lens, targets, ends,
+                        cyls, p0, R0, bounds, lmin, zlim, round_scale, full_sweep, step,
+                        ph_out, und_out, g_out, q_out, store_nodes)
 
 
 def evaluate_population(
@@ -78,6 +102,7 @@ def evaluate_population(
     full_sweep: bool = False,
     sweep_step: float = 3.0,
     store_nodes: bool = True,
+    threads: int = 1,
 ) -> Evaluation:
     """Evaluate N genotypes on |t| targets.
 
@@ -86,7 +111,9 @@ def evaluate_population(
     segment ends; cyls: (|o|, 5) from ``geometry.cylinder_array``; bounds:
     (θx_min, θx_max, θy_min, θy_max); zlim: (zmin, zmax); round_decimals: round
     node–segment distances as the original does (None: exact); store_nodes: False
-    leaves ``nodes`` None (an optimisation does not need them).
+    leaves ``nodes`` None (an optimisation does not need them); threads: > 1 splits the
+    population over numba's threads (same results; numba's threading layer then starts,
+    and GNU OpenMP's is not fork-safe — fork child processes before, or use spawn).
     """
     ang = np.ascontiguousarray(ang, dtype=np.float64)
     lens = np.ascontiguousarray(lens, dtype=np.float64)
@@ -96,7 +123,7 @@ def evaluate_population(
     g = np.empty((N, T, N_G))
     q = np.empty((N, T, n + 1, 3) if store_nodes else (1, 1, n + 1, 3))
     scale = 0.0 if round_decimals is None else float(10.0**round_decimals)
-    _evaluate_kernel(
+    args = (
         ang, lens, np.ascontiguousarray(targets, dtype=np.float64),
         np.ascontiguousarray(ends, dtype=np.float64),
         np.ascontiguousarray(cyls, dtype=np.float64).reshape(-1, 5),
@@ -104,6 +131,11 @@ def evaluate_population(
         np.asarray(bounds, dtype=np.float64), float(lmin), np.asarray(zlim, np.float64),
         scale, bool(full_sweep), float(sweep_step), ph, und, g, q, bool(store_nodes),
     )
+    chunks = min(int(threads), N)
+    if chunks > 1:
+        _evaluate_kernel_parallel(*args, chunks)
+    else:
+        _evaluate_kernel(*args)
     return Evaluation(
         ik=ph[..., 1].copy(),
         eps=ph[..., 0].astype(np.int64),

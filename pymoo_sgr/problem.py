@@ -17,6 +17,16 @@ from .objectives import OBJECTIVES, aggregate
 from .task import Task, resolve_task, validate_task
 
 
+def _threads(threads: int | str) -> int:
+    if threads == "auto":
+        import numba
+
+        return int(numba.config.NUMBA_NUM_THREADS)
+    if isinstance(threads, bool) or not isinstance(threads, int | np.integer) or threads < 1:
+        raise SGRError(f"threads: expected an integer >= 1 or 'auto', got {threads!r}")
+    return int(threads)
+
+
 class SGRProblem(Problem):
     """The paper's 5-objective design problem (SPEC §2–8), evaluated a population at a time.
 
@@ -43,6 +53,11 @@ class SGRProblem(Problem):
         full_sweep_at_eps: check the whole steering sweep toward the re-aimed link at
             joint ε (g8); the original checks only the straight stub (default False).
         sweep_step: angular step of the steering sweep in degrees (3).
+        threads: numba threads that share the population's evaluation: 1 (default, the
+            calling thread only), an integer, or ``"auto"`` (numba's thread count, one per
+            core unless NUMBA_NUM_THREADS says otherwise). Results do not depend on it.
+            More than one starts numba's threading layer; GNU OpenMP's is not fork-safe,
+            so start child processes with "spawn" (as dask does) when using it.
     """
 
     def __init__(
@@ -53,6 +68,7 @@ class SGRProblem(Problem):
         round_decimals: int | None = 3,
         full_sweep_at_eps: bool = False,
         sweep_step: float = 3.0,
+        threads: int | str = 1,
         **kwargs: Any,
     ) -> None:
         task = validate_task(resolve_task(task))
@@ -64,6 +80,7 @@ class SGRProblem(Problem):
                                            or round_decimals < 0):
             raise SGRError(f"round_decimals: expected None or an integer >= 0, "
                            f"got {round_decimals!r}")
+        self.threads = _threads(threads)
         self.task = task
         self.R = float(R)
         self.fixed_in_x = bool(fixed_in_x)
@@ -112,8 +129,15 @@ class SGRProblem(Problem):
         if x.shape[-1] != self.n_var or x.ndim not in (1, 2):
             raise SGRError(f"x: expected shape ({self.n_var},) or (N, {self.n_var}), "
                            f"got {x.shape}")
-        psi = np.broadcast_to(self._psi_lo, x.shape[:-1] + self._psi_lo.shape).copy()
-        psi[..., self._in_x] = x
+        lead = x.shape[:-1]
+        if self._in_x.all():
+            return x.reshape(*lead, *self._psi_lo.shape).copy()
+        # x = ψ row by row without the fixed first-joint column of the 2|t| angle rows
+        rows, n = self._psi_lo.shape
+        psi = np.empty((*lead, rows, n))
+        psi[..., :-1, 0] = self._psi_lo[:-1, 0]
+        psi[..., :-1, 1:] = x[..., :(rows - 1) * (n - 1)].reshape(*lead, rows - 1, n - 1)
+        psi[..., -1, :] = x[..., (rows - 1) * (n - 1):]
         return psi
 
     def x_from_psi(self, psi: np.ndarray) -> np.ndarray:
@@ -142,7 +166,7 @@ class SGRProblem(Problem):
             ang, psi[:, -1, :], self._targets, self._ends, self._cyls, self._home_p,
             self._home_R, self._bounds, self.task.length_bounds[0], self._zlim,
             round_decimals=self.round_decimals, full_sweep=self.full_sweep_at_eps,
-            sweep_step=self.sweep_step, store_nodes=nodes,
+            sweep_step=self.sweep_step, store_nodes=nodes, threads=self.threads,
         )
 
     #: dtypes of the extra outputs; pymoo's ``evaluate`` casts every output to float64
@@ -188,7 +212,8 @@ class SGRProblem(Problem):
 
     @property
     def options(self) -> dict[str, Any]:
-        """The constructor options besides the task (enough to rebuild this problem)."""
+        """The constructor options that define the results (besides the task; ``threads``
+        only changes the speed)."""
         return {"R": self.R, "fixed_in_x": self.fixed_in_x,
                 "round_decimals": self.round_decimals,
                 "full_sweep_at_eps": self.full_sweep_at_eps, "sweep_step": self.sweep_step}

@@ -61,7 +61,8 @@ def test_optimize_is_reproducible_and_matches_the_python_api(optimized, tmp_path
     from pymoo_sgr import GA
 
     code, out, _ = run(capsys, "optimize", "paper:1", "--pop", "30", "--gen", "6", "--seed",
-                       "4", "--out", str(tmp_path / "again"), "--display", "none", "--no-plot")
+                       "4", "--out", str(tmp_path / "again"), "--display", "none", "--no-plot",
+                       "--threads", "1")
     assert code == 0 and "Design for paper-task-1" in out
     a = json.loads((optimized / "design.json").read_text())
     b = json.loads((tmp_path / "again" / "design.json").read_text())
@@ -113,6 +114,7 @@ def test_optimize_task_file_and_default_out_dir(tmp_path, capsys, monkeypatch):
     (["--prob-mut", "1.5"], "expected a probability in [0, 1]"),
     (["-a", "nsga2"], "invalid choice"),
     (["-a", "de", "--variant", "best/9"], "DE:"),
+    (["--threads", "0"], "--threads: expected a positive integer"),
 ])
 def test_optimize_usage_errors_exit_2(argv, message, capsys):
     code, _, err = run(capsys, "optimize", "paper:1", *argv)

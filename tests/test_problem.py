@@ -188,3 +188,22 @@ def test_options_change_what_they_should():
 
 def test_task_spec_strings():
     assert SGRProblem("paper:2").n_targets == 4
+
+
+@pytest.mark.parametrize("k", [1, 3])
+def test_threads_give_bit_identical_results(k):
+    base = SGRProblem(paper_task(k))
+    X = np.random.default_rng(11).uniform(base.xl, base.xu, (37, base.n_var))
+    ref = base.evaluate(X, return_as_dictionary=True)
+    for threads in (2, 5, "auto"):
+        out = SGRProblem(paper_task(k), threads=threads).evaluate(X, return_as_dictionary=True)
+        for key, v in ref.items():
+            np.testing.assert_array_equal(out[key], v, err_msg=f"{key}, threads={threads}")
+    one = SGRProblem(paper_task(k), threads=8).evaluate(X[:1], return_as_dictionary=True)
+    np.testing.assert_array_equal(one["F"], ref["F"][:1])
+
+
+@pytest.mark.parametrize("bad", [0, -1, 1.5, "many", True, None])
+def test_threads_validated(bad):
+    with pytest.raises(SGRError, match="threads: expected an integer >= 1 or 'auto'"):
+        SGRProblem(paper_task(1), threads=bad)

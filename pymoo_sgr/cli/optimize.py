@@ -71,6 +71,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="output folder (default: a new folder designs/<task>-<alg>-seed<S>)")
     p.add_argument("--overwrite", action="store_true",
                    help="replace the results already in --out")
+    p.add_argument("--threads", default="auto", metavar="K",
+                   help="numba threads for the evaluation: an integer or 'auto' (one per "
+                   "core, the default); results do not depend on it")
     p.add_argument("--display", choices=("table", "progress", "none"), default="table",
                    help="per-generation table (pymoo's verbose output), a progress bar, or "
                    "nothing (default table)")
@@ -128,6 +131,14 @@ def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
     return algorithm, {"algorithm": args.algorithm, "params": given}
 
 
+def _positive_int_or_usage(args: argparse.Namespace) -> int:
+    try:
+        return _positive_int(args.threads)
+    except argparse.ArgumentTypeError as exc:
+        args._parser.error(f"--threads: {exc}")
+    raise AssertionError  # unreachable: parser.error exits
+
+
 def _slug(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9]+", "-", text).strip("-").lower() or "task"
 
@@ -160,7 +171,8 @@ def run(args: argparse.Namespace) -> int:
     algorithm, info = _algorithm(args)
     out = _out_dir(args, task.name, info["algorithm"])
     out.mkdir(parents=True, exist_ok=True)
-    problem = SGRProblem(task)
+    threads = args.threads if args.threads == "auto" else _positive_int_or_usage(args)
+    problem = SGRProblem(task, threads=threads)
     log = _log_callback(out / "log.csv", args.gen, args.display == "progress")
     t0 = time.perf_counter()
     res = minimize(problem, algorithm, ("n_gen", args.gen), seed=args.seed,
