@@ -114,7 +114,7 @@ def test_optimize_task_file_and_default_out_dir(tmp_path, capsys, monkeypatch):
     (["--prob-mut", "1.5"], "expected a probability in [0, 1]"),
     (["-a", "nsga2"], "invalid choice"),
     (["-a", "de", "--variant", "best/9"], "DE:"),
-    (["--threads", "0"], "--threads: expected a positive integer"),
+    (["--threads", "0"], "argument --threads: expected a positive integer"),
 ])
 def test_optimize_usage_errors_exit_2(argv, message, capsys):
     code, _, err = run(capsys, "optimize", "paper:1", *argv)

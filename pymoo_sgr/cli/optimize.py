@@ -12,6 +12,8 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from pymoo_sgr.cli._types import positive_int, positive_int_or_auto, probability_or_dynamic
+
 #: Algorithm-specific options: flag dest -> algorithms that accept it.
 _ALGO_OPTIONS: dict[str, tuple[str, ...]] = {
     "alpha": ("GA",), "prob_mut": ("GA",),
@@ -21,29 +23,6 @@ _ALGO_OPTIONS: dict[str, tuple[str, ...]] = {
     "elitist": ("PSO", "DE", "BBBC"),
 }
 _OUTPUTS = ("design.json", "cutlist.csv", "design.png", "log.csv", "design.html")
-
-
-def _prob_mut(text: str) -> float | str:
-    if text == "dynamic":
-        return text
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected a probability or 'dynamic', got {text!r}") from None
-    if not 0.0 <= v <= 1.0:
-        raise argparse.ArgumentTypeError(f"expected a probability in [0, 1], got {text!r}")
-    return v
-
-
-def _positive_int(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
-    if v < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
-    return v
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -62,16 +41,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--setting", type=int, metavar="ID",
                    help="use setting ID (1-58) of the paper's study (see `pymoo-sgr study`); "
                    "overrides --algorithm and its parameters")
-    p.add_argument("--pop", type=_positive_int, default=500, metavar="N",
+    p.add_argument("--pop", type=positive_int, default=500, metavar="N",
                    help="population size (default 500)")
-    p.add_argument("--gen", type=_positive_int, default=500, metavar="G",
+    p.add_argument("--gen", type=positive_int, default=500, metavar="G",
                    help="generations (default 500)")
     p.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
     p.add_argument("--out", type=Path, metavar="DIR",
                    help="output folder (default: a new folder designs/<task>-<alg>-seed<S>)")
     p.add_argument("--overwrite", action="store_true",
                    help="replace the results already in --out")
-    p.add_argument("--threads", default="auto", metavar="K",
+    p.add_argument("--threads", type=positive_int_or_auto, default="auto", metavar="K",
                    help="numba threads for the evaluation: an integer or 'auto' (one per "
                    "core, the default); results do not depend on it")
     p.add_argument("--display", choices=("table", "progress", "none"), default="table",
@@ -82,7 +61,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--no-plot", action="store_true", help="do not draw design.png")
     g = p.add_argument_group("GA")
     g.add_argument("--alpha", type=float, help="BLX-α (default 0.5)")
-    g.add_argument("--prob-mut", type=_prob_mut, dest="prob_mut",
+    g.add_argument("--prob-mut", type=probability_or_dynamic, dest="prob_mut",
                    help="mutation probability per individual or 'dynamic' (default dynamic)")
     g = p.add_argument_group("PSO")
     g.add_argument("--w", type=float, help="inertia ω (default 0.8)")
@@ -131,14 +110,6 @@ def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
     return algorithm, {"algorithm": args.algorithm, "params": given}
 
 
-def _positive_int_or_usage(args: argparse.Namespace) -> int:
-    try:
-        return _positive_int(args.threads)
-    except argparse.ArgumentTypeError as exc:
-        args._parser.error(f"--threads: {exc}")
-    raise AssertionError  # unreachable: parser.error exits
-
-
 def _slug(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9]+", "-", text).strip("-").lower() or "task"
 
@@ -171,8 +142,7 @@ def run(args: argparse.Namespace) -> int:
     algorithm, info = _algorithm(args)
     out = _out_dir(args, task.name, info["algorithm"])
     out.mkdir(parents=True, exist_ok=True)
-    threads = args.threads if args.threads == "auto" else _positive_int_or_usage(args)
-    problem = SGRProblem(task, threads=threads)
+    problem = SGRProblem(task, threads=args.threads)
     log = _log_callback(out / "log.csv", args.gen, args.display == "progress")
     t0 = time.perf_counter()
     res = minimize(problem, algorithm, ("n_gen", args.gen), seed=args.seed,

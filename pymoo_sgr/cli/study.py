@@ -9,6 +9,7 @@ import re
 import sys
 
 from pymoo_sgr.cli import EXIT_FAILURE, EXIT_OK
+from pymoo_sgr.cli._types import non_negative_int, positive_int
 
 _RANGE = re.compile(r"^(\d+)(?:-(\d+))?$")
 
@@ -27,26 +28,6 @@ def parse_settings(text: str) -> list[int]:
             raise argparse.ArgumentTypeError(f"empty range {part.strip()!r} in {text!r}")
         ids.extend(range(lo, hi + 1))
     return ids
-
-
-def _positive(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-    if v < 1:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {v}")
-    return v
-
-
-def _non_negative(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-    if v < 0:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {v}")
-    return v
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -111,20 +92,20 @@ def register(sub: argparse._SubParsersAction) -> None:
     r.add_argument("--settings", type=parse_settings, default=None, metavar="IDS",
                    help="ids of the paper's settings, e.g. 1,13,47 or 1-12 (default: all "
                         "58: GA 1-12, PSO 13-39, DE 40-57, BBBC 58)")
-    r.add_argument("--runs", type=_positive, default=50, help="runs per task and setting "
+    r.add_argument("--runs", type=positive_int, default=50, help="runs per task and setting "
                                                               "(default: 50)")
-    r.add_argument("--pop", type=_positive, default=500, metavar="N",
+    r.add_argument("--pop", type=positive_int, default=500, metavar="N",
                    help="population size N (default: 500)")
-    r.add_argument("--gen", type=_positive, default=500, metavar="G",
+    r.add_argument("--gen", type=positive_int, default=500, metavar="G",
                    help="generations G (default: 500)")
-    r.add_argument("--seed", type=_non_negative, default=0,
+    r.add_argument("--seed", type=non_negative_int, default=0,
                    help="root seed of every run's seed (default: 0)")
-    r.add_argument("--workers", type=_positive, default=None, metavar="K",
+    r.add_argument("--workers", type=positive_int, default=None, metavar="K",
                    help="workers of the local cluster (default: one per core)")
     r.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="use the existing dask cluster at ADDRESS (tcp://HOST:PORT)")
     r.add_argument("--serial", action="store_true", help="run in this process, without dask")
-    r.add_argument("--max-attempts", type=_positive, default=3, dest="max_attempts",
+    r.add_argument("--max-attempts", type=positive_int, default=3, dest="max_attempts",
                    help="attempts per run before it is recorded as failed (default: 3)")
     r.add_argument("--no-progress", action="store_true", dest="no_progress",
                    help="do not print the progress line")

@@ -11,7 +11,6 @@ import datetime as _dt
 import json
 import numbers
 import os
-import platform
 import re
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -50,22 +49,11 @@ class StudySpecError(SGRError, ValueError):
 
 
 def software_versions() -> dict[str, str]:
-    """Versions of pymoo_sgr, pymoo, numpy and python (recorded in manifest and records)."""
-    import importlib.metadata as md
+    """Versions of pymoo_sgr, pymoo, numpy, numba and python (recorded in manifest and
+    records); see :func:`pymoo_sgr.versions.versions`."""
+    from pymoo_sgr.versions import versions
 
-    import numpy
-    import pymoo
-
-    import pymoo_sgr
-
-    pymoo_version = getattr(pymoo, "__version__", None)
-    if pymoo_version is None:
-        try:
-            pymoo_version = md.version("pymoo")
-        except md.PackageNotFoundError:  # pragma: no cover - pymoo is a dependency
-            pymoo_version = "unknown"
-    return {"pymoo_sgr": pymoo_sgr.__version__, "pymoo": str(pymoo_version),
-            "numpy": numpy.__version__, "python": platform.python_version()}
+    return versions()
 
 
 def now_iso() -> str:
