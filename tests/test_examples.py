@@ -27,3 +27,39 @@ def test_headline_snippet():
     res = minimize(SGRProblem(paper_task(1)), GA(pop_size=20, survival=RankPartitioning()),
                    ("n_gen", 5), seed=1)
     assert res.X.shape == (96,) and res.F.shape == (5,)
+
+
+def _example(name: str):
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(name, EXAMPLES / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_custom_task_example(tmp_path):
+    import json
+
+    from pymoo_sgr import load_design, load_task
+
+    out = _example("custom_task").main(["--pop", "20", "--gen", "4", "--out",
+                                        str(tmp_path)])
+    task = load_task(out / "shelf.yaml")
+    assert task.name == "shelf" and task.n_targets == 1 and len(task.obstacles) > 10
+    design = load_design(out / "design.json", verify=True)
+    assert design.task == task
+    assert json.loads((out / "design.json").read_text())["task"]["name"] == "shelf"
+    for name in ("task.png", "design.png", "cutlist.csv"):
+        assert (out / name).stat().st_size > 0
+
+
+def test_small_study_example(tmp_path):
+    import csv
+
+    report = _example("small_study").main(["--out", str(tmp_path / "s"), "--runs", "2",
+                                           "--pop", "10", "--gen", "3", "--serial"])
+    assert report.name == "report.md" and "Task 2" in report.read_text()
+    with (report.parent / "ranks.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 2 * 4 * 2  # tasks × settings × runs
