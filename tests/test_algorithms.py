@@ -247,3 +247,10 @@ def test_penalty_modes_with_every_algorithm(cls, mode):
         feas = cb.data["feasible"]
         first = feas.index(True) if True in feas else len(feas)
         assert all(feas[first:])
+
+
+@pytest.mark.parametrize("kw", [{"w": -0.1}, {"c1": float("nan")}, {"c2": float("inf")},
+                                {"w": "0.5"}, {"max_velocity_rate": 0.0}])
+def test_pso_rejects_bad_coefficients(kw):
+    with pytest.raises(ValueError, match=next(iter(kw))):
+        PSO(pop_size=10, **kw)

@@ -82,7 +82,13 @@ def test_optimize_other_algorithms(algorithm, tmp_path, capsys):
     assert code == 0, out
     meta = load_design(tmp_path / "design.json").meta
     assert meta["algorithm"] == algorithm.upper()
-    assert set(meta["params"]) == {e[2:] for e in extra if e.startswith("--")}
+    given = {e[2:] for e in extra if e.startswith("--")}
+    assert set(meta["given"]) == given
+    # every setting is recorded as used: the options given and the defaults of the rest
+    expected = {"pso": {"w": 0.6, "c1": 2.5, "c2": 0.5, "elitist": False, "adaptive": False},
+                "de": {"variant": "current-to-best/1", "F": 0.75, "CR": 1.0, "elitist": False},
+                "bbbc": {"centre": "mass", "elitist": True, "rescale": "all"}}[algorithm]
+    assert expected.items() <= meta["params"].items(), meta["params"]
 
 
 def test_optimize_paper_setting_and_progress(tmp_path, capsys):
@@ -176,7 +182,8 @@ def test_plot_redraws_a_saved_design(optimized, tmp_path, capsys):
     code, out, _ = run(capsys, "plot", str(optimized / "design.json"), "--out", str(png),
                        "--log", str(optimized / "log.csv"), "--verify")
     assert code == 0
-    assert mpimg.imread(png).ndim == 3 and (tmp_path / "convergence.png").stat().st_size > 0
+    assert mpimg.imread(png).ndim == 3
+    assert (tmp_path / "again_convergence.png").stat().st_size > 0
     broken = tmp_path / "broken.json"
     broken.write_text("{}")
     code, _, err = run(capsys, "plot", str(broken))
@@ -198,3 +205,90 @@ def test_console_script_entry_point():
     res = subprocess.run([sys.executable, "-m", "pymoo_sgr.cli", "tasks", "list"],
                          capture_output=True, text=True, timeout=120)
     assert res.returncode == 0 and "paper:3" in res.stdout
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["--seed", "-1"], "expected an integer >= 0"),
+    (["--setting", "45", "--pop", "2"], "--setting 45 (DE best/1 F=1.00): best/1 needs"),
+    (["-a", "pso", "--w", "-3"], "PSO: w"),
+    (["-a", "pso", "--c1", "nan"], "PSO: c1"),
+])
+def test_more_usage_errors_before_any_work(argv, message, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run(capsys, "optimize", "paper:1", "--gen", "2", *argv)
+    assert code == 2 and message in err, err
+    assert not (tmp_path / "designs").exists() or not any((tmp_path / "designs").iterdir())
+
+
+def test_out_that_is_a_file(tmp_path, capsys):
+    f = tmp_path / "afile"
+    f.write_text("mine")
+    code, _, err = run(capsys, "optimize", "paper:1", "--out", str(f))
+    assert code == 2 and "exists and is not a folder" in err and f.read_text() == "mine"
+
+
+def test_overwrite_replaces_every_earlier_result(tmp_path, capsys):
+    out = tmp_path / "o"
+    args = ["optimize", "paper:1", "--pop", "10", "--gen", "2", "--out", str(out),
+            "--display", "none"]
+    assert run(capsys, *args)[0] == 0 and (out / "design.png").exists()
+    (out / "notes.txt").write_text("my notes")
+    assert run(capsys, *args, "--overwrite", "--no-plot", "--seed", "7")[0] == 0
+    assert not (out / "design.png").exists()  # no stale picture of the earlier design
+    assert load_design(out / "design.json").meta["seed"] == 7
+    assert (out / "notes.txt").read_text() == "my notes"  # not ours: kept
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["o"]  # no staging folder left
+
+
+def test_failed_run_leaves_no_output(tmp_path, capsys, monkeypatch):
+    import pymoo.optimize
+
+    from pymoo_sgr.errors import SGRError
+
+    def boom(*a, **k):
+        raise SGRError("simulated failure")
+
+    monkeypatch.setattr(pymoo.optimize, "minimize", boom)
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run(capsys, "optimize", "paper:1", "--display", "none")
+    assert code == 1 and "simulated failure" in err
+    assert list((tmp_path / "designs").iterdir()) == []
+    out = tmp_path / "kept"
+    out.mkdir()
+    (out / "design.json").write_text("{}")
+    code, _, _ = run(capsys, "optimize", "paper:1", "--out", str(out), "--overwrite")
+    assert code == 1 and (out / "design.json").read_text() == "{}"  # the old result stays
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["designs", "kept"]
+
+
+def test_meta_records_the_command_given(optimized):
+    meta = load_design(optimized / "design.json").meta
+    assert meta["command"].startswith("pymoo-sgr optimize paper:1 --pop 30 --gen 6")
+
+
+def test_image_paths(optimized, tmp_path, capsys):
+    code, _, err = run(capsys, "plot", str(optimized / "design.json"), "--out",
+                       str(tmp_path / "x.foo"))
+    assert code == 2 and "unknown image format '.foo'" in err
+    nested = tmp_path / "new" / "dir" / "d.pdf"
+    assert run(capsys, "plot", str(optimized / "design.json"), "--out", str(nested))[0] == 0
+    assert nested.read_bytes().startswith(b"%PDF")
+    code, _, err = run(capsys, "tasks", "plot", "paper:1", "-o", str(tmp_path / "t.txt"))
+    assert code == 2 and "unknown image format" in err
+
+
+def test_tasks_plot_default_name_is_a_safe_file_name(tmp_path, capsys, monkeypatch):
+    path = tmp_path / "t.yaml"
+    path.write_text(dumps_task(paper_task(1)).replace("name: paper-task-1",
+                                                      "name: shelf/left side"))
+    monkeypatch.chdir(tmp_path)
+    code, out, _ = run(capsys, "tasks", "plot", str(path))
+    assert code == 0 and (tmp_path / "shelf-left-side.png").exists()
+
+
+def test_unwritable_output_is_one_clear_error(optimized, tmp_path, capsys):
+    blocker = tmp_path / "blocker"
+    blocker.write_text("a file, not a folder")
+    code, _, err = run(capsys, "plot", str(optimized / "design.json"), "--out",
+                       str(blocker / "x.png"))
+    assert code == 1 and "blocker" in err and "Traceback" not in err

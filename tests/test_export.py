@@ -92,6 +92,13 @@ def test_verify_catches_an_edited_file(design):
     (lambda d: d["configurations"][0].update(reached="yes"), r"reached: expected true or false"),
     (lambda d: d["objectives"].update(LEN="long"), r"objectives\.LEN: expected a finite number"),
     (lambda d: d["task"].update(n_links=0), r"task: invalid task"),
+    (lambda d: d["configurations"][1].update(eps=99), r"configurations\[1\]\.eps: expected a "
+                                                      r"node number 2\.\.21, got 99"),
+    (lambda d: d["configurations"][0].update(n_bar=0), r"configurations\[0\]\.n_bar"),
+    (lambda d: d.update(x=d["x"][:5]), r"x: expected 172 values .* got 5"),
+    (lambda d: d["x"].__setitem__(3, d["x"][3] + 1.0), r"psi: does not match x"),
+    (lambda d: d["problem"].update(round_decimals=-1), r"problem\.round_decimals: expected"),
+    (lambda d: d["problem"].update(colour="red"), r"problem\.colour: unknown SGRProblem"),
 ])
 def test_malformed_files_name_the_field(design, tmp_path, edit, message):
     data = design_to_dict(design)

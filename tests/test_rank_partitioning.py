@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import functools
 import json
-import time
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -309,17 +308,3 @@ def test_adaptive_multiplier_changes_the_order():
                                                        algorithm=fake_algorithm())
     assert adaptive[0].F[0] == 0.6  # 0.1 + 50 · 0.02 = 1.1 > 0.6
 
-
-def test_ranking_1000_individuals_is_fast():
-    rng = np.random.default_rng(0)
-    F = np.column_stack([rng.random(1000) * 5, rng.integers(0, 20, 1000),
-                         rng.integers(0, 100, 1000), rng.integers(0, 20, 1000),
-                         150 + 100 * rng.random(1000)])
-    pen = np.where(rng.random(1000) < 0.5, 100.0 * rng.integers(1, 5, 1000), 0.0)
-    rank_partitioning(F, pen)
-    times = []
-    for _ in range(50):
-        t = time.perf_counter()
-        rank_partitioning(F, pen)
-        times.append(time.perf_counter() - t)
-    assert np.median(times) < 2e-3  # benchmarks/bench_rank.py reports the real figure

@@ -3,6 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import re
+from pathlib import Path
+
+#: Image formats the commands write (by the suffix of the file name).
+IMAGE_SUFFIXES = (".png", ".svg", ".pdf", ".jpg", ".jpeg", ".eps", ".ps", ".tif", ".tiff",
+                  ".webp")
 
 
 def _integer(text: str) -> int:
@@ -45,3 +51,19 @@ def probability_or_dynamic(text: str) -> float | str:
     if not 0.0 <= v <= 1.0:
         raise argparse.ArgumentTypeError(f"expected a probability in [0, 1], got {text!r}")
     return v
+
+
+def image_path(parser: argparse.ArgumentParser, path: Path, option: str) -> Path:
+    """``path`` if its suffix is an image format (else a usage error); its folder is made."""
+    if path.suffix.lower() not in IMAGE_SUFFIXES:
+        parser.error(f"{option} {path}: unknown image format {path.suffix or '(no suffix)'!r}; "
+                     f"use one of {', '.join(IMAGE_SUFFIXES)}")
+    if path.exists() and path.is_dir():
+        parser.error(f"{option} {path}: is a folder, expected an image file name")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def slug(text: str) -> str:
+    """A file-name-safe lower-case version of ``text`` ("paper task 1" -> "paper-task-1")."""
+    return re.sub(r"[^A-Za-z0-9]+", "-", text).strip("-").lower() or "task"

@@ -4,15 +4,22 @@ log.csv in an output folder, and the design summary on stdout."""
 from __future__ import annotations
 
 import argparse
-import re
+import os
 import shlex
-import sys
+import shutil
+import tempfile
 import time
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from pymoo_sgr.cli._types import positive_int, positive_int_or_auto, probability_or_dynamic
+from pymoo_sgr.cli._types import (
+    non_negative_int,
+    positive_int,
+    positive_int_or_auto,
+    probability_or_dynamic,
+    slug,
+)
 
 #: Algorithm-specific options: flag dest -> algorithms that accept it.
 _ALGO_OPTIONS: dict[str, tuple[str, ...]] = {
@@ -32,7 +39,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "design.png, log.csv)",
         description="Optimise a robot design for TASK (a task file or paper:1|2|3). With no "
         "options: the paper's GA (α = 0.5, dynamic mutation, μ+λ Rank Partitioning) at the "
-        "paper's budget N = 500, G = 500 (about 10–30 s). Lengths in cm, angles in degrees.",
+        "paper's budget N = 500, G = 500 (about 10–20 s). Lengths in cm, angles in degrees.",
     )
     p.add_argument("task", metavar="TASK", help="task file (.yaml/.json) or paper:1|2|3")
     p.add_argument("--algorithm", "-a", type=str.upper, default="GA",
@@ -45,7 +52,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="population size (default 500)")
     p.add_argument("--gen", type=positive_int, default=500, metavar="G",
                    help="generations (default 500)")
-    p.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
+    p.add_argument("--seed", type=non_negative_int, default=1,
+                   help="random seed, an integer >= 0 (default 1)")
     p.add_argument("--out", type=Path, metavar="DIR",
                    help="output folder (default: a new folder designs/<task>-<alg>-seed<S>)")
     p.add_argument("--overwrite", action="store_true",
@@ -95,9 +103,13 @@ def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
             parser.error("--setting fixes the algorithm's parameters; drop "
                          + ", ".join(f"--{k.replace('_', '-')}" for k in given))
         s = settings[args.setting - 1]
+        try:
+            algorithm = s.build(pop_size=args.pop)
+        except ValueError as exc:
+            parser.error(f"--setting {s.id} ({s.name}): {exc}")
         info = {"algorithm": s.algorithm, "setting_id": s.id, "setting_name": s.name,
-                "params": dict(s.params)}
-        return s.build(pop_size=args.pop), info
+                "params": effective_params(type(algorithm), s.params)}
+        return algorithm, info
     wrong = [k for k in given if args.algorithm not in _ALGO_OPTIONS[k]]
     if wrong:
         parser.error(", ".join(f"--{k.replace('_', '-')}" for k in wrong)
@@ -107,30 +119,78 @@ def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
         algorithm = cls(pop_size=args.pop, **given)
     except ValueError as exc:
         parser.error(f"{args.algorithm}: {exc}")
-    return algorithm, {"algorithm": args.algorithm, "params": given}
+    return algorithm, {"algorithm": args.algorithm, "params": effective_params(cls, given),
+                       "given": sorted(given)}
 
 
-def _slug(text: str) -> str:
-    return re.sub(r"[^A-Za-z0-9]+", "-", text).strip("-").lower() or "task"
+#: Constructor arguments that are objects or the budget, not settings to record.
+_NOT_SETTINGS = {"self", "pop_size", "sampling", "selection", "crossover", "mutation",
+                 "survival", "output", "eliminate_duplicates", "n_offsprings", "kwargs"}
 
 
-def _out_dir(args: argparse.Namespace, task_name: str, algorithm: str) -> Path:
-    if args.out is not None:
-        taken = [n for n in _OUTPUTS if (args.out / n).exists()]
-        if taken and not args.overwrite:
-            args._parser.error(f"--out {args.out}: already holds {', '.join(taken)}; "
-                               "choose another folder or pass --overwrite")
-        return args.out
-    base = Path("designs") / f"{_slug(task_name)}-{algorithm.lower()}-seed{args.seed}"
-    out, k = base, 1
-    while out.exists():
-        k += 1
-        out = base.with_name(f"{base.name}-{k}")
+def effective_params(cls: type, given: dict[str, Any]) -> dict[str, Any]:
+    """Every simple setting of ``cls`` as used: its constructor defaults, then ``given``."""
+    import inspect
+
+    out: dict[str, Any] = {}
+    for name, par in inspect.signature(cls.__init__).parameters.items():
+        if name in _NOT_SETTINGS or par.kind in (par.VAR_POSITIONAL, par.VAR_KEYWORD):
+            continue
+        if par.default is not par.empty and (par.default is None or isinstance(
+                par.default, bool | int | float | str)):
+            out[name] = par.default
+    out.update(given)
     return out
 
 
+def _check_out(args: argparse.Namespace) -> None:
+    """Usage errors about --out before any work is done."""
+    out = args.out
+    if out is None:
+        return
+    if out.exists() and not out.is_dir():
+        args._parser.error(f"--out {out}: exists and is not a folder")
+    taken = [n for n in _OUTPUTS if (out / n).exists()]
+    if taken and not args.overwrite:
+        args._parser.error(f"--out {out}: already holds {', '.join(taken)}; "
+                           "choose another folder or pass --overwrite")
+
+
+def _claim_default_dir(task_name: str, algorithm: str, seed: int) -> Path:
+    """A new folder designs/<task>-<alg>-seed<S>[-k], created here (so that two runs never
+    share one)."""
+    base = Path("designs") / f"{slug(task_name)}-{algorithm.lower()}-seed{seed}"
+    base.parent.mkdir(parents=True, exist_ok=True)
+    out, k = base, 1
+    while True:
+        try:
+            out.mkdir()
+            return out
+        except FileExistsError:
+            k += 1
+            out = base.with_name(f"{base.name}-{k}")
+
+
+def _publish(stage: Path, out: Path) -> list[Path]:
+    """Move the finished files from ``stage`` into ``out``; earlier results of ours in ``out``
+    (all of ``_OUTPUTS``) are removed first, so no stale picture or log stays behind."""
+    out.mkdir(parents=True, exist_ok=True)
+    for name in _OUTPUTS:
+        (out / name).unlink(missing_ok=True)
+    written = []
+    for name in _OUTPUTS:
+        if (stage / name).exists():
+            os.replace(stage / name, out / name)
+            written.append(out / name)
+    return written
+
+
 def run(args: argparse.Namespace) -> int:
-    """Run the optimisation and write the results; returns the exit code."""
+    """Run the optimisation and write the results; returns the exit code.
+
+    The files are written into a hidden staging folder beside the output and moved in
+    at the end, so an interrupted or failed run leaves the output folder as it was.
+    """
     from pymoo.optimize import minimize
 
     from pymoo_sgr.export import save_design, write_cutlist
@@ -138,31 +198,41 @@ def run(args: argparse.Namespace) -> int:
     from pymoo_sgr.task import resolve_task
     from pymoo_sgr.versions import versions
 
+    _check_out(args)
     task = resolve_task(args.task)
     algorithm, info = _algorithm(args)
-    out = _out_dir(args, task.name, info["algorithm"])
-    out.mkdir(parents=True, exist_ok=True)
     problem = SGRProblem(task, threads=args.threads)
-    log = _log_callback(out / "log.csv", args.gen, args.display == "progress")
-    t0 = time.perf_counter()
-    res = minimize(problem, algorithm, ("n_gen", args.gen), seed=args.seed,
-                   verbose=args.display == "table", callback=log)
-    wall = time.perf_counter() - t0
-    design = replace(problem.decode(res.X), meta={
-        **info, "task_spec": str(args.task), "pop_size": args.pop, "n_gen": args.gen,
-        "seed": args.seed, "n_eval": int(res.algorithm.evaluator.n_eval),
-        "wall_time_s": round(wall, 3), "versions": versions(),
-        "command": ("pymoo-sgr " + shlex.join(sys.argv[1:])) if sys.argv[1:] else None,
-    })
-    written = [save_design(design, out / "design.json"), write_cutlist(design, out / "cutlist.csv"),
-               out / "log.csv"]
-    if not args.no_plot:
-        written.append(_plot(design, out / "design.png"))
-    if args.html:
-        from pymoo_sgr.plot import design_html
+    claimed = args.out is None
+    out = args.out or _claim_default_dir(task.name, info["algorithm"], args.seed)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    stage = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".partial", dir=out.parent))
+    written: list[Path] = []
+    try:
+        log = _log_callback(stage / "log.csv", args.gen, args.display == "progress")
+        t0 = time.perf_counter()
+        res = minimize(problem, algorithm, ("n_gen", args.gen), seed=args.seed,
+                       verbose=args.display == "table", callback=log)
+        wall = time.perf_counter() - t0
+        argv = getattr(args, "argv", None)
+        design = replace(problem.decode(res.X), meta={
+            **info, "task_spec": str(args.task), "pop_size": args.pop, "n_gen": args.gen,
+            "seed": args.seed, "n_eval": int(res.algorithm.evaluator.n_eval),
+            "wall_time_s": round(wall, 3), "versions": versions(),
+            "command": "pymoo-sgr " + shlex.join(argv) if argv else None,
+        })
+        save_design(design, stage / "design.json")
+        write_cutlist(design, stage / "cutlist.csv")
+        if not args.no_plot:
+            _plot(design, stage / "design.png")
+        if args.html:
+            from pymoo_sgr.plot import design_html
 
-        design_html(design, out / "design.html")
-        written.append(out / "design.html")
+            design_html(design, stage / "design.html")
+        written = _publish(stage, out)
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
+        if claimed and not written:
+            shutil.rmtree(out, ignore_errors=True)  # the folder this run made, still empty
     print(design.summary())
     print(f"({args.gen} generations of {args.pop}, {info['algorithm']}, seed {args.seed}, "
           f"{wall:.1f} s)")

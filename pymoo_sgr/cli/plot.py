@@ -14,14 +14,14 @@ def register(sub: argparse._SubParsersAction) -> None:
                        "suffix of --out (PNG, SVG, PDF).")
     p.add_argument("design", metavar="DESIGN", type=Path, help="design.json")
     p.add_argument("--out", "-o", type=Path,
-                   help="image file (default: design.png next to DESIGN)")
+                   help="image file (default: DESIGN with the suffix .png)")
     p.add_argument("--log", type=Path, help="also draw this convergence log (log.csv) to "
-                   "convergence.png next to --out")
+                   "<out>_convergence.<suffix> next to --out")
     p.add_argument("--html", action="store_true",
                    help="also write an interactive 3D view (.html next to --out; needs plotly)")
     p.add_argument("--verify", action="store_true",
                    help="re-evaluate the design and fail if the file disagrees")
-    p.set_defaults(func=run)
+    p.set_defaults(func=run, _parser=p)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -31,18 +31,19 @@ def run(args: argparse.Namespace) -> int:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from pymoo_sgr.cli._types import image_path
     from pymoo_sgr.export import load_design
     from pymoo_sgr.plot import plot_convergence, plot_design
 
+    out = image_path(args._parser, args.out or args.design.with_suffix(".png"), "--out")
     design = load_design(args.design, verify=args.verify)
-    out = args.out or args.design.with_name("design.png")
     fig = plot_design(design)
     fig.savefig(out, dpi=120, bbox_inches="tight")
     plt.close(fig)
     written = [out]
     if args.log is not None:
         fig = plot_convergence(args.log)
-        conv = out.with_name("convergence.png")
+        conv = out.with_name(f"{out.stem}_convergence{out.suffix}")
         fig.savefig(conv, dpi=120, bbox_inches="tight")
         plt.close(fig)
         written.append(conv)

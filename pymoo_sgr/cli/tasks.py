@@ -38,7 +38,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "(PNG, SVG or PDF by the suffix of --out).")
     q.add_argument("task", metavar="TASK")
     q.add_argument("--out", "-o", type=Path, help="image file (default <task name>.png)")
-    q.set_defaults(func=_plot)
+    q.set_defaults(func=_plot, _parser=q)
 
 
 def describe(task: Any) -> str:
@@ -94,11 +94,14 @@ def _plot(args: argparse.Namespace) -> int:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from pymoo_sgr.cli._types import image_path, slug
     from pymoo_sgr.plot import plot_task
     from pymoo_sgr.task import resolve_task
 
+    if args.out is not None:
+        image_path(args._parser, args.out, "--out")
     task = resolve_task(args.task)
-    out = args.out or Path(f"{task.name}.png")
+    out = image_path(args._parser, args.out or Path(f"{slug(task.name)}.png"), "--out")
     fig = plot_task(task)
     fig.savefig(out, dpi=120, bbox_inches="tight")
     plt.close(fig)

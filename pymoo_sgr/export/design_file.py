@@ -187,6 +187,7 @@ def design_from_dict(data: Mapping[str, Any], *, verify: bool = False,
             constraints=np.array([r.number(cons, k, f"{p}.constraints") for k in CONSTRAINTS]),
             segment=r.array(c, "segment", p, (2, 3)),
         ))
+    _check_consistent(task, dict(problem), x, psi, configs, r)
     design = Design(
         task=task, x=x, psi=psi, link_lengths=psi[-1].copy(), objectives=obj, G=G,
         penalty=r.number(data, "penalty", ""), configurations=tuple(configs),
@@ -197,16 +198,46 @@ def design_from_dict(data: Mapping[str, Any], *, verify: bool = False,
     return design
 
 
-def _verify(design: Design, r: _Reader) -> None:
+def _problem(task: Any, options: dict[str, Any], r: _Reader) -> Any:
+    """The SGRProblem the design was made with; bad options name ``problem.<key>``."""
     from pymoo_sgr.problem import SGRProblem
 
+    unknown = sorted(set(options) - set(_PROBLEM_OPTIONS))
+    if unknown:
+        raise r.fail(f"problem.{unknown[0]}", f"unknown SGRProblem option (known: "
+                                              f"{', '.join(_PROBLEM_OPTIONS)})")
     try:
-        problem = SGRProblem(design.task, **design.problem)
-    except TypeError as exc:
-        raise r.fail("problem", f"unknown SGRProblem option ({exc})") from exc
-    if design.x.shape != (problem.n_var,):
+        return SGRProblem(task, **options)
+    except SGRError as exc:
+        raise DesignFileError(f"{r.source}: problem.{exc}") from exc
+
+
+#: SGRProblem options a design file may carry (SGRProblem.options).
+_PROBLEM_OPTIONS = ("R", "fixed_in_x", "round_decimals", "full_sweep_at_eps", "sweep_step")
+
+
+def _check_consistent(task: Any, options: dict[str, Any], x: np.ndarray, psi: np.ndarray,
+                      configs: list[Configuration], r: _Reader) -> None:
+    """Cheap checks without evaluating: x fits the task and options, ψ is x's, ε and n̄
+    are node / link numbers of this robot."""
+    problem = _problem(task, options, r)
+    if x.shape != (problem.n_var,):
         raise r.fail("x", f"expected {problem.n_var} values for this task and problem "
-                          f"options, got {design.x.size}")
+                          f"options, got {x.size}")
+    if not np.array_equal(problem.psi_from_x(x), psi):
+        raise r.fail("psi", "does not match x (the same genes laid out as the paper's ψ)")
+    n = task.n_links
+    for i, c in enumerate(configs):
+        if not 2 <= c.eps <= n + 1:
+            raise r.fail(f"configurations[{i}].eps", f"expected a node number 2..{n + 1}, "
+                                                     f"got {c.eps}")
+        if not 1 <= c.n_bar <= n:
+            raise r.fail(f"configurations[{i}].n_bar", f"expected a link number 1..{n}, "
+                                                       f"got {c.n_bar}")
+
+
+def _verify(design: Design, r: _Reader) -> None:
+    problem = _problem(design.task, design.problem, r)
     fresh = problem.decode(design.x)
 
     def same(a: Any, b: Any) -> bool:
