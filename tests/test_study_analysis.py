@@ -411,3 +411,45 @@ def test_real_tiny_runs_end_to_end(tmp_path: Path):
     for png in report.parent.glob("*.png"):
         check_png(png)
     assert len(list(report.parent.glob("*.png"))) == 3
+
+
+# ----------------------------------------------------------------------------- report files
+
+
+def test_report_files_get_the_usual_mode(study: Path):
+    import os
+    import stat
+
+    old = os.umask(0o027)
+    try:
+        report = analyze(study)
+    finally:
+        os.umask(old)
+    modes = {p.name: stat.S_IMODE(p.stat().st_mode) for p in report.parent.iterdir()}
+    assert "report.md" in modes and "ranks.csv" in modes
+    assert modes == dict.fromkeys(modes, 0o640)  # 0o666 & ~umask, not mkstemp's 0o600
+
+
+def test_reanalysis_removes_its_own_stale_files_only(study: Path):
+    import shutil
+
+    out = study / "report"
+    analyze(study)
+    assert (out / "cd_task1.png").is_file()
+    assert (out / "friedman_bonferroni_dunn_task1.csv").is_file()
+    assert (out / "rank_by_setting_task2.png").is_file()
+    mine = {"notes.md": "my notes", "my_data.csv": "a,b\n", "cd_task1.png.bak": "x",
+            "ranks_old.csv": "x"}
+    for name, text in mine.items():
+        (out / name).write_text(text)
+    for sid in (2, 13, 40):  # task 1: only setting 1 left -> not enough data
+        shutil.rmtree(study / "runs" / "paper-1" / f"s{sid:03d}")
+    shutil.rmtree(study / "runs" / "paper-2")  # task 2: no runs -> no figures
+    report = analyze(study)
+    assert "not enough data" in report.read_text()
+    written = {"report.md", "ranks.csv", "best_designs.csv", "top_share.csv", "counts.csv",
+               "friedman.csv", "rank_by_algorithm_task1.png", "rank_by_setting_task1.png"}
+    assert {p.name for p in out.iterdir()} == written | set(mine)
+    for name, text in mine.items():
+        assert (out / name).read_text() == text
+    check_report_links(report)

@@ -360,3 +360,171 @@ def test_custom_setting_objects_are_accepted(tmp_path):
     assert summary.ok
     rec = json.loads(record_path(tmp_path, "paper-1", 101, 1).read_text())
     assert rec["params"] == {"alpha": 0.3, "prob_mut": 0.5} and rec["setting_id"] == 101
+
+
+# ------------------------------------------------------------------------ review fixes
+MINI = {"runs": 1, "pop_size": 10, "n_gen": 2}
+
+
+def mini_spec(**kw) -> StudySpec:
+    return StudySpec(**{"tasks": ["paper:1"], "settings": [1, 13], **MINI, **kw})
+
+
+def test_records_and_manifest_get_the_usual_mode(tmp_path):
+    import stat
+
+    old = os.umask(0o027)
+    try:
+        run_study(tmp_path, mini_spec(settings=[1]), serial=True, progress=False)
+        write_json_atomic(tmp_path / "x.json", {"a": 1})
+    finally:
+        os.umask(old)
+    for p in (tmp_path / "manifest.json", record_path(tmp_path, "paper-1", 1, 1),
+              tmp_path / "x.json"):
+        assert stat.S_IMODE(p.stat().st_mode) == 0o640, p
+
+
+def test_a_study_without_records_takes_a_corrected_spec(tmp_path, monkeypatch):
+    import io
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(runner_mod, "_run", interrupted)
+    with pytest.raises(KeyboardInterrupt):  # killed before its first run finished
+        run_study(tmp_path, mini_spec(runs=5), serial=True, progress=False)
+    monkeypatch.undo()
+    assert read_manifest(tmp_path)["runs"] == 5 and not scan(tmp_path).done
+    stream = io.StringIO()
+    summary = run_study(tmp_path, mini_spec(runs=1), serial=True, progress=False,
+                        stream=stream)
+    assert summary.ok and summary.completed == 2 and read_manifest(tmp_path)["runs"] == 1
+    notes = [line for line in stream.getvalue().splitlines() if "manifest" in line]
+    assert len(notes) == 1 and "no run records" in notes[0] and "runs: 5" in notes[0]
+    with pytest.raises(StoreError, match="runs: 1 in the manifest, 2 now"):  # now it has
+        run_study(tmp_path, mini_spec(runs=2), serial=True, progress=False)
+
+
+def test_a_failed_record_also_locks_the_spec(tmp_path, monkeypatch):
+    def broken(*args, **kwargs):
+        raise RuntimeError("boom")
+
+    monkeypatch.setattr(runner_mod, "_run", broken)
+    spec = mini_spec(settings=[1], max_attempts=1)
+    assert run_study(tmp_path, spec, serial=True, progress=False).failed
+    with pytest.raises(StoreError, match="pop_size: 10 in the manifest, 12 now"):
+        run_study(tmp_path, mini_spec(settings=[1], pop_size=12), serial=True, progress=False)
+
+
+def test_resume_ignores_order_and_task_file_location(tmp_path, capsys):
+    first = tmp_path / "desk.yaml"
+    save_task(paper_task(2), first)
+    study = tmp_path / "study"
+    spec = mini_spec(tasks=["paper:1", str(first)])
+    assert run_study(study, spec, serial=True, progress=False).completed == 4
+    manifest = read_manifest(study)
+    moved = tmp_path / "elsewhere" / "renamed.yaml"
+    moved.parent.mkdir()
+    first.rename(moved)
+    again = run_study(study, mini_spec(tasks=[str(moved), "paper:1"], settings=[13, 1]),
+                      serial=True, progress=False)
+    assert (again.already_done, again.completed, again.ok) == (4, 0, True)
+    assert read_manifest(study) == manifest  # keys and slugs stay the manifest's
+    bigger = mini_spec(tasks=[str(moved), "paper:1"], settings=[13, 1], runs=2)
+    with pytest.raises(StoreError, match="runs: 1 in the manifest, 2 now"):
+        run_study(study, bigger, serial=True, progress=False)
+    save_task(paper_task(3), moved)  # other content: a different study
+    with pytest.raises(StoreError, match=r"tasks: .*manifest"):
+        run_study(study, mini_spec(tasks=[str(moved), "paper:1"]), serial=True,
+                  progress=False)
+    # --resume: the manifest's study, whatever the files are now
+    assert main(["study", "run", str(study), "--resume", "--serial", "--no-progress"]) == 0
+    assert "4/4 runs done (0 in this session" in capsys.readouterr().out
+    assert main(["study", "run", str(study), "--resume", "--max-attempts", "2", "--serial",
+                 "--no-progress"]) == 0
+    assert "4/4 runs done" in capsys.readouterr().out
+
+
+def test_cli_resume_rejects_grid_options_and_needs_a_study(tmp_path, capsys):
+    for extra in (["--runs", "3"], ["--tasks", "paper:1"], ["--settings", "1"],
+                  ["--pop", "10"], ["--gen", "2"], ["--seed", "0"]):
+        with pytest.raises(SystemExit) as e:
+            main(["study", "run", str(tmp_path), "--resume", *extra])
+        assert e.value.code == 2
+        assert f"--resume cannot be combined with {extra[0]}" in capsys.readouterr().err
+    assert main(["study", "run", str(tmp_path), "--resume", "--serial"]) == 1
+    assert "not a study directory" in capsys.readouterr().err
+
+
+def test_a_scheduler_without_workers_says_it_is_waiting(tmp_path, monkeypatch):
+    import io
+    import threading
+    import time
+
+    from distributed import LocalCluster
+
+    monkeypatch.setattr(runner_mod, "WORKER_WAIT_NOTE", 0.3)
+    stream = io.StringIO()
+    with LocalCluster(n_workers=0, threads_per_worker=1, processes=False,
+                      dashboard_address=":0") as cluster:
+        address = cluster.scheduler_address
+        out: dict = {}
+
+        def drive() -> None:
+            out["summary"] = run_study(tmp_path, mini_spec(settings=[1]), scheduler=address,
+                                       progress=False, stream=stream)
+
+        thread = threading.Thread(target=drive, daemon=True)
+        thread.start()
+        try:
+            deadline = time.monotonic() + 20
+            while time.monotonic() < deadline and stream.getvalue().count("waiting") < 2:
+                time.sleep(0.05)
+            notes = [line for line in stream.getvalue().splitlines() if "waiting" in line]
+        finally:
+            cluster.scale(1)  # lets the driver finish either way
+            thread.join(60)
+    assert len(notes) >= 2 and notes[0] == f"study: waiting for workers at {address} ..."
+    assert not thread.is_alive() and out["summary"].ok
+
+
+def test_no_progress_still_prints_messages(tmp_path, flaky):
+    import io
+
+    from pymoo_sgr.study.progress import Progress
+
+    stream = io.StringIO()
+    bar = Progress(4, stream=stream, enabled=False)
+    bar.update(done=4)
+    bar.message("study: note: something")
+    bar.close()
+    assert stream.getvalue() == "study: note: something\n"
+    stream = io.StringIO()
+    run_study(tmp_path, tiny_spec(max_attempts=1), serial=True, progress=False, stream=stream)
+    text = stream.getvalue()
+    assert "run paper-1/s013/r002 failed 1 attempt(s): RuntimeError: boom" in text
+    assert "runs (" not in text  # no progress line
+
+
+@pytest.mark.parametrize("edit, match", [
+    (lambda m: m.pop("runs"), "missing field 'runs'"),
+    (lambda m: m.update(runs="2"), r"runs: expected an integer >= 1, got '2'"),
+    (lambda m: m.update(pop_size=0), r"pop_size: expected an integer >= 1, got 0"),
+    (lambda m: m.update(root_seed=-1), r"root_seed: expected an integer >= 0"),
+    (lambda m: m.pop("n_gen"), "missing field 'n_gen'"),
+    (lambda m: m.update(tasks={}), r"tasks: expected a non-empty list"),
+    (lambda m: m["tasks"][0].pop("slug"), r"tasks\[0\]: missing field 'slug'"),
+    (lambda m: m["tasks"][0].update(slug="../x"), r"tasks\[0\].slug: expected a folder name"),
+    (lambda m: m.update(settings=[]), r"settings: expected a non-empty list"),
+    (lambda m: m["settings"][1].update(id="13"), r"settings\[1\].id: expected an integer"),
+    (lambda m: m["settings"][1].update(id=1), r"settings\[1\].id: 1 appears more than once"),
+])
+def test_a_hand_edited_manifest_is_a_clear_error(tmp_path, edit, match):
+    m = mini_spec().manifest()
+    edit(m)
+    (tmp_path / "manifest.json").write_text(json.dumps(m))
+    for fn in (read_manifest, study_status, lambda d: list(iter_records(d))):
+        with pytest.raises(StoreError, match=match) as e:
+            fn(tmp_path)
+        assert str(tmp_path / "manifest.json") in str(e.value)
+    assert main(["study", "status", str(tmp_path)]) == 1

@@ -7,9 +7,13 @@ import argparse
 import json
 import re
 import sys
+from typing import TYPE_CHECKING
 
 from pymoo_sgr.cli import EXIT_FAILURE, EXIT_OK
 from pymoo_sgr.cli._types import non_negative_int, positive_int
+
+if TYPE_CHECKING:
+    from pymoo_sgr.study import StudySpec
 
 _RANGE = re.compile(r"^(\d+)(?:-(\d+))?$")
 
@@ -30,12 +34,36 @@ def parse_settings(text: str) -> list[int]:
     return ids
 
 
-def _run(args: argparse.Namespace) -> int:
-    from pymoo_sgr.study import StudySpec, run_study
+#: The options that define a study's grid: dest -> (option, default).
+GRID_OPTIONS = {"tasks": ("--tasks", ["paper:1", "paper:2", "paper:3"]),
+                "settings": ("--settings", None), "runs": ("--runs", 50),
+                "pop": ("--pop", 500), "gen": ("--gen", 500), "seed": ("--seed", 0)}
 
-    spec = StudySpec(tasks=args.tasks, settings=args.settings, runs=args.runs,
-                     pop_size=args.pop, n_gen=args.gen, root_seed=args.seed,
-                     max_attempts=args.max_attempts)
+
+def _spec(args: argparse.Namespace) -> StudySpec | None:
+    """The StudySpec of the options (None for ``--resume``: the manifest's study)."""
+    from pymoo_sgr.study import StudySpec, read_manifest
+
+    given = [opt for dest, (opt, _) in GRID_OPTIONS.items() if getattr(args, dest) is not None]
+    if args.resume:
+        if given:
+            args._parser.error(f"--resume cannot be combined with {', '.join(given)}: it runs "
+                               "the study in DIR's manifest as it is")
+        if args.max_attempts is None:
+            return None
+        return StudySpec.from_manifest(read_manifest(args.directory),
+                                       max_attempts=args.max_attempts)
+    value = {dest: default if getattr(args, dest) is None else getattr(args, dest)
+             for dest, (_, default) in GRID_OPTIONS.items()}
+    return StudySpec(tasks=value["tasks"], settings=value["settings"], runs=value["runs"],
+                     pop_size=value["pop"], n_gen=value["gen"], root_seed=value["seed"],
+                     max_attempts=3 if args.max_attempts is None else args.max_attempts)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from pymoo_sgr.study import run_study
+
+    spec = _spec(args)
     summary = run_study(args.directory, spec, workers=args.workers, scheduler=args.scheduler,
                         serial=args.serial, progress=not args.no_progress)
     print(f"study {args.directory}: {summary.done}/{summary.total} runs done "
@@ -83,33 +111,37 @@ def register(sub: argparse._SubParsersAction) -> None:
         "run", help="run or resume a study in DIR",
         description="Run the study in DIR, or resume it: finished runs are skipped; "
                     "failed, half-written and missing runs are (re)run. A resume needs the "
-                    "same options as the first call. Runs on a local dask cluster (one "
-                    "single-threaded worker per core) unless --scheduler or --serial.")
+                    "same grid as the first call (in any order; task files by content), or "
+                    "--resume alone. Runs on a local dask cluster (one single-threaded worker "
+                    "per core) unless --scheduler or --serial.")
     r.add_argument("directory", metavar="DIR", help="the study directory (created if needed)")
-    r.add_argument("--tasks", nargs="+", default=["paper:1", "paper:2", "paper:3"],
+    r.add_argument("--resume", action="store_true",
+                   help="resume the study in DIR's manifest as it is (no grid options)")
+    r.add_argument("--tasks", nargs="+", default=None,
                    metavar="TASK", help="'paper:1'..'paper:3' or task files (.yaml/.json); "
                                         "default: the three paper tasks")
     r.add_argument("--settings", type=parse_settings, default=None, metavar="IDS",
                    help="ids of the paper's settings, e.g. 1,13,47 or 1-12 (default: all "
                         "58: GA 1-12, PSO 13-39, DE 40-57, BBBC 58)")
-    r.add_argument("--runs", type=positive_int, default=50, help="runs per task and setting "
+    r.add_argument("--runs", type=positive_int, default=None, help="runs per task and setting "
                                                               "(default: 50)")
-    r.add_argument("--pop", type=positive_int, default=500, metavar="N",
+    r.add_argument("--pop", type=positive_int, default=None, metavar="N",
                    help="population size N (default: 500)")
-    r.add_argument("--gen", type=positive_int, default=500, metavar="G",
+    r.add_argument("--gen", type=positive_int, default=None, metavar="G",
                    help="generations G (default: 500)")
-    r.add_argument("--seed", type=non_negative_int, default=0,
+    r.add_argument("--seed", type=non_negative_int, default=None,
                    help="root seed of every run's seed (default: 0)")
     r.add_argument("--workers", type=positive_int, default=None, metavar="K",
                    help="workers of the local cluster (default: one per core)")
     r.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="use the existing dask cluster at ADDRESS (tcp://HOST:PORT)")
     r.add_argument("--serial", action="store_true", help="run in this process, without dask")
-    r.add_argument("--max-attempts", type=positive_int, default=3, dest="max_attempts",
+    r.add_argument("--max-attempts", type=positive_int, default=None, dest="max_attempts",
                    help="attempts per run before it is recorded as failed (default: 3)")
     r.add_argument("--no-progress", action="store_true", dest="no_progress",
-                   help="do not print the progress line")
-    r.set_defaults(func=_run)
+                   help="do not print the progress line (notes, warnings and failed runs "
+                        "are still printed on stderr)")
+    r.set_defaults(func=_run, _parser=r)
 
     s = ssub.add_parser("status", help="what DIR holds: done / expected runs, failures",
                         description="Per task × algorithm: done / expected runs, failed, "

@@ -13,9 +13,10 @@ Tables are lists of dicts (no pandas). :func:`analyze` writes the report folder.
 from __future__ import annotations
 
 import csv
+import io
 import math
 import os
-import tempfile
+import re
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from pymoo_sgr.errors import SGRError
+from pymoo_sgr.export._atomic import write_text_atomic
 from pymoo_sgr.study import store
 from pymoo_sgr.study.stats import (
     FriedmanResult,
@@ -477,20 +479,14 @@ def _cell(v: Any) -> str:
 
 
 def write_csv(path: Path, columns: Sequence[str], rows: Iterable[Mapping[str, Any]]) -> Path:
-    """Write ``rows`` (dicts) as CSV, atomically; booleans as Y/N, floats in full precision."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", newline="", encoding="utf-8") as f:
-            w = csv.writer(f)
-            w.writerow(columns)
-            for r in rows:
-                w.writerow([_cell(r.get(c)) for c in columns])
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    """Write ``rows`` (dicts) as CSV, atomically, with the usual file mode (0o666 & ~umask);
+    booleans as Y/N, floats in full precision."""
+    buf = io.StringIO(newline="")
+    w = csv.writer(buf)
+    w.writerow(columns)
+    for r in rows:
+        w.writerow([_cell(r.get(c)) for c in columns])
+    return write_text_atomic(path, buf.getvalue())
 
 
 RANK_COLUMNS = ("task_key", "task_position", "setting_id", "algorithm", "setting_name", "run",
@@ -538,6 +534,24 @@ def _save(fig: Any, path: Path) -> Path:
     return path
 
 
+#: Names of the files :func:`analyze` writes (a re-analysis removes the ones it did not
+#: write this time; any other file in the report folder is left alone).
+REPORT_FILES = re.compile(
+    r"^(report\.md|ranks\.csv|best_designs\.csv|top_share\.csv|counts\.csv|friedman\.csv"
+    r"|friedman_bonferroni_dunn_task\d+\.csv"
+    r"|(rank_by_algorithm|rank_by_setting|cd)_task\d+\.png)$")
+
+
+def _remove_stale(dest: Path, written: set[str]) -> list[Path]:
+    """Delete the report files (:data:`REPORT_FILES`) in ``dest`` not in ``written``."""
+    removed = []
+    for p in sorted(dest.iterdir()):
+        if p.name not in written and REPORT_FILES.match(p.name) and p.is_file():
+            p.unlink()
+            removed.append(p)
+    return removed
+
+
 def analyze(
     directory: str | os.PathLike[str],
     out: str | os.PathLike[str] | None = None,
@@ -550,7 +564,9 @@ def analyze(
     Writes into ``out`` (default DIR/report/): report.md, ranks.csv, best_designs.csv,
     top_share.csv, counts.csv, friedman.csv, friedman_bonferroni_dunn_task<k>.csv per task
     with enough data (k = 1-based task position in the manifest) and PNG figures
-    (rank_by_algorithm_task<k>.png, rank_by_setting_task<k>.png, cd_task<k>.png).
+    (rank_by_algorithm_task<k>.png, rank_by_setting_task<k>.png, cd_task<k>.png). Files
+    of those names that this analysis did not write (left by an earlier one) are deleted,
+    so the folder holds exactly this report; other files in it are kept.
     """
     from pymoo_sgr.plot.study import (
         critical_difference_diagram,
@@ -606,9 +622,8 @@ def analyze(
         figures[k] = figs
     text = render_report(data=data, ranks=ranks, best=best, shares=shares, tests=tests,
                          figures=figures, files=files, alpha=alpha, fraction=fraction)
-    report = dest / "report.md"
-    fd, tmp = tempfile.mkstemp(prefix=".report.md.", suffix=".tmp", dir=dest)
-    with os.fdopen(fd, "w", encoding="utf-8") as f:
-        f.write(text)
-    os.replace(tmp, report)
+    report = write_text_atomic(dest / "report.md", text)
+    written = {report.name, *files.values(), *(f for figs in figures.values()
+                                                for f in figs.values())}
+    _remove_stale(dest, written)
     return report

@@ -30,7 +30,8 @@ class Progress:
 
     Args:
         total: runs in the study. done: runs already finished (not counted in the rate).
-        stream: where to write (default ``sys.stderr``). enabled: False writes nothing.
+        stream: where to write (default ``sys.stderr``). enabled: False hides the progress
+            line (messages are still printed).
         interval: seconds between lines when ``stream`` is not a terminal.
     """
 
@@ -90,9 +91,8 @@ class Progress:
             self._write()
 
     def message(self, text: str) -> None:
-        """Print a message line without garbling the progress line."""
-        if not self.enabled:
-            return
+        """Print a message line (a note, a warning, a failed run) without garbling the
+        progress line. Printed even when the progress line is disabled."""
         if self.tty and self._width:
             self.stream.write("\r" + " " * self._width + "\r")
             self._width = 0

@@ -12,6 +12,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import os
+import sys
 import time
 import traceback
 import uuid
@@ -30,14 +31,16 @@ from . import store
 from .progress import Progress
 from .spec import RunJob, StudySpec, manifest_differences, now_iso, software_versions
 
-__all__ = ["LOG_MAX_ROWS", "THREAD_VARS", "StudySummary", "job_arguments", "local_cluster",
-           "pinned_threads", "run_one", "run_study"]
+__all__ = ["LOG_MAX_ROWS", "THREAD_VARS", "WORKER_WAIT_NOTE", "StudySummary", "job_arguments",
+           "local_cluster", "pinned_threads", "run_one", "run_study"]
 
 #: Convergence-log rows kept per record (always the first and the last generation).
 LOG_MAX_ROWS = 101
 #: Thread-count variables pinned to 1 in local workers (one single-threaded run per core).
 THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
                "NUMBA_NUM_THREADS")
+#: Seconds between the "waiting for workers" notes while a scheduler has no workers.
+WORKER_WAIT_NOTE = 30.0
 
 
 # ------------------------------------------------------------------------ one run
@@ -287,13 +290,21 @@ def _check_workers(client: Any, address: str, progress: Progress) -> None:
     try:
         found = client.run(_worker_versions)
     except Exception as exc:  # noqa: BLE001 - e.g. ModuleNotFoundError on the workers
-        client.close()
         raise SGRError(f"scheduler: the workers at {address!r} cannot run pymoo_sgr "
                        f"({type(exc).__name__}: {exc}); install it there") from None
     ours = _versions()
     for worker, theirs in sorted(found.items()):
         if theirs != ours:
             progress.message(f"study: note: worker {worker} has {theirs}, this driver {ours}")
+
+
+def _wait_for_workers(client: Any, address: str, progress: Progress) -> None:
+    """Block until the scheduler at ``address`` has a worker, saying so every
+    :data:`WORKER_WAIT_NOTE` seconds (the wait itself sleeps; it does not spin)."""
+    while not client.nthreads():
+        progress.message(f"study: waiting for workers at {address} ...")
+        with contextlib.suppress(TimeoutError):  # distributed's WorkerStartTimeoutError
+            client.wait_for_workers(1, timeout=WORKER_WAIT_NOTE)
 
 
 @contextlib.contextmanager
@@ -306,7 +317,12 @@ def _client(workers: int | None, scheduler: str | None, progress: Progress) -> I
         except (OSError, TimeoutError, ValueError) as exc:
             raise SGRError(f"scheduler: cannot connect to {scheduler!r}: {exc}") from None
         cluster = None
-        _check_workers(client, scheduler, progress)
+        try:
+            _wait_for_workers(client, scheduler, progress)
+            _check_workers(client, scheduler, progress)
+        except BaseException:
+            client.close()
+            raise
     else:
         cluster = local_cluster(workers)
         try:
@@ -323,11 +339,7 @@ def _client(workers: int | None, scheduler: str | None, progress: Progress) -> I
                 import bokeh  # noqa: F401
             except ImportError:
                 note = "  (install bokeh>=3.1 to see it)"
-        text = f"study: Dask dashboard: {link}{note}"
-        if progress.enabled:
-            progress.message(text)
-        else:  # the link is printed even without the progress line
-            print(text, file=progress.stream, flush=True)
+        progress.message(f"study: Dask dashboard: {link}{note}")  # even with progress off
         yield client
     finally:
         client.close()
@@ -390,14 +402,20 @@ def run_study(directory: str | os.PathLike[str], spec: StudySpec | None = None, 
     """Run (or resume) the study ``spec`` in ``directory``; returns a :class:`StudySummary`.
 
     Writes ``manifest.json`` on the first call; a later call with the same spec resumes
-    (finished runs are skipped; failed, corrupt and missing runs are run), a different spec
-    is an error naming the differing fields. ``spec=None`` resumes the manifest's study.
+    (finished runs are skipped; failed, corrupt and missing runs are run). "The same" is
+    compared by content: tasks by their content digest (a moved or renamed task file is the
+    same task), settings as a set of ids; the resume then runs the manifest's study (its
+    task keys, slugs and order). A different spec is an error naming the differing fields
+    — unless the directory holds no run file yet (ok, failed or corrupt): then the new spec
+    replaces the manifest, with a note on ``stream``. ``spec=None`` resumes the manifest's
+    study.
 
     Args:
         workers: size of the local cluster (default: one worker per core).
         scheduler: address of an existing dask scheduler (``tcp://HOST:PORT``) instead.
         serial: run in this process, no dask.
-        progress: print the progress line (and the dashboard link) on ``stream`` (stderr).
+        progress: print the progress line on ``stream`` (default stderr); notes, warnings,
+            failed runs and the dashboard link are printed there in any case.
 
     Raises:
         StudySpecError, StoreError: bad spec, different manifest, study locked by another
@@ -417,7 +435,7 @@ def run_study(directory: str | os.PathLike[str], spec: StudySpec | None = None, 
         spec = StudySpec.from_manifest(store.read_manifest(directory))
     directory.mkdir(parents=True, exist_ok=True)
     with store.study_lock(directory):
-        _write_or_check_manifest(directory, spec)
+        spec = _write_or_check_manifest(directory, spec, stream)
         index = store.scan(directory)
         for tmp in index.temp:  # a previous driver died while writing; the lock is ours
             tmp.unlink(missing_ok=True)
@@ -437,15 +455,25 @@ def run_study(directory: str | os.PathLike[str], spec: StudySpec | None = None, 
     return summary
 
 
-def _write_or_check_manifest(directory: Path, spec: StudySpec) -> None:
+def _write_or_check_manifest(directory: Path, spec: StudySpec, stream: TextIO | None
+                             ) -> StudySpec:
+    """Write the manifest or check ``spec`` against it; returns the spec to run (the
+    manifest's, so that records are found under the manifest's slugs)."""
     new = spec.manifest()
-    if not (directory / store.MANIFEST).exists():
-        store.write_json_atomic(directory / store.MANIFEST, new)
-        return
+    path = directory / store.MANIFEST
+    if not path.exists():
+        store.write_json_atomic(path, new)
+        return spec
     old = store.read_manifest(directory)
     diff = manifest_differences(old, new)
-    if diff:
+    if not diff:
+        return StudySpec.from_manifest(old, max_attempts=spec.max_attempts)
+    index = store.scan(directory, load=False)
+    if index.done or index.failed or index.corrupt:
         raise store.StoreError(
             f"{directory}: holds a different study; a resume needs the same spec. "
             "Differences:\n  " + "\n  ".join(diff))
-
+    store.write_json_atomic(path, new)
+    print(f"study: {directory}: no run records yet, so this spec replaces the manifest "
+          f"({'; '.join(diff)})", file=sys.stderr if stream is None else stream, flush=True)
+    return spec

@@ -288,34 +288,73 @@ def _short(items: list[Any], limit: int = 8) -> str:
     return f"[{text}{', ...' if len(items) > limit else ''}] ({len(items)})"
 
 
+def _digest(entry: Any) -> str | None:
+    """The content digest of a manifest task entry (None if it holds no task object)."""
+    task = entry.get("task") if isinstance(entry, Mapping) else None
+    if not isinstance(task, Mapping):
+        return None
+    try:
+        return task_digest(task)
+    except (TypeError, ValueError):
+        return None
+
+
+def _task_differences(a: list[Any], b: list[Any]) -> list[str]:
+    """Tasks compared by content (digest): order, key and file location do not matter."""
+    da = {_digest(t): t for t in a}
+    db = {_digest(t): t for t in b}
+    if None not in da and None not in db and len(da) == len(a) and len(db) == len(b) \
+            and set(da) == set(db):
+        return []
+    key = lambda t: t.get("key") if isinstance(t, Mapping) else t  # noqa: E731
+    only_a = [key(t) for d, t in da.items() if d is None or d not in db]
+    only_b = [key(t) for d, t in db.items() if d is None or d not in da]
+    changed = [k for k in only_a if k in only_b]
+    out = []
+    if changed:
+        out.append(f"tasks: the content of {', '.join(map(repr, changed))} changed")
+    only_a = [k for k in only_a if k not in changed]
+    only_b = [k for k in only_b if k not in changed]
+    if only_a or only_b:
+        out.append(f"tasks: {_short(only_a)} only in the manifest, {_short(only_b)} only now")
+    return out or [f"tasks: {_short([key(t) for t in a])} in the manifest, "
+                   f"{_short([key(t) for t in b])} now"]
+
+
+def _setting_differences(a: list[Any], b: list[Any]) -> list[str]:
+    """Settings compared by id (order does not matter), then name and params."""
+    def by_id(items: list[Any]) -> dict[Any, Any]:
+        return {s.get("id") if isinstance(s, Mapping) else s: s for s in items}
+
+    def order(v: Any) -> tuple[int, int, str]:
+        return (0, v, "") if isinstance(v, int) else (1, 0, str(v))
+
+    sa, sb = by_id(a), by_id(b)
+    if set(sa) != set(sb) or len(sa) != len(a) or len(sb) != len(b):
+        ia = sorted(sa, key=order)
+        ib = sorted(sb, key=order)
+        return [f"settings: ids {_short(ia)} in the manifest, {_short(ib)} now"]
+    changed = sorted((i for i in sa if sa[i] != sb[i]), key=order)
+    return [f"settings: setting(s) {changed} differ (name or params)"] if changed else []
+
+
 def manifest_differences(existing: Mapping[str, Any], new: Mapping[str, Any]) -> list[str]:
     """What differs between two manifests in the fields that define a study.
 
-    ``created`` and ``versions`` are not compared. Returns one line per differing field,
-    e.g. ``"runs: 50 in the manifest, 3 now"``; empty if the studies are the same.
+    Tasks are compared by content (the SHA-256 of their canonical JSON), so a task file
+    that was moved or renamed is the same task; settings as a set of ids (then name and
+    params); the order of either list does not matter. ``created`` and ``versions`` are not
+    compared. Returns one line per differing field, e.g. ``"runs: 50 in the manifest, 3
+    now"``; empty if the studies are the same.
     """
     a = json.loads(json.dumps({k: existing.get(k) for k in SPEC_FIELDS}))
     b = json.loads(json.dumps({k: new.get(k) for k in SPEC_FIELDS}))
     out: list[str] = []
     for k in SPEC_FIELDS:
-        if a[k] == b[k]:
-            continue
         if k == "tasks" and isinstance(a[k], list) and isinstance(b[k], list):
-            ka = [t.get("key") for t in a[k]]
-            kb = [t.get("key") for t in b[k]]
-            if ka != kb:
-                out.append(f"tasks: {_short(ka)} in the manifest, {_short(kb)} now")
-            else:
-                changed = [t["key"] for t, u in zip(a[k], b[k], strict=True) if t != u]
-                out.append(f"tasks: the content of {', '.join(map(repr, changed))} changed")
+            out += _task_differences(a[k], b[k])
         elif k == "settings" and isinstance(a[k], list) and isinstance(b[k], list):
-            ia = [s.get("id") for s in a[k]]
-            ib = [s.get("id") for s in b[k]]
-            if ia != ib:
-                out.append(f"settings: ids {_short(ia)} in the manifest, {_short(ib)} now")
-            else:
-                changed = [s["id"] for s, u in zip(a[k], b[k], strict=True) if s != u]
-                out.append(f"settings: setting(s) {changed} differ (name or params)")
-        else:
+            out += _setting_differences(a[k], b[k])
+        elif a[k] != b[k]:
             out.append(f"{k}: {a[k]!r} in the manifest, {b[k]!r} now")
     return out

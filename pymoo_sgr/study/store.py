@@ -20,7 +20,6 @@ import json
 import math
 import os
 import re
-import secrets
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -29,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from pymoo_sgr.errors import SGRError
+from pymoo_sgr.export._atomic import write_text_atomic
 
 __all__ = [
     "MANIFEST",
@@ -79,22 +79,10 @@ def jsonable(obj: Any) -> Any:
 
 def write_json_atomic(path: str | os.PathLike[str], obj: Any) -> None:
     """Write ``obj`` as JSON to ``path`` atomically (temp file in the same folder + fsync +
-    ``os.replace``). NaN and ±inf are written as null."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    ``os.replace``, then fsync of the folder); the file gets the usual mode
+    (0o666 & ~umask). NaN and ±inf are written as null."""
     text = json.dumps(jsonable(obj), allow_nan=False, ensure_ascii=False) + "\n"
-    tmp = path.parent / f".{path.name}.{secrets.token_hex(6)}{TMP_SUFFIX}"
-    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)  # umask applies
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
+    path = write_text_atomic(path, text)
     _fsync_dir(path.parent)
 
 
@@ -129,7 +117,9 @@ def read_manifest(directory: str | os.PathLike[str]) -> dict[str, Any]:
     """The study's manifest.
 
     Raises:
-        StoreError: if ``DIR/manifest.json`` is missing or not a study manifest.
+        StoreError: if ``DIR/manifest.json`` is missing or not a study manifest, or a field
+            the study needs (tasks, settings, runs, pop_size, n_gen, root_seed) is missing
+            or of the wrong type; the message names the file and the field.
     """
     path = Path(directory) / MANIFEST
     if not path.is_file():
@@ -143,7 +133,71 @@ def read_manifest(directory: str | os.PathLike[str]) -> dict[str, Any]:
     if manifest.get("schema") != 1:
         raise StoreError(f"{path}: unsupported manifest schema {manifest.get('schema')!r} "
                          f"(this version reads schema 1)")
+    _check_manifest(path, manifest)
     return manifest
+
+
+_SLUG = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
+#: The manifest's integer fields and their minimum.
+_MANIFEST_INTS = (("runs", 1), ("pop_size", 1), ("n_gen", 1), ("root_seed", 0))
+
+
+def _field(path: Path, obj: Mapping[str, Any], name: str, where: str = "") -> Any:
+    if name not in obj:
+        raise StoreError(f"{path}: {where + ': ' if where else ''}missing field {name!r}")
+    return obj[name]
+
+
+def _expect(path: Path, ok: bool, name: str, what: str, value: Any) -> None:
+    if not ok:
+        raise StoreError(f"{path}: {name}: expected {what}, got {value!r}")
+
+
+def _is_int(v: Any, minimum: int) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool) and v >= minimum
+
+
+def _entries(path: Path, manifest: Mapping[str, Any], name: str) -> list[dict[str, Any]]:
+    items = _field(path, manifest, name)
+    _expect(path, isinstance(items, list) and len(items) > 0, name, "a non-empty list", items)
+    for i, item in enumerate(items):
+        _expect(path, isinstance(item, dict), f"{name}[{i}]", "an object", item)
+    return items
+
+
+def _check_manifest(path: Path, manifest: Mapping[str, Any]) -> None:
+    """Raise StoreError naming the file and the field if a field the study needs is missing
+    or of the wrong type (tasks, settings, runs, pop_size, n_gen, root_seed)."""
+    for name, minimum in _MANIFEST_INTS:
+        value = _field(path, manifest, name)
+        _expect(path, _is_int(value, minimum), name, f"an integer >= {minimum}", value)
+    slugs: set[str] = set()
+    for i, t in enumerate(_entries(path, manifest, "tasks")):
+        w = f"tasks[{i}]"
+        for name in ("key", "name"):
+            v = _field(path, t, name, w)
+            _expect(path, isinstance(v, str), f"{w}.{name}", "a string", v)
+        slug = _field(path, t, "slug", w)
+        _expect(path, isinstance(slug, str) and bool(_SLUG.match(slug)), f"{w}.slug",
+                "a folder name (letters, digits, '.', '_', '-')", slug)
+        if slug in slugs:
+            raise StoreError(f"{path}: {w}.slug: {slug!r} appears more than once")
+        slugs.add(slug)
+        task = _field(path, t, "task", w)
+        _expect(path, isinstance(task, dict), f"{w}.task", "an object (a task)", task)
+    ids: set[int] = set()
+    for i, s in enumerate(_entries(path, manifest, "settings")):
+        w = f"settings[{i}]"
+        sid = _field(path, s, "id", w)
+        _expect(path, _is_int(sid, 1), f"{w}.id", "an integer >= 1", sid)
+        if sid in ids:
+            raise StoreError(f"{path}: {w}.id: {sid} appears more than once")
+        ids.add(sid)
+        for name in ("algorithm", "name"):
+            v = _field(path, s, name, w)
+            _expect(path, isinstance(v, str), f"{w}.{name}", "a string", v)
+        params = s.get("params", {})
+        _expect(path, isinstance(params, dict), f"{w}.params", "an object", params)
 
 
 def _load(path: Path) -> dict[str, Any] | None:
