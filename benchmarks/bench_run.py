@@ -1,7 +1,7 @@
 """One paper-scale run per algorithm and task (SPEC §10), against a zero-cost problem.
 
     python benchmarks/bench_run.py [--algorithms GA PSO DE BBBC] [--tasks 1 2 3]
-        [--pop 500] [--gen 500] [--seed 1] [--threads 1]
+        [--pop 500] [--gen 500] [--seed 1] [--threads 1] [--repeat 3]
 
 The algorithms run with their paper defaults (DE: best/1); GA rows carry the targets.
 
@@ -88,10 +88,16 @@ ALGORITHMS = {
 }
 
 
-def timed_run(problem: Problem, pop: int, gen: int, seed: int, algorithm: str = "GA"):
-    t = time.perf_counter()
-    res = minimize(problem, ALGORITHMS[algorithm](pop), ("n_gen", gen), seed=seed)
-    return time.perf_counter() - t, res
+def timed_run(problem: Problem, pop: int, gen: int, seed: int, algorithm: str = "GA",
+              repeat: int = 1):
+    """(the shortest wall time of ``repeat`` identical runs, the result): the runs are
+    deterministic, so the minimum is the run least disturbed by the rest of the machine."""
+    best = float("inf")
+    for _ in range(repeat):
+        t = time.perf_counter()
+        res = minimize(problem, ALGORITHMS[algorithm](pop), ("n_gen", gen), seed=seed)
+        best = min(best, time.perf_counter() - t)
+    return best, res
 
 
 def main() -> None:
@@ -101,6 +107,8 @@ def main() -> None:
     ap.add_argument("--pop", type=int, default=500)
     ap.add_argument("--gen", type=int, default=500)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="runs per measurement; the shortest counts (default 3)")
     ap.add_argument("--threads", type=int, default=1,
                     help="numba threads for the evaluation (default 1: one core)")
     ap.add_argument("--no-baseline", action="store_true", help="skip the zero-cost runs")
@@ -110,7 +118,8 @@ def main() -> None:
     args = ap.parse_args()
 
     cores = "one core" if args.threads == 1 else f"evaluation on {args.threads} threads"
-    print(f"N = {args.pop}, G = {args.gen}, seed = {args.seed}, {cores} "
+    print(f"N = {args.pop}, G = {args.gen}, seed = {args.seed}, {cores}, shortest of "
+          f"{args.repeat} runs "
           f"(NUMBA_NUM_THREADS={os.environ['NUMBA_NUM_THREADS']})")
     head = (f"{'alg':>4} | {'task':>4} | {'wall s':>7} | {'zero s':>7} | {'ratio':>5} | "
             f"{'IK':>6} | "
@@ -121,11 +130,12 @@ def main() -> None:
         problem = SGRProblem(paper_task(k), threads=args.threads)
         problem.evaluate(np.random.default_rng(0).uniform(problem.xl, problem.xu,
                                                           (2, problem.n_var)))  # compile
-        wall, res = timed_run(problem, args.pop, args.gen, args.seed, alg)
+        wall, res = timed_run(problem, args.pop, args.gen, args.seed, alg, args.repeat)
         if args.no_baseline:
             zero, ratio = float("nan"), float("nan")
         else:
-            zero, _ = timed_run(ZeroCostProblem(problem), args.pop, args.gen, args.seed, alg)
+            zero, _ = timed_run(ZeroCostProblem(problem), args.pop, args.gen, args.seed, alg,
+                                args.repeat)
             ratio = wall / zero
         ik, lts, und, los, length = res.F
         feas = "yes" if res.CV[0] <= 0 else "no"

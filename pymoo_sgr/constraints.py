@@ -30,6 +30,10 @@ N_G = 9
 #: _steer_hits).
 _SWEEP_MARGIN = 1e-4
 
+#: cm added around the swept sector's bounding box when culling cylinders (see
+#: _sector_candidates).
+_CULL_MARGIN = 1e-6
+
 #: Penalty terms that are rounded up before weighting (g1..g5, SPEC §8).
 _CEILED = np.array([True] * 5 + [False] * 4)
 
@@ -48,6 +52,43 @@ def _stub_hits(qx, qy, qz, ux, uy, uz, length, cyls, cand, n_cand):
         if segment_hits_cylinder(qx, qy, qz, ex, ey, ez, cyls[cand[m]]):
             return True
     return False
+
+
+@njit(cache=True)
+def _sector_candidates(qx, qy, qz, ax, ay, az, bx, by, bz, total, lmin, cyls, cand, n_cand):
+    """Keep the candidates that the swept stubs can touch; returns their number.
+
+    Every swept stub lies in the circular sector from direction a to b (radius lmin), and
+    the sector lies in the quadrilateral q, q + lmin·a, q + lmin·m / cos(total/2), q + lmin·b
+    (m the bisector). A cylinder whose z-range or xy-disc misses that quadrilateral's
+    bounding box (with a margin) cannot be touched by any of them.
+    """
+    half = math.radians(total) / 2.0
+    if half > math.radians(80.0):
+        return n_cand  # the bound grows without limit; keep every candidate
+    mx, my, mz = ax + bx, ay + by, az + bz
+    nm = math.sqrt(mx * mx + my * my + mz * mz)
+    if nm == 0.0:
+        return n_cand
+    f = lmin / (nm * math.cos(half))
+    xs = (qx, qx + lmin * ax, qx + f * mx, qx + lmin * bx)
+    ys = (qy, qy + lmin * ay, qy + f * my, qy + lmin * by)
+    zs = (qz, qz + lmin * az, qz + f * mz, qz + lmin * bz)
+    x0, x1 = min(xs) - _CULL_MARGIN, max(xs) + _CULL_MARGIN
+    y0, y1 = min(ys) - _CULL_MARGIN, max(ys) + _CULL_MARGIN
+    z0, z1 = min(zs) - _CULL_MARGIN, max(zs) + _CULL_MARGIN
+    kept = 0
+    for m in range(n_cand):
+        c = cyls[cand[m]]
+        if z1 < c[CYL_ZTOP] or z0 > c[CYL_ZBOT]:
+            continue
+        dx = max(x0 - c[CYL_X], 0.0, c[CYL_X] - x1)
+        dy = max(y0 - c[CYL_Y], 0.0, c[CYL_Y] - y1)
+        if dx * dx + dy * dy > c[CYL_R] * c[CYL_R]:
+            continue
+        cand[kept] = cand[m]
+        kept += 1
+    return kept
 
 
 @njit(cache=True)
@@ -94,6 +135,10 @@ def _steer_hits(Q, j, d1x, d1y, d1z, sweep, lmin, step, cyls, cand):
         return False
     kx, ky, kz = kx / nk, ky / nk, kz / nk
     total = _acos_deg(ax * bx + ay * by + az * bz)
+    n_cand = _sector_candidates(qx, qy, qz, ax, ay, az, bx, by, bz, total, lmin, cyls, cand,
+                                n_cand)
+    if n_cand == 0:
+        return False
     c, s = math.cos(math.radians(step)), math.sin(math.radians(step))
     v = 1.0 - c
     r00, r01, r02 = kx * kx * v + c, kx * ky * v - kz * s, kx * kz * v + ky * s

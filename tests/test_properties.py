@@ -130,3 +130,58 @@ def test_tip_closest_is_unreachable():
     assert c.eps == 6 and not c.reached
     assert c.constraints[8] == pytest.approx(50.0)
     assert not d.feasible
+
+
+def _steer_hits_brute(Q, j, d1, lmin, step, cyls):
+    """g8 at joint j the plain way: every stub of the sweep against every cylinder."""
+    import math
+
+    from pymoo_sgr.geometry import segment_hits_cylinder
+
+    q = Q[j]
+    a = (q - Q[j - 1]) / np.linalg.norm(q - Q[j - 1])
+
+    def hits(u):
+        e = q + lmin * u
+        return any(segment_hits_cylinder(*q, *e, c) for c in cyls)
+
+    if hits(a):
+        return True
+    b = d1 / np.linalg.norm(d1)
+    k = np.cross(a, b)
+    if np.linalg.norm(k) == 0:
+        return False
+    k = k / np.linalg.norm(k)
+    total = math.degrees(math.acos(min(1.0, max(-1.0, a @ b))))
+    c, s = math.cos(math.radians(step)), math.sin(math.radians(step))
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    Rm = c * np.eye(3) + s * K + (1 - c) * np.outer(k, k)
+    u = a.copy()
+    while math.degrees(math.acos(min(1.0, max(-1.0, u @ a)))) + step <= total:
+        u = Rm @ u
+        if hits(u):
+            return True
+    return False
+
+
+@settings(max_examples=300, deadline=None)
+@given(q=st.tuples(coord, coord, depth), back=st.tuples(coord, coord, coord),
+       fwd=st.tuples(coord, coord, coord), lmin=st.floats(5, 40),
+       cyl=st.lists(st.tuples(st.floats(-60, 60), st.floats(-60, 60), st.floats(2, 25),
+                              st.floats(5, 150)), min_size=1, max_size=6))
+def test_steering_sweep_culling_changes_nothing(q, back, fwd, lmin, cyl):
+    """The kernel culls cylinders the swept sector cannot reach; the plain sweep agrees."""
+    from pymoo_sgr.constraints import _steer_hits
+    from pymoo_sgr.geometry import cylinder_array
+
+    Q = np.array([np.add(q, back), q], dtype=float)
+    assume(np.linalg.norm(Q[1] - Q[0]) > 1e-3 and np.linalg.norm(fwd) > 1e-3)
+    # cylinders near q, so that the sector test matters
+    task_cyls = tuple(Cylinder(x=q[0] + dx, y=q[1] + dy, z_base=150.0, radius=r, height=h)
+                      for dx, dy, r, h in cyl)
+    cyls = cylinder_array(Task(targets=(Target(position=(0.0, 0.0, 1.0)),),
+                               obstacles=task_cyls))
+    d1 = np.asarray(fwd, dtype=float)
+    cand = np.empty(len(cyls), dtype=np.int64)
+    got = _steer_hits(Q, 1, *d1, True, lmin, 3.0, cyls, cand)
+    assert got == _steer_hits_brute(Q, 1, d1, lmin, 3.0, cyls)
