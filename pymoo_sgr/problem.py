@@ -40,10 +40,13 @@ class SGRProblem(Problem):
     Objectives F (minimised, in Rank Partitioning priority order): IK (cm), LtS, UND (%),
     LoS, LEN (cm) — raw, without penalty. Constraints G (≤ 0 feasible): g1..g9 of every
     target, target-major: ``G[:, 9*i + k - 1]`` is g_k of target i (SPEC §7).
-    Extra outputs (``evaluate(X, return_as_dictionary=True)``, or ``pop.get(key)``):
-    ``sgr_eps`` and ``sgr_n_bar`` (N, |t|) 1-based node/link numbers, ``sgr_theta_eps``
-    (N, |t|, 2) deg, ``sgr_l_cut`` (N, |t|) cm, ``sgr_reached`` (N, |t|) bool and the
-    static penalty ``sgr_penalty`` (N,) = R·Σ terms (SPEC §8).
+    Extra outputs: the static penalty ``sgr_penalty`` (N,) = R·Σ terms (SPEC §8), always
+    (the ranking reads it from each individual), and the phenotype ``sgr_eps`` and
+    ``sgr_n_bar`` (N, |t|) 1-based node/link numbers, ``sgr_theta_eps`` (N, |t|, 2) deg,
+    ``sgr_l_cut`` (N, |t|) cm, ``sgr_reached`` (N, |t|) bool — returned by
+    ``evaluate(X, return_as_dictionary=True)``, and stored on a population only when
+    asked for (``Evaluator(evaluate_values_of=["F", "G", "sgr_eps", ...])``; see
+    :meth:`evaluate`).
 
     Options:
         R: static penalty weight (paper: 100).
