@@ -60,23 +60,29 @@ class ZeroCostProblem(Problem):
         out["sgr_penalty"] = np.zeros(n)
 
 
-def original_ga(reference: Path, k: int) -> str | None:
-    """Best and median (by Rank Partitioning) of the original's stored GA runs, if present."""
+def original_runs(reference: Path, k: int, algorithm: str) -> str | None:
+    """Best and median (by Rank Partitioning) of the original's stored runs of one algorithm
+    on task k, if ../shared/reference is present (GA is certain; the other algorithms are the
+    reference's best guess from the stored parameter indices)."""
     path = reference / f"stored_runs_task{k}.npz"
     if not path.exists():
         return None
     from pymoo_sgr.survival import rank_partitioning
 
     d = np.load(path, allow_pickle=True)
-    ga = d["elitist"].astype(bool)
+    mine = d["elitist"].astype(bool) if algorithm == "GA" else (
+        (d["algorithm_guess"] == algorithm) & ~d["elitist"].astype(bool))
+    if not mine.any():
+        return None
     F = np.column_stack([d["ik_raw"] + d["penalty"], d["lts"], d["und"], d["los"],
-                         d["length"]])[ga]
+                         d["length"]])[mine]
     F = F[rank_partitioning(F)]
 
     def fmt(f):
         return f"{f[0]:.2f} / {f[1]:.0f} / {f[2]:.0f}% / {f[3]:.0f} / {f[4]:.2f}"
 
-    return f"original GA ({len(F)} runs, G = 350): best {fmt(F[0])}, median {fmt(F[len(F) // 2])}"
+    return (f"original {algorithm} ({len(F)} runs, G = 350): best {fmt(F[0])}, "
+            f"median {fmt(F[len(F) // 2])}  (IK includes the penalty)")
 
 
 #: Algorithm factories by name (paper defaults; DE as best/1).
@@ -144,8 +150,8 @@ def main() -> None:
         print(f"{alg:>4} | {k:>4} | {wall:7.1f} | {zero:7.1f} | {ratio:5.2f} | "
               f"{ik:6.3f} | {lts:3.0f} | "
               f"{und:3.0f}% | {los:3.0f} | {length:7.2f} | {feas:>4} || {paper}", flush=True)
-    for k in args.tasks:
-        line = original_ga(args.reference, k)
+    for alg, k in ((a, k) for a in args.algorithms for k in args.tasks):
+        line = original_runs(args.reference, k, alg)
         if line:
             print(f"task {k}: {line}")
     print("ratio = wall / the same run on a zero-cost problem of the same shape")
