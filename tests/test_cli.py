@@ -292,3 +292,19 @@ def test_unwritable_output_is_one_clear_error(optimized, tmp_path, capsys):
     code, _, err = run(capsys, "plot", str(optimized / "design.json"), "--out",
                        str(blocker / "x.png"))
     assert code == 1 and "blocker" in err and "Traceback" not in err
+
+
+def test_a_closed_pipe_stops_quietly(monkeypatch, capsys):
+    import os
+
+    r, w = os.pipe()
+    os.close(r)  # the reader is gone, as with `pymoo-sgr tasks show paper:3 | head -1`
+    out = open(w, "w", buffering=1)  # noqa: SIM115 - closed below
+    monkeypatch.setattr(sys, "stdout", out)
+    try:
+        code = main(["tasks", "show", "paper:3"])
+    finally:
+        monkeypatch.undo()
+        out.close()
+    err = capsys.readouterr().err
+    assert code == 1 and "error" not in err and "Traceback" not in err

@@ -7,6 +7,7 @@ and sets ``func`` (``func(args) -> int``). Exit codes: 0 success, 1 failure, 2 u
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Sequence
 
@@ -41,6 +42,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(args.func(args) or 0)
     except SGRError as exc:
         print(f"pymoo-sgr {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_FAILURE
+    except BrokenPipeError:  # e.g. `pymoo-sgr tasks list | head -1`: stop quietly
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # Python's recipe: no second error at exit
         return EXIT_FAILURE
     except OSError as exc:  # a file or folder that cannot be read or written
         where = f"{exc.filename}: " if exc.filename else ""
