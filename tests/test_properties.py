@@ -176,6 +176,11 @@ def test_steering_sweep_culling_changes_nothing(q, back, fwd, lmin, cyl):
 
     Q = np.array([np.add(q, back), q], dtype=float)
     assume(np.linalg.norm(Q[1] - Q[0]) > 1e-3 and np.linalg.norm(fwd) > 1e-3)
+    # a well-defined sweep: the two directions neither (nearly) equal nor opposite. With
+    # a × b at rounding-noise size the rotation axis is not perpendicular to a, and the
+    # plain loop below (like the original's) would never turn far enough to stop.
+    a = (Q[1] - Q[0]) / np.linalg.norm(Q[1] - Q[0])
+    assume(np.linalg.norm(np.cross(a, np.asarray(fwd) / np.linalg.norm(fwd))) > 1e-3)
     # cylinders near q, so that the sector test matters
     task_cyls = tuple(Cylinder(x=q[0] + dx, y=q[1] + dy, z_base=150.0, radius=r, height=h)
                       for dx, dy, r, h in cyl)

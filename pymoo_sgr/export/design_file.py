@@ -30,6 +30,7 @@ import numpy as np
 from pymoo_sgr.design import CONSTRAINTS, Configuration, Design
 from pymoo_sgr.errors import SGRError, TaskError
 from pymoo_sgr.export._atomic import write_text_atomic
+from pymoo_sgr.export._json import jsonable
 from pymoo_sgr.objectives import OBJECTIVES
 
 #: The design-file schema version this package reads and writes.
@@ -39,23 +40,6 @@ _KIND = "pymoo_sgr.design"
 
 class DesignFileError(SGRError, ValueError):
     """A design file that cannot be read: names the file, the field and the problem."""
-
-
-def _plain(v: Any) -> Any:
-    """numpy → JSON-able Python; non-finite floats → None."""
-    if isinstance(v, np.ndarray):
-        return [_plain(e) for e in v.tolist()]
-    if isinstance(v, Mapping):
-        return {str(k): _plain(e) for k, e in v.items()}
-    if isinstance(v, list | tuple):
-        return [_plain(e) for e in v]
-    if isinstance(v, bool | np.bool_):
-        return bool(v)
-    if isinstance(v, int | np.integer):
-        return int(v)
-    if isinstance(v, float | np.floating):
-        return float(v) if math.isfinite(v) else None
-    return v
 
 
 def design_to_dict(design: Design) -> dict[str, Any]:
@@ -71,7 +55,7 @@ def design_to_dict(design: Design) -> dict[str, Any]:
             "nodes": c.nodes, "segment": c.segment,
             "constraints": dict(zip(CONSTRAINTS, c.constraints, strict=True)),
         })
-    return _plain({
+    return jsonable({
         "schema": DESIGN_SCHEMA_VERSION, "kind": _KIND,
         "task": task_to_dict(design.task), "problem": design.problem, "meta": design.meta,
         "x": design.x, "psi": design.psi, "objectives": design.objectives,

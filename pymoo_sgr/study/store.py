@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import contextlib
 import json
-import math
 import os
 import re
 from collections.abc import Iterator, Mapping
@@ -25,10 +24,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from pymoo_sgr.errors import SGRError
 from pymoo_sgr.export._atomic import write_text_atomic
+from pymoo_sgr.export._json import jsonable
 
 __all__ = [
     "MANIFEST",
@@ -59,24 +57,6 @@ class StoreError(SGRError):
 
 
 # ------------------------------------------------------------------------ writing
-def jsonable(obj: Any) -> Any:
-    """``obj`` with numpy scalars/arrays as Python values and NaN/±inf as None."""
-    if isinstance(obj, Mapping):
-        return {str(k): jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return jsonable(obj.tolist())
-    if isinstance(obj, (bool, np.bool_)):
-        return bool(obj)
-    if isinstance(obj, (int, np.integer)):
-        return int(obj)
-    if isinstance(obj, (float, np.floating)):
-        v = float(obj)
-        return v if math.isfinite(v) else None
-    return obj
-
-
 def write_json_atomic(path: str | os.PathLike[str], obj: Any) -> None:
     """Write ``obj`` as JSON to ``path`` atomically (temp file in the same folder + fsync +
     ``os.replace``, then fsync of the folder); the file gets the usual mode
