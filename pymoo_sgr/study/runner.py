@@ -26,10 +26,11 @@ import numpy as np
 
 from pymoo_sgr.algorithms import Setting
 from pymoo_sgr.errors import SGRError
+from pymoo_sgr.versions import versions
 
 from . import store
 from .progress import Progress
-from .spec import RunJob, StudySpec, manifest_differences, now_iso, software_versions
+from .spec import RunJob, StudySpec, manifest_differences, now_iso
 
 __all__ = ["LOG_MAX_ROWS", "THREAD_VARS", "WORKER_WAIT_NOTE", "StudySummary", "job_arguments",
            "local_cluster", "pinned_threads", "run_one", "run_study"]
@@ -46,7 +47,8 @@ WORKER_WAIT_NOTE = 30.0
 # ------------------------------------------------------------------------ one run
 @functools.cache
 def _versions() -> dict[str, str]:
-    return software_versions()
+    """This process's versions (computed once per process)."""
+    return versions()
 
 
 def _error(exc: BaseException) -> dict[str, str]:
@@ -280,15 +282,11 @@ def local_cluster(workers: int | None = None, **kwargs: Any) -> Any:
                             config={"distributed.worker.profile.enabled": False}, **kwargs)
 
 
-def _worker_versions() -> dict[str, str]:
-    return software_versions()
-
-
 def _check_workers(client: Any, address: str, progress: Progress) -> None:
     """Refuse workers that cannot import pymoo_sgr; report versions that differ from ours
     (a different numpy or pymoo may change the runs' numbers)."""
     try:
-        found = client.run(_worker_versions)
+        found = client.run(versions)
     except Exception as exc:  # noqa: BLE001 - e.g. ModuleNotFoundError on the workers
         raise SGRError(f"scheduler: the workers at {address!r} cannot run pymoo_sgr "
                        f"({type(exc).__name__}: {exc}); install it there") from None

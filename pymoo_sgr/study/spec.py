@@ -20,6 +20,7 @@ from typing import Any
 from pymoo_sgr.algorithms import Setting, paper_settings
 from pymoo_sgr.errors import SGRError
 from pymoo_sgr.task import Task, paper_task, resolve_task, task_from_dict, task_to_dict
+from pymoo_sgr.versions import versions
 
 from .seeds import seed_from_hash, task_digest
 
@@ -31,7 +32,6 @@ __all__ = [
     "StudyTask",
     "RunJob",
     "manifest_differences",
-    "software_versions",
 ]
 
 #: The paper's tasks, the default of a study.
@@ -46,14 +46,6 @@ _ALGORITHMS = ("GA", "PSO", "DE", "BBBC")
 
 class StudySpecError(SGRError, ValueError):
     """An invalid study specification (the message names the field)."""
-
-
-def software_versions() -> dict[str, str]:
-    """Versions of pymoo_sgr, pymoo, numpy, numba and python (recorded in manifest and
-    records); see :func:`pymoo_sgr.versions.versions`."""
-    from pymoo_sgr.versions import versions
-
-    return versions()
 
 
 def now_iso() -> str:
@@ -266,7 +258,7 @@ class StudySpec:
                           "params": dict(s.params)} for s in self.settings],
             "runs": self.runs, "pop_size": self.pop_size, "n_gen": self.n_gen,
             "root_seed": self.root_seed,
-            "created": now_iso(), "versions": software_versions(),
+            "created": now_iso(), "versions": versions(),
         }
 
     @classmethod
