@@ -171,14 +171,14 @@ def design_from_dict(data: Mapping[str, Any], *, verify: bool = False,
             constraints=np.array([r.number(cons, k, f"{p}.constraints") for k in CONSTRAINTS]),
             segment=r.array(c, "segment", p, (2, 3)),
         ))
-    _check_consistent(task, dict(problem), x, psi, configs, r)
+    sgr_problem = _check_consistent(task, dict(problem), x, psi, configs, r)
     design = Design(
         task=task, x=x, psi=psi, link_lengths=psi[-1].copy(), objectives=obj, G=G,
         penalty=r.number(data, "penalty", ""), configurations=tuple(configs),
         problem=dict(problem), meta=dict(meta),
     )
     if verify:
-        _verify(design, r)
+        _verify(design, sgr_problem, r)
     return design
 
 
@@ -201,9 +201,9 @@ _PROBLEM_OPTIONS = ("R", "fixed_in_x", "round_decimals", "full_sweep_at_eps", "s
 
 
 def _check_consistent(task: Any, options: dict[str, Any], x: np.ndarray, psi: np.ndarray,
-                      configs: list[Configuration], r: _Reader) -> None:
+                      configs: list[Configuration], r: _Reader) -> Any:
     """Cheap checks without evaluating: x fits the task and options, ψ is x's, ε and n̄
-    are node / link numbers of this robot."""
+    are node / link numbers of this robot. Returns the SGRProblem of the options."""
     problem = _problem(task, options, r)
     if x.shape != (problem.n_var,):
         raise r.fail("x", f"expected {problem.n_var} values for this task and problem "
@@ -218,10 +218,10 @@ def _check_consistent(task: Any, options: dict[str, Any], x: np.ndarray, psi: np
         if not 1 <= c.n_bar <= n:
             raise r.fail(f"configurations[{i}].n_bar", f"expected a link number 1..{n}, "
                                                        f"got {c.n_bar}")
+    return problem
 
 
-def _verify(design: Design, r: _Reader) -> None:
-    problem = _problem(design.task, design.problem, r)
+def _verify(design: Design, problem: Any, r: _Reader) -> None:
     fresh = problem.decode(design.x)
 
     def same(a: Any, b: Any) -> bool:
