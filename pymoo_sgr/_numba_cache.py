@@ -12,6 +12,7 @@ import hashlib
 from pathlib import Path
 
 _KERNEL_MODULES = (
+    "_jit.py",
     "geometry.py",
     "kinematics.py",
     "phenotype.py",

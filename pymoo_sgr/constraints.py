@@ -10,9 +10,7 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-from numba import njit
-
+from ._jit import kernel
 from .geometry import (
     CYL_R,
     CYL_X,
@@ -34,27 +32,24 @@ _SWEEP_MARGIN = 1e-4
 #: _sector_candidates).
 _CULL_MARGIN = 1e-6
 
-#: Penalty terms that are rounded up before weighting (g1..g5, SPEC §8).
-_CEILED = np.array([True] * 5 + [False] * 4)
 
-
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _acos_deg(x):
     """acos in degrees of a cosine, clamped to [-1, 1] (the real part of MATLAB's acosd)."""
     return math.degrees(math.acos(min(1.0, max(-1.0, x))))
 
 
-@njit(cache=True)
+@kernel
 def _stub_hits(qx, qy, qz, ux, uy, uz, length, cyls, cand, n_cand):
     """True if the stub q → q + length·u touches one of the candidate cylinders."""
     ex, ey, ez = qx + length * ux, qy + length * uy, qz + length * uz
     for m in range(n_cand):
-        if segment_hits_cylinder(qx, qy, qz, ex, ey, ez, cyls[cand[m]]):
+        if segment_hits_cylinder(qx, qy, qz, ex, ey, ez, cyls, cand[m]):
             return True
     return False
 
 
-@njit(cache=True)
+@kernel
 def _sector_candidates(qx, qy, qz, ax, ay, az, bx, by, bz, total, lmin, cyls, cand, n_cand):
     """Keep the candidates that the swept stubs can touch; returns their number.
 
@@ -79,19 +74,19 @@ def _sector_candidates(qx, qy, qz, ax, ay, az, bx, by, bz, total, lmin, cyls, ca
     z0, z1 = min(zs) - _CULL_MARGIN, max(zs) + _CULL_MARGIN
     kept = 0
     for m in range(n_cand):
-        c = cyls[cand[m]]
-        if z1 < c[CYL_ZTOP] or z0 > c[CYL_ZBOT]:
+        c = cand[m]
+        if z1 < cyls[c, CYL_ZTOP] or z0 > cyls[c, CYL_ZBOT]:
             continue
-        dx = max(x0 - c[CYL_X], 0.0, c[CYL_X] - x1)
-        dy = max(y0 - c[CYL_Y], 0.0, c[CYL_Y] - y1)
-        if dx * dx + dy * dy > c[CYL_R] * c[CYL_R]:
+        dx = max(x0 - cyls[c, CYL_X], 0.0, cyls[c, CYL_X] - x1)
+        dy = max(y0 - cyls[c, CYL_Y], 0.0, cyls[c, CYL_Y] - y1)
+        if dx * dx + dy * dy > cyls[c, CYL_R] * cyls[c, CYL_R]:
             continue
         cand[kept] = cand[m]
         kept += 1
     return kept
 
 
-@njit(cache=True)
+@kernel
 def _steer_hits(Q, j, d1x, d1y, d1z, sweep, lmin, step, cyls, cand):
     """g8 at joint j (0-based node index): does the steering stub touch an obstacle?
 
@@ -104,11 +99,10 @@ def _steer_hits(Q, j, d1x, d1y, d1z, sweep, lmin, step, cyls, cand):
     # candidate obstacles: a stub of length lmin reaches only cylinders within lmin + r
     n_cand = 0
     for k in range(cyls.shape[0]):
-        c = cyls[k]
-        if qz + lmin < c[CYL_ZTOP] - 1e-9 or qz - lmin > c[CYL_ZBOT] + 1e-9:
+        if qz + lmin < cyls[k, CYL_ZTOP] - 1e-9 or qz - lmin > cyls[k, CYL_ZBOT] + 1e-9:
             continue
-        ox, oy = qx - c[CYL_X], qy - c[CYL_Y]
-        lim = c[CYL_R] + lmin
+        ox, oy = qx - cyls[k, CYL_X], qy - cyls[k, CYL_Y]
+        lim = cyls[k, CYL_R] + lmin
         if ox * ox + oy * oy > lim * lim * (1.0 + 1e-12) + 1e-9:
             continue
         cand[n_cand] = k
@@ -163,7 +157,7 @@ def _steer_hits(Q, j, d1x, d1y, d1z, sweep, lmin, step, cyls, cand):
     return False
 
 
-@njit(cache=True)
+@kernel
 def config_constraints(P, Q, lens, ph, t, b, cyls, bounds, lmin, zlim, full_sweep, step,
                        cand, g):
     """Write g1..g9 (9,) of one configuration into ``g``.
@@ -214,11 +208,16 @@ def config_constraints(P, Q, lens, ph, t, b, cyls, bounds, lmin, zlim, full_swee
     g[8] = ph[6]
 
 
-def static_penalty(G: np.ndarray, R: float = 100.0) -> np.ndarray:
-    """The paper's static penalty R·Σ terms, term = ceil(g) for g1..g5 and g for g6..g9.
+@kernel
+def penalty_terms(g):
+    """Σ of the paper's static-penalty terms over the configurations of one individual.
 
-    G: (N, 9·|t|) laid out target-major. Returns (N,).
+    g: (|t|, 9) g1..g9 per target; term = ceil(g) for g1..g5 and g for g6..g9 (negative
+    values count as 0). The static penalty is R times this sum (SPEC §8).
     """
-    Gt = np.maximum(G.reshape(G.shape[0], -1, N_G), 0.0)
-    terms = np.where(_CEILED, np.ceil(Gt), Gt)
-    return R * terms.sum(axis=(1, 2))
+    total = 0.0
+    for k in range(g.shape[0]):
+        for m in range(N_G):
+            v = max(g[k, m], 0.0)
+            total += math.ceil(v) if m < 5 else v
+    return total

@@ -137,11 +137,11 @@ class Design:
         return "\n".join(lines)
 
 
-def decode_design(task: Task, x: np.ndarray, psi: np.ndarray, ev: Evaluation, F: np.ndarray,
-                  G: np.ndarray, penalty: float, ends: np.ndarray,
-                  problem: dict[str, Any] | None = None) -> Design:
+def decode_design(task: Task, x: np.ndarray, psi: np.ndarray, ev: Evaluation,
+                  ends: np.ndarray, problem: dict[str, Any] | None = None) -> Design:
     """Assemble a Design from a one-individual Evaluation (used by SGRProblem.decode)."""
     n, T = task.n_links, task.n_targets
+    F, G, penalty = ev.F[0], ev.G[0], float(ev.penalty[0])
     lens = psi[-1]
     configs = []
     for i in range(T):

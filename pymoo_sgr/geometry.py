@@ -1,9 +1,9 @@
-"""Geometry primitives: point–segment distance, segment–cylinder test, orientation segments.
+"""Geometry primitives: segment–cylinder tests and the targets' orientation segments.
 
 The scalar primitives are numba kernels used by the batched evaluation; they are plain
 functions of floats so that objectives, constraints, plots and export share one source.
-Cylinders are passed as rows ``(x, y, z_top, z_bottom, r)`` with z_top = z_base − height
-(z points down, SPEC §1).
+Cylinders are rows ``(x, y, z_top, z_bottom, r)`` of an (|o|, 5) array, with
+z_top = z_base − height (z points down, SPEC §1).
 """
 
 from __future__ import annotations
@@ -11,8 +11,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from ._jit import kernel
 from .task.model import Task
 
 #: Column layout of the obstacle array used by the kernels.
@@ -25,32 +25,18 @@ def cylinder_array(task: Task) -> np.ndarray:
     return np.array(rows, dtype=np.float64).reshape(-1, 5)
 
 
-@njit(cache=True, inline="always")
-def point_segment_distance(px, py, pz, ax, ay, az, bx, by, bz):
-    """Distance from point p to segment a→b (closest point clamped to the segment)."""
-    ux, uy, uz = bx - ax, by - ay, bz - az
-    wx, wy, wz = px - ax, py - ay, pz - az
-    uu = ux * ux + uy * uy + uz * uz
-    s = 0.0
-    if uu > 0.0:
-        s = (wx * ux + wy * uy + wz * uz) / uu
-        if s < 0.0:
-            s = 0.0
-        elif s > 1.0:
-            s = 1.0
-    dx, dy, dz = wx - s * ux, wy - s * uy, wz - s * uz
-    return math.sqrt(dx * dx + dy * dy + dz * dz)
+@kernel
+def segment_hits_cylinder(ax, ay, az, bx, by, bz, cyls, k):
+    """True if segment a→b touches the vertical cylinder ``cyls[k]`` (SPEC §7).
 
-
-@njit(cache=True)
-def segment_hits_cylinder(ax, ay, az, bx, by, bz, cyl):
-    """True if segment a→b touches the vertical cylinder ``cyl`` (SPEC §7).
+    The cylinder is given by the array and its row number, not as a row view (a view
+    costs numba reference counting wherever that is on).
 
     Discard if both ends lie beyond the same z-end; clip to the cylinder's z-range; hit
     if the clipped segment's xy-projection comes within r of the axis (touching counts).
     """
-    ztop = cyl[CYL_ZTOP]
-    zbot = cyl[CYL_ZBOT]
+    ztop = cyls[k, CYL_ZTOP]
+    zbot = cyls[k, CYL_ZBOT]
     if (az < ztop and bz < ztop) or (az > zbot and bz > zbot):
         return False
     s0 = 0.0
@@ -69,10 +55,10 @@ def segment_hits_cylinder(ax, ay, az, bx, by, bz, cyl):
             return False
     dx = bx - ax
     dy = by - ay
-    px = ax + s0 * dx - cyl[CYL_X]
-    py = ay + s0 * dy - cyl[CYL_Y]
-    qx = ax + s1 * dx - cyl[CYL_X]
-    qy = ay + s1 * dy - cyl[CYL_Y]
+    px = ax + s0 * dx - cyls[k, CYL_X]
+    py = ay + s0 * dy - cyls[k, CYL_Y]
+    qx = ax + s1 * dx - cyls[k, CYL_X]
+    qy = ay + s1 * dy - cyls[k, CYL_Y]
     ex, ey = qx - px, qy - py
     ee = ex * ex + ey * ey
     s = 0.0
@@ -84,21 +70,20 @@ def segment_hits_cylinder(ax, ay, az, bx, by, bz, cyl):
             s = 1.0
     cx = px + s * ex
     cy = py + s * ey
-    r = cyl[CYL_R]
+    r = cyls[k, CYL_R]
     return cx * cx + cy * cy <= r * r
 
 
-@njit(cache=True)
+@kernel
 def segment_hits_any(ax, ay, az, bx, by, bz, cyls, reach):
     """True if segment a→b touches any cylinder; ``reach`` ≥ its length (for culling)."""
     for k in range(cyls.shape[0]):
-        c = cyls[k]
         # cull: every point of the segment lies within `reach` of a
-        ox, oy = ax - c[CYL_X], ay - c[CYL_Y]
-        lim = c[CYL_R] + reach
+        ox, oy = ax - cyls[k, CYL_X], ay - cyls[k, CYL_Y]
+        lim = cyls[k, CYL_R] + reach
         if ox * ox + oy * oy > lim * lim * (1.0 + 1e-12) + 1e-9:
             continue
-        if segment_hits_cylinder(ax, ay, az, bx, by, bz, c):
+        if segment_hits_cylinder(ax, ay, az, bx, by, bz, cyls, k):
             return True
     return False
 

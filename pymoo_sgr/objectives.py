@@ -9,8 +9,7 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-from numba import njit
+from ._jit import kernel
 
 #: Objective names in SGRProblem's column order (the paper's priority order).
 OBJECTIVES: tuple[str, ...] = ("IK", "LtS", "UND", "LoS", "LEN")
@@ -18,7 +17,7 @@ OBJECTIVES: tuple[str, ...] = ("IK", "LtS", "UND", "LoS", "LEN")
 _SIGN_TOL = 1e-9  # rad: angle differences below this count as zero (SPEC §6)
 
 
-@njit(cache=True, inline="always")
+@kernel(inline="always")
 def _sign_tol(x):
     if x > _SIGN_TOL:
         return 1
@@ -27,7 +26,7 @@ def _sign_tol(x):
     return 0
 
 
-@njit(cache=True)
+@kernel
 def undulation(Q, eps):
     """und_i of one configuration from its phenotype nodes Q (n+1, 3) and 1-based ε.
 
@@ -60,23 +59,33 @@ def undulation(Q, eps):
     return changes / 2.0 / (m - 3)
 
 
-def round_half_away(x: np.ndarray) -> np.ndarray:
-    """Round to the nearest integer, halves away from zero (MATLAB's ``round``)."""
-    return np.sign(x) * np.floor(np.abs(x) + 0.5)
+@kernel
+def objective_row(ph, und, lens, out):
+    """The objectives (IK, LtS, UND, LoS, LEN) of one individual, into ``out`` (5,).
 
-
-def aggregate(ik, eps, nbar, lcut, und, lens) -> np.ndarray:
-    """The objective matrix F (N, 5) from per-configuration phenotype arrays (N, |t|).
-
-    lens is (N, n). LEN_i = Σ_{j<n̄_i} l_j + l_n̄,i, and LEN = max_i LEN_i.
+    ph: (|t|, 8) its phenotype rows (see ``phenotype.phenotype``: ε, IK_i, .., n̄, l_n̄, ..);
+    und: (|t|,) und_i; lens: (n,) link lengths. IK and UND are means over the targets
+    (UND as a percentage rounded half away from zero, like MATLAB's ``round``);
+    LEN_i = Σ_{j<n̄_i} l_j + l_n̄,i, and LEN = max_i LEN_i. Sums run in target order.
     """
-    n = lens.shape[1]
-    csum = np.concatenate([np.zeros((lens.shape[0], 1)), np.cumsum(lens, axis=1)], axis=1)
-    before = np.take_along_axis(csum, np.clip(nbar - 1, 0, n), axis=1)
-    F = np.empty((ik.shape[0], 5))
-    F[:, 0] = ik.mean(axis=1)
-    F[:, 1] = (eps - 1).sum(axis=1)
-    F[:, 2] = round_half_away(100.0 * und.mean(axis=1))
-    F[:, 3] = (nbar - eps + 1).sum(axis=1)
-    F[:, 4] = (before + lcut).max(axis=1)
-    return F
+    T = ph.shape[0]
+    ik = 0.0
+    lts = 0.0
+    u = 0.0
+    los = 0.0
+    longest = -math.inf
+    for k in range(T):
+        eps, nbar = ph[k, 0], ph[k, 4]
+        ik += ph[k, 1]
+        lts += eps - 1.0
+        u += und[k]
+        los += nbar - eps + 1.0
+        before = 0.0
+        for j in range(int(nbar) - 1):
+            before += lens[j]
+        longest = max(longest, before + ph[k, 5])
+    out[0] = ik / T
+    out[1] = lts
+    out[2] = math.floor(100.0 * (u / T) + 0.5)  # ≥ 0, so half away from zero
+    out[3] = los
+    out[4] = longest

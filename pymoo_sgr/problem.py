@@ -7,13 +7,13 @@ from typing import Any
 import numpy as np
 from pymoo.core.problem import Problem
 
-from .constraints import N_G, static_penalty
+from .constraints import N_G
 from .design import Design, decode_design
 from .errors import SGRError
 from .evaluate import Evaluation, evaluate_population
 from .geometry import cylinder_array, orientation_segments
 from .kinematics import rotation_xy
-from .objectives import OBJECTIVES, aggregate
+from .objectives import OBJECTIVES
 from .task import Task, resolve_task, validate_task
 
 
@@ -115,6 +115,12 @@ class SGRProblem(Problem):
             lo[1:2 * T:2, 0] = hi[1:2 * T:2, 0] = fy
         self._psi_lo = lo
         self._in_x = np.ones_like(self._psi_fixed) if self.fixed_in_x else ~self._psi_fixed
+        # the kernel's map of ψ to the columns of x (−1: the fixed value from _psi_lo),
+        # and the trivial map for a flattened ψ
+        self._src_x = np.full(lo.shape, -1, dtype=np.int64)
+        self._src_x[self._in_x] = np.arange(int(self._in_x.sum()))
+        self._src_psi = np.arange(lo.size, dtype=np.int64).reshape(lo.shape)
+        self._length_cols = self._src_x[-1]
         super().__init__(
             n_var=int(self._in_x.sum()),
             n_obj=len(OBJECTIVES),
@@ -160,17 +166,21 @@ class SGRProblem(Problem):
         return psi[..., self._in_x].copy()
 
     # --- evaluation --------------------------------------------------------------------
-    def evaluate_psi(self, psi: np.ndarray, nodes: bool = True) -> Evaluation:
-        """Per-configuration results for a stack of ψ (N, 2|t|+1, n) (see ``Evaluation``;
-        ``nodes=False`` leaves ``Evaluation.nodes`` None, which saves memory traffic)."""
-        T = self.n_targets
-        ang = np.stack([psi[:, 0:2 * T:2, :], psi[:, 1:2 * T:2, :]], axis=-1)
+    def _run(self, x: np.ndarray, src: np.ndarray, nodes: bool) -> Evaluation:
         return evaluate_population(
-            ang, psi[:, -1, :], self._targets, self._ends, self._cyls, self._home_p,
-            self._home_R, self._bounds, self.task.length_bounds[0], self._zlim,
+            x, src, self._psi_lo, self._targets, self._ends, self._cyls, self._home_p,
+            self._home_R, self._bounds, self.task.length_bounds[0], self._zlim, R=self.R,
             round_decimals=self.round_decimals, full_sweep=self.full_sweep_at_eps,
             sweep_step=self.sweep_step, store_nodes=nodes, threads=self.threads,
         )
+
+    def evaluate_psi(self, psi: np.ndarray, nodes: bool = True) -> Evaluation:
+        """Every result (see ``Evaluation``) for a stack of ψ (N, 2|t|+1, n), first-joint
+        angles as given; ``nodes=False`` leaves ``Evaluation.nodes`` None."""
+        psi = np.asarray(psi, dtype=float)
+        if psi.ndim != 3 or psi.shape[1:] != self._psi_lo.shape:
+            raise SGRError(f"psi: expected shape (N, *{self._psi_lo.shape}), got {psi.shape}")
+        return self._run(psi.reshape(psi.shape[0], -1), self._src_psi, nodes)
 
     #: dtypes of the extra outputs; pymoo's ``evaluate`` casts every output to float64
     _OUT_DTYPES = {"sgr_eps": np.int64, "sgr_n_bar": np.int64, "sgr_reached": bool}
@@ -198,20 +208,21 @@ class SGRProblem(Problem):
                     res[key] = res[key].astype(dtype)
         return res
 
-    def _check_x(self, x: np.ndarray) -> np.ndarray:
-        """ψ of x (N, n_var), after checking that x is finite with positive lengths."""
+    def _check_x(self, x: np.ndarray) -> None:
+        """Check that x (N, n_var) is finite with positive link lengths."""
+        if x.ndim != 2 or x.shape[1] != self.n_var:
+            raise SGRError(f"x: expected shape ({self.n_var},) or (N, {self.n_var}), "
+                           f"got {x.shape}")
         if not np.isfinite(x).all():
             bad = ~np.isfinite(x)
             i, j = np.argwhere(bad)[0]
             raise SGRError(f"x[{i}, {j}]: not a finite number ({x[i, j]!r}); "
                            f"{int(bad.sum())} such entries in the population")
-        psi = self.psi_from_x(x)
-        psi_len = psi[:, -1, :]
-        if not (psi_len > 0).all():
-            i, j = np.argwhere(psi_len <= 0)[0]
-            raise SGRError(f"x[{i}]: link length l_{j + 1} = {psi_len[i, j]!r} cm is not "
+        lens = x[:, self._length_cols]
+        if not (lens > 0).all():
+            i, j = np.argwhere(lens <= 0)[0]
+            raise SGRError(f"x[{i}]: link length l_{j + 1} = {lens[i, j]!r} cm is not "
                            "positive")
-        return psi
 
     @property
     def options(self) -> dict[str, Any]:
@@ -221,18 +232,11 @@ class SGRProblem(Problem):
                 "round_decimals": self.round_decimals,
                 "full_sweep_at_eps": self.full_sweep_at_eps, "sweep_step": self.sweep_step}
 
-    def _objectives(self, psi: np.ndarray, nodes: bool = True
-                    ) -> tuple[Evaluation, np.ndarray, np.ndarray, np.ndarray]:
-        """(evaluation, F (N, 5), G (N, 9·|t|), static penalty (N,)) of ψ (N, 2|t|+1, n)."""
-        ev = self.evaluate_psi(psi, nodes=nodes)
-        F = aggregate(ev.ik, ev.eps, ev.nbar, ev.l_cut, ev.und, psi[:, -1, :])
-        G = ev.g.reshape(psi.shape[0], -1)
-        return ev, F, G, static_penalty(G, self.R)
-
     def _evaluate(self, x: np.ndarray, out: dict, *args: Any, **kwargs: Any) -> None:
         x = np.atleast_2d(np.asarray(x, dtype=float))
-        psi = self._check_x(x)
-        ev, out["F"], out["G"], out["sgr_penalty"] = self._objectives(psi, nodes=False)
+        self._check_x(x)
+        ev = self._run(x, self._src_x, nodes=False)
+        out["F"], out["G"], out["sgr_penalty"] = ev.F, ev.G, ev.penalty
         if not getattr(self, "_phenotype_out", True):
             return
         out["sgr_eps"] = ev.eps
@@ -247,7 +251,7 @@ class SGRProblem(Problem):
         if x.ndim != 1:
             raise SGRError(f"x: decode takes one decision vector ({self.n_var},), "
                            f"got shape {x.shape}")
-        psi = self._check_x(x[None])[0]
-        ev, F, G, pen = self._objectives(psi[None])
-        return decode_design(self.task, x, psi, ev, F[0], G[0], float(pen[0]), self._ends,
+        self._check_x(x[None])
+        ev = self._run(x[None], self._src_x, nodes=True)
+        return decode_design(self.task, x, self.psi_from_x(x), ev, self._ends,
                              problem=self.options)

@@ -207,3 +207,34 @@ def test_threads_give_bit_identical_results(k):
 def test_threads_validated(bad):
     with pytest.raises(SGRError, match="threads: expected an integer >= 1 or 'auto'"):
         SGRProblem(paper_task(1), threads=bad)
+
+
+@pytest.mark.parametrize("k", [1, 3])
+def test_objectives_and_penalty_from_the_configurations(k):
+    """The kernel's F and penalty are the SPEC's aggregates of its per-target results."""
+    p = SGRProblem(paper_task(k))
+    X = _random_x(p, 60, seed=k)
+    ev = p.evaluate_psi(p.psi_from_x(X), nodes=False)
+    out = p.evaluate(X, return_as_dictionary=True)
+    np.testing.assert_array_equal(out["F"], ev.F)
+    np.testing.assert_array_equal(out["G"], ev.G)
+    np.testing.assert_allclose(ev.F[:, 0], ev.ik.mean(axis=1), rtol=1e-14)
+    np.testing.assert_array_equal(ev.F[:, 1], (ev.eps - 1).sum(axis=1))
+    und = 100.0 * ev.und.mean(axis=1)
+    frac = und - np.floor(und)
+    clear = np.abs(frac - 0.5) > 1e-9  # halves are decided by the summation order
+    np.testing.assert_array_equal(ev.F[clear, 2], np.floor(und[clear] + 0.5))
+    np.testing.assert_array_equal(ev.F[:, 3], (ev.nbar - ev.eps + 1).sum(axis=1))
+    lens = p.psi_from_x(X)[:, -1, :]
+    before = np.array([[lens[i, :nb - 1].sum() for nb in row] for i, row in enumerate(ev.nbar)])
+    np.testing.assert_allclose(ev.F[:, 4], (before + ev.l_cut).max(axis=1), rtol=1e-14)
+    Gt = np.maximum(ev.g, 0.0)
+    terms = np.ceil(Gt[..., :5]).sum(axis=(1, 2)) + Gt[..., 5:].sum(axis=(1, 2))
+    np.testing.assert_allclose(ev.penalty, p.R * terms, rtol=1e-13)
+    assert np.any(ev.penalty > 0)
+
+
+def test_evaluate_psi_checks_its_shape(problem1):
+    psi = problem1.psi_from_x(_random_x(problem1, 3))
+    with pytest.raises(SGRError, match="psi: expected shape"):
+        problem1.evaluate_psi(psi[0])

@@ -143,7 +143,7 @@ def _steer_hits_brute(Q, j, d1, lmin, step, cyls):
 
     def hits(u):
         e = q + lmin * u
-        return any(segment_hits_cylinder(*q, *e, c) for c in cyls)
+        return any(segment_hits_cylinder(*q, *e, cyls, k) for k in range(len(cyls)))
 
     if hits(a):
         return True
