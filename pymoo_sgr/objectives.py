@@ -26,6 +26,30 @@ def _sign_tol(x):
     return 0
 
 
+@kernel(inline="always")
+def _turn_sign(px, py, qx, qy):
+    """sign, with the ±1e-9 rad dead band, of atan2(py, px) − atan2(qy, qx): the SPEC's
+    bending direction between the 2-D projections p and q of two consecutive links.
+
+    Where the two directions are clearly apart (at least 1e-6 rad, or 90° and more) the
+    sign of the difference follows from half-planes and the cross product, which is exact
+    there; otherwise (nearly parallel, a zero component, tiny vectors) the two atan2 are
+    computed as the SPEC says. Same result either way, without most atan2 calls.
+    """
+    pp = px * px + py * py
+    qq = qx * qx + qy * qy
+    if px != 0.0 and py != 0.0 and qx != 0.0 and qy != 0.0 and pp > 1e-100 and qq > 1e-100:
+        cross = qx * py - qy * px  # |p||q|·sin(α − β)
+        dot = px * qx + py * qy
+        if dot <= 0.0 or cross * cross > 1e-12 * pp * qq:
+            p_up, q_up = py > 0.0, qy > 0.0
+            if p_up != q_up:  # α ∈ (0, π) and β ∈ (−π, 0), or the other way
+                return 1 if p_up else -1
+            if cross != 0.0:  # same half-plane: α − β ∈ (−π, π) has the sign of sin
+                return 1 if cross > 0.0 else -1
+    return _sign_tol(math.atan2(py, px) - math.atan2(qy, qx))
+
+
 @kernel
 def undulation(Q, eps):
     """und_i of one configuration from its phenotype nodes Q (n+1, 3) and 1-based ε.
@@ -47,8 +71,8 @@ def undulation(Q, eps):
         wx = Q[j + 2, 0] - Q[j + 1, 0]
         wy = Q[j + 2, 1] - Q[j + 1, 1]
         wz = Q[j + 2, 2] - Q[j + 1, 2]
-        sx = _sign_tol(math.atan2(vz, vy) - math.atan2(wz, wy))
-        sy = _sign_tol(math.atan2(vx, vz) - math.atan2(wx, wz))
+        sx = _turn_sign(vy, vz, wy, wz)  # atan2(vz, vy) − atan2(wz, wy)
+        sy = _turn_sign(vz, vx, wz, wx)  # atan2(vx, vz) − atan2(wx, wz)
         if j > 0:
             if sx != psx:
                 changes += 1

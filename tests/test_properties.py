@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, assume, given, settings
@@ -190,3 +192,31 @@ def test_steering_sweep_culling_changes_nothing(q, back, fwd, lmin, cyl):
     cand = np.empty(len(cyls), dtype=np.int64)
     got = _steer_hits(Q, 1, *d1, True, lmin, 3.0, cyls, cand)
     assert got == _steer_hits_brute(Q, 1, d1, lmin, 3.0, cyls)
+
+
+def _turn_sign_reference(px, py, qx, qy):
+    import math
+
+    d = math.atan2(py, px) - math.atan2(qy, qx)
+    return 1 if d > 1e-9 else (-1 if d < -1e-9 else 0)
+
+
+component = st.one_of(st.floats(-200, 200), st.sampled_from([0.0, -0.0, 1e-300, -1e-300]))
+
+
+@settings(max_examples=3000, deadline=None)
+@given(p=st.tuples(component, component), q=st.tuples(component, component),
+       turn=st.one_of(st.none(), st.floats(-1e-5, 1e-5), st.floats(-2e-9, 2e-9),
+                      st.sampled_from([math.pi, -math.pi, 1e-9, -1e-9, 1e-6, -1e-6])),
+       scale=st.sampled_from([1.0, 1e-3, 1e-60, 1e3]))
+def test_undulation_turn_sign_is_the_atan2_difference(p, q, turn, scale):
+    """UND's bending sign decided without atan2 where that is exact equals the SPEC's."""
+    from pymoo_sgr.objectives import _turn_sign
+
+    px, py = p[0] * scale, p[1] * scale
+    if turn is not None:  # q: p turned by a (tiny) angle, to probe the dead band
+        c, s = math.cos(turn), math.sin(turn)
+        qx, qy = c * px - s * py, s * px + c * py
+    else:
+        qx, qy = q[0] * scale, q[1] * scale
+    assert _turn_sign(px, py, qx, qy) == _turn_sign_reference(px, py, qx, qy)
