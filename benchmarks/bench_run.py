@@ -94,16 +94,28 @@ ALGORITHMS = {
 }
 
 
-def timed_run(problem: Problem, pop: int, gen: int, seed: int, algorithm: str = "GA",
-              repeat: int = 1):
-    """(the shortest wall time of ``repeat`` identical runs, the result): the runs are
-    deterministic, so the minimum is the run least disturbed by the rest of the machine."""
-    best = float("inf")
+def timed_run(problem: Problem, pop: int, gen: int, seed: int, algorithm: str = "GA"):
+    """(wall time, result) of one run."""
+    t = time.perf_counter()
+    res = minimize(problem, ALGORITHMS[algorithm](pop), ("n_gen", gen), seed=seed)
+    return time.perf_counter() - t, res
+
+
+def timed_pair(problem: Problem, baseline: Problem | None, pop: int, gen: int, seed: int,
+               algorithm: str, repeat: int):
+    """(shortest wall time of the real runs, of the baseline runs, the result).
+
+    The runs are deterministic, so the shortest is the run least disturbed by the rest
+    of the machine; real and baseline runs alternate, so that a machine whose speed
+    drifts over the minutes of a measurement disturbs both alike.
+    """
+    wall = zero = float("inf")
     for _ in range(repeat):
-        t = time.perf_counter()
-        res = minimize(problem, ALGORITHMS[algorithm](pop), ("n_gen", gen), seed=seed)
-        best = min(best, time.perf_counter() - t)
-    return best, res
+        w, res = timed_run(problem, pop, gen, seed, algorithm)
+        wall = min(wall, w)
+        if baseline is not None:
+            zero = min(zero, timed_run(baseline, pop, gen, seed, algorithm)[0])
+    return wall, (zero if baseline is not None else float("nan")), res
 
 
 def main() -> None:
@@ -125,7 +137,7 @@ def main() -> None:
 
     cores = "one core" if args.threads == 1 else f"evaluation on {args.threads} threads"
     print(f"N = {args.pop}, G = {args.gen}, seed = {args.seed}, {cores}, shortest of "
-          f"{args.repeat} runs "
+          f"{args.repeat} runs, real and zero-cost alternating "
           f"(NUMBA_NUM_THREADS={os.environ['NUMBA_NUM_THREADS']})")
     head = (f"{'alg':>4} | {'task':>4} | {'wall s':>7} | {'zero s':>7} | {'ratio':>5} | "
             f"{'IK':>6} | "
@@ -136,13 +148,10 @@ def main() -> None:
         problem = SGRProblem(paper_task(k), threads=args.threads)
         problem.evaluate(np.random.default_rng(0).uniform(problem.xl, problem.xu,
                                                           (2, problem.n_var)))  # compile
-        wall, res = timed_run(problem, args.pop, args.gen, args.seed, alg, args.repeat)
-        if args.no_baseline:
-            zero, ratio = float("nan"), float("nan")
-        else:
-            zero, _ = timed_run(ZeroCostProblem(problem), args.pop, args.gen, args.seed, alg,
-                                args.repeat)
-            ratio = wall / zero
+        baseline = None if args.no_baseline else ZeroCostProblem(problem)
+        wall, zero, res = timed_pair(problem, baseline, args.pop, args.gen, args.seed, alg,
+                                     args.repeat)
+        ratio = wall / zero
         ik, lts, und, los, length = res.F
         feas = "yes" if res.CV[0] <= 0 else "no"
         p = PAPER.get(k)
