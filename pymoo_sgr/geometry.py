@@ -25,6 +25,25 @@ def cylinder_array(task: Task) -> np.ndarray:
     return np.array(rows, dtype=np.float64).reshape(-1, 5)
 
 
+@kernel(inline="always")
+def _xy_clear(ax, ay, bx, by, r):
+    """True if the 2-D segment a→b (coordinates relative to a cylinder's axis) stays
+    clearly outside the disc of radius r: farther than r by a margin (1e-6·r² + 1e-9·
+    (|a|² + |b|²) + 1e-9 cm² on the squared distance) far above the rounding of this test
+    and of ``segment_hits_cylinder``'s own. Division-free, so cheaper than that test."""
+    dx, dy = bx - ax, by - ay
+    dd = dx * dx + dy * dy
+    aa = ax * ax + ay * ay
+    bb = bx * bx + by * by
+    lim = r * r * (1.0 + 1e-6) + 1e-9 * (aa + bb) + 1e-9
+    ad = -(ax * dx + ay * dy)  # the closest point is a + (ad / dd)·d, clamped
+    if ad <= 0.0:
+        return aa > lim
+    if ad >= dd:
+        return bb > lim
+    return aa * dd - ad * ad > lim * dd
+
+
 @kernel
 def segment_hits_cylinder(ax, ay, az, bx, by, bz, cyls, k):
     """True if segment a→b touches the vertical cylinder ``cyls[k]`` (SPEC §7).
@@ -38,6 +57,10 @@ def segment_hits_cylinder(ax, ay, az, bx, by, bz, cyls, k):
     ztop = cyls[k, CYL_ZTOP]
     zbot = cyls[k, CYL_ZBOT]
     if (az < ztop and bz < ztop) or (az > zbot and bz > zbot):
+        return False
+    # early out: the whole segment's projection misses the disc, so its clipped part does
+    if _xy_clear(ax - cyls[k, CYL_X], ay - cyls[k, CYL_Y], bx - cyls[k, CYL_X],
+                 by - cyls[k, CYL_Y], cyls[k, CYL_R]):
         return False
     s0 = 0.0
     s1 = 1.0

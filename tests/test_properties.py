@@ -220,3 +220,55 @@ def test_undulation_turn_sign_is_the_atan2_difference(p, q, turn, scale):
     else:
         qx, qy = q[0] * scale, q[1] * scale
     assert _turn_sign(px, py, qx, qy) == _turn_sign_reference(px, py, qx, qy)
+
+
+def _segment_hits_cylinder_reference(a, b, cyl):
+    """SPEC §7's segment-cylinder test, literally (no early outs)."""
+    x, y, ztop, zbot, r = cyl
+    if (a[2] < ztop and b[2] < ztop) or (a[2] > zbot and b[2] > zbot):
+        return False
+    s0, s1 = 0.0, 1.0
+    dz = b[2] - a[2]
+    if dz != 0.0:
+        t0, t1 = sorted(((ztop - a[2]) / dz, (zbot - a[2]) / dz))
+        s0, s1 = max(s0, t0), min(s1, t1)
+        if s0 > s1:
+            return False
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    px, py = a[0] + s0 * dx - x, a[1] + s0 * dy - y
+    qx, qy = a[0] + s1 * dx - x, a[1] + s1 * dy - y
+    ex, ey = qx - px, qy - py
+    ee = ex * ex + ey * ey
+    s = 0.0
+    if ee > 0.0:
+        s = min(max(-(px * ex + py * ey) / ee, 0.0), 1.0)
+    cx, cy = px + s * ex, py + s * ey
+    return cx * cx + cy * cy <= r * r
+
+
+@settings(max_examples=3000, deadline=None)
+@given(a=st.tuples(coord, coord, depth), direction=st.floats(0, 2 * math.pi),
+       offset=st.one_of(st.floats(-2, 2), st.floats(-1e-6, 1e-6), st.just(0.0)),
+       along=st.tuples(st.floats(-80, 80), st.floats(-80, 80)), dz=st.floats(-60, 60),
+       r=st.floats(0.5, 30), cz=st.tuples(st.floats(0, 150), st.floats(0, 150)))
+def test_segment_cylinder_early_out_changes_nothing(a, direction, offset, along, dz, r, cz):
+    """The division-free early out agrees with the literal test, near tangency too."""
+    from pymoo_sgr.geometry import segment_hits_cylinder
+
+    # a segment whose xy line passes at distance r + offset from the axis at (0, 0)
+    ux, uy = math.cos(direction), math.sin(direction)
+    nx, ny = -uy, ux
+    base = np.array([(r + offset) * nx, (r + offset) * ny])
+    p0 = base + along[0] * np.array([ux, uy])
+    p1 = base + along[1] * np.array([ux, uy])
+    A = (p0[0], p0[1], a[2])
+    B = (p1[0], p1[1], a[2] + dz)
+    cyl = (0.0, 0.0, min(cz), max(cz), r)
+    cyls = np.array([cyl])
+    assert segment_hits_cylinder(*A, *B, cyls, 0) == _segment_hits_cylinder_reference(A, B, cyl)
+    # and shifted away from the origin (larger coordinates, same geometry)
+    sh = np.array([a[0], a[1], 0.0])
+    A2, B2 = tuple(np.add(A, sh)), tuple(np.add(B, sh))
+    cyl2 = (a[0], a[1], min(cz), max(cz), r)
+    assert (segment_hits_cylinder(*A2, *B2, np.array([cyl2]), 0)
+            == _segment_hits_cylinder_reference(A2, B2, cyl2))
