@@ -83,3 +83,17 @@ def test_forward_kinematics_matches_a_numpy_chain():
                 nodes.append(p)
             eps = ev.eps[i, k]
             np.testing.assert_allclose(ev.nodes[i, k, :eps], np.array(nodes)[:eps], atol=1e-9)
+
+
+def test_building_blocks_compile_without_reference_counting():
+    """The kernels' building blocks are compiled without numba's NRT (pymoo_sgr._jit):
+    with it, every array argument of their calls costs atomic reference-count updates
+    (a quarter of the evaluation time). Fails if numba stops offering the option."""
+    from pymoo_sgr import constraints, geometry, kinematics, objectives, phenotype
+
+    blocks = [kinematics.forward_kinematics, kinematics.sincos_deg_array, kinematics.reaim,
+              phenotype.phenotype, objectives.undulation, objectives.objective_row,
+              constraints.config_constraints, constraints.penalty_terms,
+              geometry.segment_hits_cylinder, geometry.segment_hits_any]
+    for f in blocks:
+        assert f.targetoptions.get("_nrt") is False, f.__name__
