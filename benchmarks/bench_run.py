@@ -10,7 +10,9 @@ For each task: the wall time of ``minimize(SGRProblem(paper_task(k)), GA(pop_siz
 2`` lets the evaluation use two numba threads, SGRProblem(threads=2)), the best design's
 IK / LtS / UND / LoS / LEN / feasibility, and the ratio of the wall time to the same GA on
 a problem of the same shape whose evaluation costs nothing (the cost of pymoo and the
-operators). Targets: Task 3 ≤ 40 s; ratio ≤ 1.5.
+operators). Targets: Task 3 ≤ 40 s; ratio ≤ 1.5. "eval s" is the time the shortest run
+spent inside the problem's evaluation, measured in that run: on a noisy machine (±10 %
+per run here) it tells the evaluation's share more steadily than the ratio of two runs.
 The best designs are printed next to the paper's rank-1 designs (IK, LtS, UND, LoS, LEN).
 """
 
@@ -94,6 +96,26 @@ ALGORITHMS = {
 }
 
 
+class EvalClock:
+    """Seconds spent in ``problem._evaluate`` (the evaluation proper) since ``reset``."""
+
+    def __init__(self, problem: Problem) -> None:
+        self.seconds = 0.0
+        inner = problem._evaluate
+
+        def timed(*args, **kwargs):
+            t = time.perf_counter()
+            try:
+                return inner(*args, **kwargs)
+            finally:
+                self.seconds += time.perf_counter() - t
+
+        problem._evaluate = timed  # the instance attribute shadows the method
+
+    def reset(self) -> None:
+        self.seconds = 0.0
+
+
 def timed_run(problem: Problem, pop: int, gen: int, seed: int, algorithm: str = "GA"):
     """(wall time, result) of one run."""
     t = time.perf_counter()
@@ -103,19 +125,23 @@ def timed_run(problem: Problem, pop: int, gen: int, seed: int, algorithm: str = 
 
 def timed_pair(problem: Problem, baseline: Problem | None, pop: int, gen: int, seed: int,
                algorithm: str, repeat: int):
-    """(shortest wall time of the real runs, of the baseline runs, the result).
+    """(shortest wall time of the real runs, its evaluation seconds, shortest wall time of
+    the baseline runs, the result).
 
     The runs are deterministic, so the shortest is the run least disturbed by the rest
     of the machine; real and baseline runs alternate, so that a machine whose speed
     drifts over the minutes of a measurement disturbs both alike.
     """
-    wall = zero = float("inf")
+    clock = EvalClock(problem)
+    wall = zero = evaluation = float("inf")
     for _ in range(repeat):
+        clock.reset()
         w, res = timed_run(problem, pop, gen, seed, algorithm)
-        wall = min(wall, w)
+        if w < wall:
+            wall, evaluation = w, clock.seconds
         if baseline is not None:
             zero = min(zero, timed_run(baseline, pop, gen, seed, algorithm)[0])
-    return wall, (zero if baseline is not None else float("nan")), res
+    return wall, evaluation, (zero if baseline is not None else float("nan")), res
 
 
 def main() -> None:
@@ -140,6 +166,7 @@ def main() -> None:
           f"{args.repeat} runs, real and zero-cost alternating "
           f"(NUMBA_NUM_THREADS={os.environ['NUMBA_NUM_THREADS']})")
     head = (f"{'alg':>4} | {'task':>4} | {'wall s':>7} | {'zero s':>7} | {'ratio':>5} | "
+            f"{'eval s':>6} | "
             f"{'IK':>6} | "
             f"{'LtS':>3} | {'UND':>4} | {'LoS':>3} | {'LEN':>7} | {'feas':>4} || paper rank 1")
     print(head)
@@ -149,21 +176,23 @@ def main() -> None:
         problem.evaluate(np.random.default_rng(0).uniform(problem.xl, problem.xu,
                                                           (2, problem.n_var)))  # compile
         baseline = None if args.no_baseline else ZeroCostProblem(problem)
-        wall, zero, res = timed_pair(problem, baseline, args.pop, args.gen, args.seed, alg,
-                                     args.repeat)
+        wall, evaluation, zero, res = timed_pair(problem, baseline, args.pop, args.gen,
+                                                 args.seed, alg, args.repeat)
         ratio = wall / zero
         ik, lts, und, los, length = res.F
         feas = "yes" if res.CV[0] <= 0 else "no"
         p = PAPER.get(k)
         paper = (f"{p[0]:.2f} / {p[1]} / {p[2]}% / {p[3]} / {p[4]:.2f}" if p else "-")
         print(f"{alg:>4} | {k:>4} | {wall:7.1f} | {zero:7.1f} | {ratio:5.2f} | "
+              f"{evaluation:6.1f} | "
               f"{ik:6.3f} | {lts:3.0f} | "
               f"{und:3.0f}% | {los:3.0f} | {length:7.2f} | {feas:>4} || {paper}", flush=True)
     for alg, k in ((a, k) for a in args.algorithms for k in args.tasks):
         line = original_runs(args.reference, k, alg)
         if line:
             print(f"task {k}: {line}")
-    print("ratio = wall / the same run on a zero-cost problem of the same shape")
+    print("ratio = wall / the same run on a zero-cost problem of the same shape; "
+          "eval s = of the wall time, the time inside the problem's evaluation")
 
 
 if __name__ == "__main__":
