@@ -31,7 +31,8 @@ class Evaluation:
     penalty (N,): the static penalty R·Σ terms; per configuration (N, |t|): ik (cm), eps,
     nbar, l_cut (cm), reached, und in [0, 1], theta_eps (N, |t|, 2) deg, g (N, |t|, 9);
     nodes (N, |t|, n+1, 3) (or None) the phenotype's nodes q_1..q_{n+1} (cm), folded
-    links collapsed onto the tip.
+    links collapsed onto the tip. ``phenotype`` (N, |t|, 8) holds the kernel's rows (ε,
+    IK_i, θx_ε, θy_ε, n̄, l_n̄, shortfall, reached) that the properties read.
     """
 
     F: np.ndarray
