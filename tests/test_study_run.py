@@ -488,6 +488,45 @@ def test_a_scheduler_without_workers_says_it_is_waiting(tmp_path, monkeypatch):
     assert not thread.is_alive() and out["summary"].ok
 
 
+def test_workers_leaving_mid_study_are_reported_and_the_study_resumes(tmp_path, monkeypatch):
+    """Every worker leaves while runs are in flight: the driver says so (it used to wait
+    silently), and finishes once a worker joins again."""
+    import io
+    import threading
+    import time
+
+    from distributed import LocalCluster
+
+    monkeypatch.setattr(runner_mod, "WORKER_WAIT_NOTE", 0.3)
+    stream = io.StringIO()
+    spec = mini_spec(settings=[1], runs=6, pop_size=100, n_gen=30)  # ~0.2 s a run
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                      dashboard_address=":0") as cluster:
+        out: dict = {}
+
+        def drive() -> None:
+            out["summary"] = run_study(tmp_path, spec, scheduler=cluster.scheduler_address,
+                                       progress=False, stream=stream)
+
+        thread = threading.Thread(target=drive, daemon=True)
+        thread.start()
+        try:
+            deadline = time.monotonic() + 60
+            while time.monotonic() < deadline and not list(tmp_path.glob("runs/**/r*.json")):
+                time.sleep(0.02)
+            cluster.scale(0)  # every worker leaves, runs still to do
+            deadline = time.monotonic() + 30
+            while time.monotonic() < deadline and "no workers left" not in stream.getvalue():
+                time.sleep(0.05)
+            notes = [line for line in stream.getvalue().splitlines() if "no workers left" in line]
+        finally:
+            cluster.scale(1)
+            thread.join(120)
+    assert notes and notes[0].startswith(f"study: no workers left at {cluster.scheduler_address}")
+    assert "runs wait for one to join" in notes[0]
+    assert not thread.is_alive() and out["summary"].ok and out["summary"].done == 6
+
+
 def test_no_progress_still_prints_messages(tmp_path, flaky):
     import io
 

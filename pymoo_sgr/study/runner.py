@@ -40,7 +40,8 @@ LOG_MAX_ROWS = 101
 #: Thread-count variables pinned to 1 in local workers (one single-threaded run per core).
 THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
                "NUMBA_NUM_THREADS")
-#: Seconds between the "waiting for workers" notes while a scheduler has no workers.
+#: Seconds between the "waiting for workers" notes while a scheduler has no workers (at
+#: the start of a study, or when every worker has left during it).
 WORKER_WAIT_NOTE = 30.0
 
 
@@ -354,7 +355,7 @@ def _run_dask(jobs: list[RunJob], spec: StudySpec, writer: _Writer, client: Any)
     work as it grows (the window follows the current worker count). Twice the threads keeps
     every worker busy while the driver writes a record.
     """
-    from distributed import as_completed
+    from distributed import wait
 
     queue: deque[tuple[RunJob, int, list[dict[str, str]]]] = deque(
         (job, 1, []) for job in jobs)
@@ -374,11 +375,8 @@ def _run_dask(jobs: list[RunJob], spec: StudySpec, writer: _Writer, client: Any)
             fut = client.submit(run_one, **job_arguments(job, spec), pure=False,
                                 key=f"sgr-run-{job.label.replace('/', '-')}-a{attempt}-{token}")
             in_flight[fut] = (job, attempt, errors)
-            pending.add(fut)
 
-    pending = as_completed()
-    fill()
-    for fut in pending:
+    def finished(fut: Any) -> None:
         job, attempt, errors = in_flight.pop(fut)
         try:
             result = fut.result()
@@ -391,6 +389,20 @@ def _run_dask(jobs: list[RunJob], spec: StudySpec, writer: _Writer, client: Any)
             queue.appendleft((job, attempt + 1, [*errors, result["error"]]))
         else:
             writer.failure(job, result, [*errors, result["error"]])
+
+    fill()
+    while in_flight:
+        try:
+            done = wait(list(in_flight), timeout=WORKER_WAIT_NOTE,
+                        return_when="FIRST_COMPLETED").done
+        except TimeoutError:  # nothing finished for a while: say so if no worker is left
+            if not client.nthreads():
+                writer.progress.message(
+                    f"study: no workers left at {client.scheduler.address}; {len(in_flight)} "
+                    "runs wait for one to join ...")
+            continue
+        for fut in done:
+            finished(fut)
         fill()
 
 
