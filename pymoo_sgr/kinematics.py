@@ -30,8 +30,7 @@ _C6 = -1.13596475577881948265e-11
 _DEG = math.pi / 180.0
 
 
-@kernel(inline="always")
-def sincos_deg(a):
+def _sincos_deg(a):
     """(sin a, cos a) for an angle a in degrees (finite, |a| < 2**50).
 
     a = 90·k + d exactly with |d| ≤ 45, so the polynomials see x = d·π/180 ∈ [−π/4, π/4]
@@ -59,12 +58,19 @@ def sincos_deg(a):
     return sn, cs
 
 
+#: The scalar kernel (a call), and the same code inlined where a loop of it should
+#: vectorise; one source, so the two give the same bits.
+sincos_deg = kernel(_sincos_deg)
+_sincos_deg_inline = kernel(inline="always")(_sincos_deg)
+sincos_deg.__doc__ = _sincos_deg.__doc__
+
+
 @kernel
 def sincos_deg_array(a, s, c):
     """s, c = sin, cos of every entry of the 2-D array a (degrees), elementwise."""
     for r in range(a.shape[0]):
         for j in range(a.shape[1]):
-            s[r, j], c[r, j] = sincos_deg(a[r, j])
+            s[r, j], c[r, j] = _sincos_deg_inline(a[r, j])
 
 
 def rotation_xy(rx_deg: float, ry_deg: float) -> np.ndarray:

@@ -26,7 +26,7 @@ def _sign_tol(x):
     return 0
 
 
-@kernel(inline="always")
+@kernel
 def _turn_sign(px, py, qx, qy):
     """sign, with the ±1e-9 rad dead band, of atan2(py, px) − atan2(qy, qx): the SPEC's
     bending direction between the 2-D projections p and q of two consecutive links.
