@@ -11,6 +11,7 @@ import os
 import sys
 from collections.abc import Sequence
 
+from pymoo_sgr._malloc import tune_malloc
 from pymoo_sgr.errors import SGRError
 
 EXIT_OK, EXIT_FAILURE, EXIT_USAGE = 0, 1, 2
@@ -38,6 +39,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     args = parser.parse_args(argv)
     args.argv = argv
+    tune_malloc()  # our own process: fewer page faults (see pymoo_sgr._malloc)
     try:
         return int(args.func(args) or 0)
     except SGRError as exc:

@@ -24,6 +24,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
+from pymoo_sgr._malloc import tune_malloc
 from pymoo_sgr.algorithms import Setting
 from pymoo_sgr.errors import SGRError
 from pymoo_sgr.versions import versions
@@ -94,6 +95,8 @@ def run_one(task: Mapping[str, Any], task_key: str, task_slug: str, task_name: s
     dict. Never raises for a failing run: the result then has ``status: "error"`` and an
     ``error`` {type, message, traceback}, and the driver decides whether to retry.
     """
+    if _in_dask_worker():
+        tune_malloc()  # a study worker is ours: fewer page faults (pymoo_sgr._malloc)
     if not isinstance(setting, Setting):
         setting = Setting(int(setting["id"]), str(setting["algorithm"]), str(setting["name"]),
                           dict(setting.get("params", {})))
@@ -108,6 +111,16 @@ def run_one(task: Mapping[str, Any], task_key: str, task_slug: str, task_name: s
 
 
 _WARM: list[bool] = []
+
+
+def _in_dask_worker() -> bool:
+    try:
+        from distributed import get_worker
+
+        get_worker()
+    except (ImportError, ValueError):  # ValueError: not in a worker
+        return False
+    return True
 
 
 def _warm_up(problem: Any) -> None:
