@@ -18,12 +18,16 @@ def _integer(text: str) -> int:
         raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
 
 
+def _int_at_least(text: str, minimum: int, expected: str) -> int:
+    v = _integer(text)
+    if v < minimum:
+        raise argparse.ArgumentTypeError(f"expected {expected}, got {text!r}")
+    return v
+
+
 def positive_int(text: str) -> int:
     """An integer >= 1."""
-    v = _integer(text)
-    if v < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
-    return v
+    return _int_at_least(text, 1, "a positive integer")
 
 
 def positive_int_or_auto(text: str) -> int | str:
@@ -33,10 +37,7 @@ def positive_int_or_auto(text: str) -> int | str:
 
 def non_negative_int(text: str) -> int:
     """An integer >= 0."""
-    v = _integer(text)
-    if v < 0:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}")
-    return v
+    return _int_at_least(text, 0, "an integer >= 0")
 
 
 def probability_or_dynamic(text: str) -> float | str:

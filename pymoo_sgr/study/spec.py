@@ -134,15 +134,19 @@ def _int_field(name: str, value: Any, minimum: int) -> int:
     return int(value)
 
 
+def _check_list(field: str, items: Any, scalars: tuple[type, ...], expected: str) -> None:
+    """A non-empty sequence that is not itself one item (a str, a Task, ...)."""
+    if isinstance(items, scalars) or not isinstance(items, Sequence):
+        raise StudySpecError(f"{field}: expected a list of {expected}, got {items!r}")
+    if len(items) == 0:
+        raise StudySpecError(f"{field}: the list is empty")
+
+
 def _resolve_settings(items: Sequence[Setting | int] | None) -> tuple[Setting, ...]:
     paper = {s.id: s for s in paper_settings()}
     if items is None:
         return tuple(paper.values())
-    if isinstance(items, (str, bytes, Setting)) or not isinstance(items, Sequence):
-        raise StudySpecError(f"settings: expected a list of setting ids or Settings, "
-                             f"got {items!r}")
-    if len(items) == 0:
-        raise StudySpecError("settings: the list is empty")
+    _check_list("settings", items, (str, bytes, Setting), "setting ids or Settings")
     out: list[Setting] = []
     for i, s in enumerate(items):
         if isinstance(s, Setting):
@@ -173,11 +177,8 @@ def _resolve_settings(items: Sequence[Setting | int] | None) -> tuple[Setting, .
 
 
 def _resolve_tasks(items: Any) -> tuple[StudyTask, ...]:
-    if isinstance(items, (str, bytes, os.PathLike, Task)) or not isinstance(items, Sequence):
-        raise StudySpecError(f"tasks: expected a list of task specs ('paper:1', a task file "
-                             f"or a Task), got {items!r}")
-    if len(items) == 0:
-        raise StudySpecError("tasks: the list is empty")
+    _check_list("tasks", items, (str, bytes, os.PathLike, Task),
+                "task specs ('paper:1', a task file or a Task)")
     out: list[StudyTask] = []
     for i, t in enumerate(items):
         try:
