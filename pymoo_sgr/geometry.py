@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from ._jit import kernel
-from .task.model import Task
+from .task.model import Task, in_closed_cylinder
 
 #: Column layout of the obstacle array used by the kernels.
 CYL_X, CYL_Y, CYL_ZTOP, CYL_ZBOT, CYL_R = range(5)
@@ -118,11 +118,10 @@ def approach_direction(orientation: tuple[float, float]) -> np.ndarray:
 
 
 def point_in_cylinder(p: np.ndarray, cyl: np.ndarray) -> bool:
-    """True if point p lies in the closed cylinder row ``cyl``."""
-    dx, dy = p[0] - cyl[CYL_X], p[1] - cyl[CYL_Y]
-    return bool(
-        dx * dx + dy * dy <= cyl[CYL_R] ** 2 and cyl[CYL_ZTOP] <= p[2] <= cyl[CYL_ZBOT]
-    )
+    """True if point p lies in the closed cylinder row ``cyl`` (the task model's rule,
+    :func:`~pymoo_sgr.task.model.in_closed_cylinder`, which the task validation uses)."""
+    return in_closed_cylinder(p, cyl[CYL_X], cyl[CYL_Y], cyl[CYL_ZTOP], cyl[CYL_ZBOT],
+                              cyl[CYL_R])
 
 
 def first_contact(a: np.ndarray, b: np.ndarray, cyl: np.ndarray) -> float:

@@ -82,7 +82,7 @@ def test_base_dict_is_valid_and_defaults_match_dataclass():
 @pytest.mark.parametrize("suffix", [".yaml", ".yml", ".json"])
 def test_file_round_trip(tmp_path, suffix):
     t = Task(
-        targets=(Target((1.0 / 3.0, -0.1, 1e-7), (12.5, -0.0), (1e16, 2.0, -3.0)),
+        targets=(Target((1.0 / 3.0, -0.1, 1e-7), (12.5, -0.0), (1e6, 2.0, -3.0)),
                  Target((5.0, 6.0, 7.0))),
         obstacles=(Cylinder(100.1, 0.2, 150.0, 1.0 / 7.0, 33.3),),
         name="yes", description="a: b # not a comment",

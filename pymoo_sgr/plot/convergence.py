@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import io
 import json
 import math
 from collections.abc import Mapping, Sequence
@@ -12,6 +13,7 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..readers import InputError, parse_json, read_text
 from . import _style
 from .scene import PlotError
 
@@ -27,29 +29,36 @@ LogSource = Any
 
 
 def _rows_from_file(path: Path) -> dict[str, list]:
-    if not path.is_file():
+    if not path.exists():
         raise PlotError(f"log: no such file {str(path)!r}")
+    try:
+        text = read_text(path)
+    except InputError as exc:
+        raise PlotError(f"log {str(path)!r}: cannot read ({exc})") from None
     if path.suffix.lower() == ".csv":  # the callback's own rule: .csv, else JSON lines
-        with path.open(newline="") as fh:
-            reader = csv.DictReader(fh)
+        try:
+            reader = csv.DictReader(io.StringIO(text, newline=""))
             header = reader.fieldnames or []
             cols: dict[str, list] = {k: [] for k in header}
             for row in reader:
                 for k in header:
                     cols[k].append(row[k])
+        except csv.Error as exc:
+            raise PlotError(f"log {str(path)!r}: not CSV ({exc})") from None
         return cols
     records: list[dict] = []
-    with path.open() as fh:
-        for lineno, line in enumerate(fh, start=1):
-            if not line.strip():
-                continue
-            try:
-                rec = json.loads(line)
-            except json.JSONDecodeError as exc:
-                raise PlotError(f"log {str(path)!r} line {lineno}: not JSON ({exc.msg})") from None
-            if not isinstance(rec, dict):
-                raise PlotError(f"log {str(path)!r} line {lineno}: expected a JSON object")
-            records.append(rec)
+    for lineno, line in enumerate(text.splitlines(), start=1):
+        if not line.strip():
+            continue
+        try:
+            rec = parse_json(line)
+        except json.JSONDecodeError as exc:
+            raise PlotError(f"log {str(path)!r} line {lineno}: not JSON ({exc.msg})") from None
+        except ValueError as exc:
+            raise PlotError(f"log {str(path)!r} line {lineno}: not JSON ({exc})") from None
+        if not isinstance(rec, dict):
+            raise PlotError(f"log {str(path)!r} line {lineno}: expected a JSON object")
+        records.append(rec)
     keys = dict.fromkeys(k for rec in records for k in rec)
     return {k: [rec.get(k) for rec in records] for k in keys}
 

@@ -8,11 +8,11 @@ Every builder returns a tuple of vertical :class:`Cylinder` obstacles (cm; z poi
 from __future__ import annotations
 
 import math
-import numbers
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from typing import Literal
 
 from ..errors import TaskError
+from ..validation import Problems, as_list, is_real, limit, limit_hint, show
 from .model import Cylinder, Target
 
 __all__ = ["wall", "wall_with_hole", "box_around", "BOX_SIDES"]
@@ -21,66 +21,49 @@ Side = Literal["+x", "-x", "+y", "-y"]
 #: The sides of :func:`box_around`, in the order they are laid out.
 BOX_SIDES: tuple[Side, ...] = ("-y", "+x", "+y", "-x")
 _XY = Sequence[float]
+_NAN2 = (math.nan, math.nan)
 
 
-def _as_list(v: object) -> list | None:
-    """v as a list if it is a sequence-like of items (not a str or mapping), else None."""
-    if isinstance(v, (str, bytes, Mapping)):
-        return None
-    try:
-        return list(v)  # type: ignore[call-overload]
-    except TypeError:
-        return None
+def _real(p: Problems, name: str, v: object, *, positive: bool = False,
+          coordinate: bool = False) -> float:
+    """A finite number (a coordinate, or a length when ``positive``); NaN if reported."""
+    got = p.number(name, v, positive=positive,
+                   magnitude="coordinate" if coordinate else "length")
+    return math.nan if got is None else got
 
 
-class _Args:
-    """Collects argument problems and raises one TaskError."""
+def _xy(p: Problems, name: str, v: object, *, allow_3d: bool = False) -> tuple[float, float]:
+    """(x, y) of 2 (or, with ``allow_3d``, 3) finite coordinates; NaNs if reported."""
+    vals = as_list(v)
+    sizes = (2, 3) if allow_3d else (2,)
+    if vals is not None and len(vals) in sizes and all(is_real(a) for a in vals):
+        got = p.vector(name, vals, len(vals), magnitude="coordinate")
+        return _NAN2 if got is None else (got[0], got[1])
+    want = "2 (or 3)" if allow_3d else "2"
+    p.add(name, f"expected {want} finite numbers (x, y), got {show(v)}")
+    return _NAN2
 
-    def __init__(self) -> None:
-        self.problems: list[str] = []
 
-    def real(self, name: str, v: object, *, positive: bool = False) -> float:
-        ok = isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v)
-        if ok and (not positive or v > 0):
-            return float(v)
-        kind = "a positive number" if positive else "a finite number"
-        self.problems.append(f"{name}: expected {kind}, got {v!r}")
-        return math.nan
-
-    def xy(self, name: str, v: object, *, allow_3d: bool = False) -> tuple[float, float]:
-        vals = _as_list(v)
-        sizes = (2, 3) if allow_3d else (2,)
-        if vals is not None and len(vals) in sizes and all(
-            isinstance(a, numbers.Real) and not isinstance(a, bool) and math.isfinite(a)
-            for a in vals
-        ):
-            return float(vals[0]), float(vals[1])
-        want = "2 (or 3)" if allow_3d else "2"
-        self.problems.append(f"{name}: expected {want} finite numbers (x, y), got {v!r}")
-        return math.nan, math.nan
-
-    def count(self, v: object) -> int | None:
-        if v is None:
-            return None
-        if isinstance(v, numbers.Integral) and not isinstance(v, bool) and v >= 1:
-            return int(v)
-        self.problems.append(f"count: expected an integer >= 1, got {v!r}")
-        return None
-
-    def check(self) -> None:
-        if self.problems:
-            raise TaskError(self.problems)
+def _count(p: Problems, v: object) -> int | None:
+    return None if v is None else p.integer("count", v, 1, "cylinders")
 
 
 def _line_points(
-    a: tuple[float, float], b: tuple[float, float], spacing: float, count: int | None
+    a: tuple[float, float], b: tuple[float, float], spacing: float, count: int | None,
+    spacing_arg: str = "spacing",
 ) -> list[tuple[float, float]]:
-    """Evenly spaced points from a to b, both ends included (see :func:`wall`)."""
+    """Evenly spaced points from a to b, both ends included (see :func:`wall`); the
+    number of points is checked against the ``cylinders`` limit before any is made."""
     length = math.hypot(b[0] - a[0], b[1] - a[1])
     if length == 0.0:
         return [a]
     if count is None:
-        count = math.ceil(length / spacing - 1e-9) + 1
+        need = length / spacing - 1e-9
+        if not need < limit("cylinders"):
+            raise TaskError([f"{spacing_arg}: a wall of length {length:g} cm at spacing "
+                             f"{spacing:g} cm needs more than {limit('cylinders')} cylinders "
+                             f"({limit_hint('cylinders')})"])
+        count = math.ceil(need) + 1
     if count == 1:
         raise TaskError(["count: a wall of non-zero length needs count >= 2"])
     m = count - 1
@@ -121,18 +104,19 @@ def wall(
         spacing: maximum centre distance (cm, > 0); mutually exclusive with ``count``.
         count: exact number of cylinders (>= 2 unless start == end).
     """
-    args = _Args()
-    a = args.xy("start_xy", start_xy)
-    b = args.xy("end_xy", end_xy)
-    r = args.real("radius", radius, positive=True)
-    h = args.real("height", height, positive=True)
-    zb = args.real("z_base", z_base)
-    s = 2.0 * r if spacing is None else args.real("spacing", spacing, positive=True)
-    n = args.count(count)
+    p = Problems()
+    a = _xy(p, "start_xy", start_xy)
+    b = _xy(p, "end_xy", end_xy)
+    r = _real(p, "radius", radius, positive=True)
+    h = _real(p, "height", height, positive=True)
+    zb = _real(p, "z_base", z_base, coordinate=True)
+    s = 2.0 * r if spacing is None else _real(p, "spacing", spacing, positive=True)
+    n = _count(p, count)
     if spacing is not None and count is not None:
-        args.problems.append("spacing: give either spacing or count, not both")
-    args.check()
-    return tuple(Cylinder(x, y, zb, r, h) for x, y in _line_points(a, b, s, n))
+        p.add("spacing", "give either spacing or count, not both")
+    p.raise_if_any()
+    points = _line_points(a, b, s, n, "radius" if spacing is None else "spacing")
+    return tuple(Cylinder(x, y, zb, r, h) for x, y in points)
 
 
 def wall_with_hole(
@@ -173,20 +157,20 @@ def wall_with_hole(
         hole_width: clear width of the opening (cm, > 0).
         hole_z: optional (z_lo, z_hi) of a window; must overlap the wall's z-range.
     """
-    args = _Args()
+    p = Problems()
     try:
         cyls = wall(start_xy, end_xy, radius, height, z_base, spacing, count)
     except TaskError as exc:
-        args.problems.extend(exc.problems)
-    c = args.xy("hole_center_xy", hole_center_xy)
-    w = args.real("hole_width", hole_width, positive=True)
+        p.extend(exc.problems)
+    c = _xy(p, "hole_center_xy", hole_center_xy)
+    w = _real(p, "hole_width", hole_width, positive=True)
     window: tuple[float, float] | None = None
     if hole_z is not None:
-        zz = args.xy("hole_z", hole_z)
+        zz = _xy(p, "hole_z", hole_z)
         if math.isfinite(zz[0]) and not zz[0] < zz[1]:
-            args.problems.append(f"hole_z: expected z_lo < z_hi, got {list(hole_z)!r}")
+            p.add("hole_z", f"expected z_lo < z_hi, got {show(list(zz))}")
         window = zz
-    args.check()
+    p.raise_if_any()
     a, b = (cyls[0].x, cyls[0].y), (cyls[-1].x, cyls[-1].y)
     length = math.hypot(b[0] - a[0], b[1] - a[1])
     if length == 0.0:
@@ -245,21 +229,20 @@ def box_around(
         spacing: as for :func:`wall`.
         open_side: ``"+x"``, ``"-x"``, ``"+y"``, ``"-y"`` or None (closed box).
     """
-    args = _Args()
+    p = Problems()
     if isinstance(target_or_xy, Target):
-        cx, cy = args.xy("target_or_xy", target_or_xy.position, allow_3d=True)
+        cx, cy = _xy(p, "target_or_xy", target_or_xy.position, allow_3d=True)
     else:
-        cx, cy = args.xy("target_or_xy", target_or_xy, allow_3d=True)
-    hs = args.real("half_size", half_size, positive=True)
-    args.real("radius", radius, positive=True)
-    args.real("height", height, positive=True)
-    args.real("z_base", z_base)
+        cx, cy = _xy(p, "target_or_xy", target_or_xy, allow_3d=True)
+    hs = _real(p, "half_size", half_size, positive=True)
+    _real(p, "radius", radius, positive=True)
+    _real(p, "height", height, positive=True)
+    _real(p, "z_base", z_base, coordinate=True)
     if spacing is not None:
-        args.real("spacing", spacing, positive=True)
-    if open_side is not None and open_side not in BOX_SIDES:
-        args.problems.append(f"open_side: expected one of {list(BOX_SIDES)} or None, "
-                             f"got {open_side!r}")
-    args.check()
+        _real(p, "spacing", spacing, positive=True)
+    if open_side is not None and not (isinstance(open_side, str) and open_side in BOX_SIDES):
+        p.add("open_side", f"expected one of {list(BOX_SIDES)} or None, got {show(open_side)}")
+    p.raise_if_any()
     x0, x1, y0, y1 = cx - hs, cx + hs, cy - hs, cy + hs
     ends = {"-y": ((x0, y0), (x1, y0)), "+x": ((x1, y0), (x1, y1)),
             "+y": ((x1, y1), (x0, y1)), "-x": ((x0, y1), (x0, y0))}

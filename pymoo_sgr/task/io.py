@@ -7,13 +7,22 @@ from __future__ import annotations
 
 import json
 import os
-import re
 from pathlib import Path
 from typing import Any, Literal
 
 import yaml
 
 from ..errors import TaskError
+from ..readers import (
+    YAML_EXPONENT_FLOAT,
+    YAML_FLOAT,
+    YAML_INT,
+    InputError,
+    parse_json,
+    parse_yaml,
+    read_text,
+    yaml_message,
+)
 from .model import Task
 from .schema import task_from_dict, task_to_dict
 
@@ -23,38 +32,16 @@ Format = Literal["yaml", "json"]
 _SUFFIXES: dict[str, Format] = {".yaml": "yaml", ".yml": "yaml", ".json": "json"}
 
 
-class _Loader(yaml.SafeLoader):
-    """SafeLoader that rejects duplicate keys and reads ``1e-5`` as a float (YAML 1.2)."""
-
-    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
-        seen: set[Any] = set()
-        for key_node, _ in node.value:
-            if key_node.tag == "tag:yaml.org,2002:merge":
-                continue
-            key = self.construct_object(key_node, deep=deep)
-            try:
-                dup = key in seen
-                seen.add(key)
-            except TypeError:  # unhashable key: let the base class report it
-                break
-            if dup:
-                raise yaml.constructor.ConstructorError(
-                    "while constructing a mapping", node.start_mark,
-                    f"found duplicate key {key!r}", key_node.start_mark)
-        return super().construct_mapping(node, deep=deep)
-
-
 class _Dumper(yaml.SafeDumper):
     """SafeDumper writing lists/mappings of scalars in flow style ([1.0, 2.0])."""
 
 
-# The dumper knows the extra float form too, so it quotes strings such as "1e5".
-for _cls in (_Loader, _Dumper):
-    _cls.add_implicit_resolver(
-        "tag:yaml.org,2002:float",
-        re.compile(r"^[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
-        list("-+0123456789"),
-    )
+# The dumper knows the reader's number forms too, so it quotes strings such as "1e5" or
+# "-.5" that the reader would take for numbers.
+_Dumper.add_implicit_resolver("tag:yaml.org,2002:float", YAML_EXPONENT_FLOAT,
+                              list("-+0123456789"))
+_Dumper.add_implicit_resolver("tag:yaml.org,2002:float", YAML_FLOAT, list("-+0123456789."))
+_Dumper.add_implicit_resolver("tag:yaml.org,2002:int", YAML_INT, list("-+0123456789"))
 
 
 def _flat(values: Any) -> bool:
@@ -94,41 +81,18 @@ def dumps_task(task: Task, fmt: Format = "yaml") -> str:
     raise ValueError(f"fmt: expected 'yaml' or 'json', got {fmt!r}")
 
 
-def _reject_duplicates(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    for k, v in pairs:
-        if k in out:
-            raise ValueError(f"duplicate key {k!r}")
-        out[k] = v
-    return out
-
-
-def _yaml_message(exc: yaml.YAMLError) -> str:
-    """One line: what went wrong and where (1-based line and column)."""
-    mark = getattr(exc, "problem_mark", None)
-    what = getattr(exc, "problem", None) or str(exc)
-    context = getattr(exc, "context", None)
-    msg = f"{context}, {what}" if context else str(what)
-    if mark is not None:
-        msg += f" at line {mark.line + 1}, column {mark.column + 1}"
-    return " ".join(msg.split())
-
-
 def loads_task(text: str, fmt: Format = "yaml", source: str | None = None) -> Task:
     """Parse task file text; ``source`` (e.g. a file name) is named in errors."""
     if fmt not in ("yaml", "json"):
         raise ValueError(f"fmt: expected 'yaml' or 'json', got {fmt!r}")
     try:
-        if fmt == "json":
-            data = json.loads(text, object_pairs_hook=_reject_duplicates)
-        else:
-            data = yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader subclass)
+        data = parse_json(text) if fmt == "json" else parse_yaml(text)
     except json.JSONDecodeError as exc:
         raise TaskError([f"malformed JSON: {exc.msg} at line {exc.lineno}, "
                          f"column {exc.colno}"], source=source) from None
     except yaml.YAMLError as exc:
-        raise TaskError([f"malformed YAML: {_yaml_message(exc)}"], source=source) from None
-    except ValueError as exc:  # duplicate JSON key
+        raise TaskError([f"malformed YAML: {yaml_message(exc)}"], source=source) from None
+    except ValueError as exc:  # duplicate JSON key, too many digits
         raise TaskError([f"malformed JSON: {exc}"], source=source) from None
     try:
         return task_from_dict(data)
@@ -144,8 +108,8 @@ def load_task(path: str | os.PathLike[str]) -> Task:
     """
     fmt = task_format(path)
     try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
+        text = read_text(path)
+    except InputError as exc:
         raise TaskError([f"cannot read the file: {exc}"], source=str(path)) from None
     return loads_task(text, fmt, source=str(path))
 

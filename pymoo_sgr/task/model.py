@@ -6,10 +6,20 @@ home base and **z pointing down** (the floor of the paper's tasks is the plane z
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 Vec3 = tuple[float, float, float]
 Pair = tuple[float, float]
+
+
+def in_closed_cylinder(p: Sequence[float], x: float, y: float, z_top: float,
+                       z_bottom: float, radius: float) -> bool:
+    """The one point-in-cylinder rule: point p = (x, y, z) lies in the closed vertical
+    cylinder with axis (x, y), z in [z_top, z_bottom] and the given radius (touching
+    counts; the horizontal distance is compared squared, as the kernels do)."""
+    dx, dy = p[0] - x, p[1] - y
+    return bool(dx * dx + dy * dy <= radius * radius and z_top <= p[2] <= z_bottom)
 
 
 @dataclass(frozen=True)
@@ -47,6 +57,12 @@ class Cylinder:
     def z_range(self) -> Pair:
         """(z_top, z_base): the z interval the cylinder occupies (z_top < z_base)."""
         return (self.z_base - self.height, self.z_base)
+
+    def contains(self, p: Sequence[float]) -> bool:
+        """True if point p = (x, y, z) lies in the closed cylinder (see
+        :func:`in_closed_cylinder`)."""
+        return in_closed_cylinder(p, self.x, self.y, self.z_base - self.height, self.z_base,
+                                  self.radius)
 
 
 @dataclass(frozen=True)

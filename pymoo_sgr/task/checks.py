@@ -1,0 +1,185 @@
+"""The task's field rules, shared by the file schema and :func:`validate_task`.
+
+Each rule checks one kind of field with a :class:`~pymoo_sgr.validation.Problems` and
+returns the clean value (floats, tuples) or None after reporting; :func:`finish` adds the
+cross-field checks (targets and home base inside an obstacle or outside ``z_limits``, the
+size limits) and builds the :class:`Task` or raises one TaskError with every problem.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from ..errors import TaskError
+from ..validation import MAX_ANGLE, Problems, join, show
+from .model import Cylinder, HomeBase, Pair, Target, Task, Vec3
+
+__all__ = ["bounds", "cylinder", "finish", "home", "scalar_fields", "target", "validate_task"]
+
+#: (lo, hi) names of each kind of bounds in messages.
+_BOUND_NAMES = {"length": ("lmin", "lmax"), "angle": ("θmin", "θmax"), "z": ("zmin", "zmax")}
+#: The magnitude limit of each kind of bounds (lengths in cm, z as a coordinate).
+_BOUND_LIMIT: dict[str, str | float] = {"length": "length", "angle": MAX_ANGLE,
+                                        "z": "coordinate"}
+
+
+def bounds(p: Problems, path: str, v: object, kind: str) -> Pair | None:
+    """[lo, hi] with lo < hi; kind: 'length' (lo > 0), 'angle' (in (-180, 180)) or 'z'."""
+    pair = p.vector(path, v, 2, magnitude=_BOUND_LIMIT[kind])
+    if pair is None:
+        return None
+    lo, hi = pair
+    names = _BOUND_NAMES[kind]
+    ok = True
+    if kind == "length" and lo <= 0:
+        p.add(path, f"lmin must be > 0, got {show(list(pair))}")
+        ok = False
+    if kind == "angle" and not (-180 < lo < 180 and -180 < hi < 180):
+        p.add(path, f"angle bounds must lie in the open interval (-180, 180) deg, "
+                    f"got {show(list(pair))}")
+        ok = False
+    if not lo < hi:
+        p.add(path, f"{names[0]} must be < {names[1]}, got {show(list(pair))}")
+        ok = False
+    return pair if ok else None  # type: ignore[return-value]
+
+
+def cylinder(p: Problems, path: str, x: object, y: object, z_base: object, radius: object,
+             height: object) -> Cylinder | None:
+    """A plain cylinder: x, y, z_base coordinates; radius, height positive lengths."""
+    vals = (
+        p.number(join(path, "x"), x, magnitude="coordinate"),
+        p.number(join(path, "y"), y, magnitude="coordinate"),
+        p.number(join(path, "z_base"), z_base, magnitude="coordinate"),
+        p.number(join(path, "radius"), radius, positive=True, magnitude="length"),
+        p.number(join(path, "height"), height, positive=True, magnitude="length"),
+    )
+    return None if None in vals else Cylinder(*vals)  # type: ignore[arg-type]
+
+
+def target(p: Problems, path: str, position: object, orientation: object,
+           segment_end: object) -> Target | None:
+    """A target: position (and segment_end) coordinates, orientation angles."""
+    pos = p.vector(join(path, "position"), position, 3, magnitude="coordinate")
+    ori = p.vector(join(path, "orientation"), orientation, 2, magnitude=MAX_ANGLE)
+    end = None if segment_end is None else p.vector(join(path, "segment_end"), segment_end,
+                                                    3, magnitude="coordinate")
+    if pos is None or ori is None or (segment_end is not None and end is None):
+        return None
+    return Target(pos, ori, end)  # type: ignore[arg-type]
+
+
+def home(p: Problems, path: str, position: object, orientation: object) -> HomeBase | None:
+    """The home base pose: a position and an orientation (deg)."""
+    pos = p.vector(join(path, "position"), position, 3, magnitude="coordinate")
+    ori = p.vector(join(path, "orientation"), orientation, 2, magnitude=MAX_ANGLE)
+    return None if pos is None or ori is None else HomeBase(pos, ori)  # type: ignore
+
+
+def scalar_fields(p: Problems, get: Callable[[str], Any], *,
+                  integral_n_links: bool) -> dict[str, Any]:
+    """name, description, n_links, length_bounds, first_joint_fixed, z_limits."""
+    return {
+        "name": p.string("name", get("name")),
+        "description": p.string("description", get("description")),
+        "n_links": p.integer("n_links", get("n_links"), 2, "links",
+                             integral_float=integral_n_links),
+        "length_bounds": bounds(p, "length_bounds", get("length_bounds"), "length"),
+        "first_joint_fixed": p.boolean("first_joint_fixed", get("first_joint_fixed")),
+        "z_limits": bounds(p, "z_limits", get("z_limits"), "z"),
+    }
+
+
+def _describe(c: Cylinder) -> str:
+    return (f"x={c.x:g}, y={c.y:g}, radius={c.radius:g}, "
+            f"z in [{c.z_base - c.height:g}, {c.z_base:g}]")
+
+
+def finish(p: Problems, f: dict[str, Any], targets: list[Target | None] | None,
+           obstacles: list[tuple[str, Cylinder]]) -> Task:
+    """Cross-field checks and the task-wide size limits, then the Task (or one TaskError
+    with every problem)."""
+    if targets is not None and not targets:
+        p.add("targets", "at least one target is required")
+    scan = p.count("obstacles", len(obstacles), "cylinders",
+                   "cylinders (walls and boxes expanded)")
+    n = f.get("n_links")
+    if n is not None and targets:
+        p.count("n_links", (2 * len(targets) + 1) * n, "genes",
+                f"genes ((2·{len(targets)} targets + 1)·{n} links)")
+    zl = f.get("z_limits")
+    checks: list[tuple[str, Vec3]] = []
+    if f.get("home_base") is not None:
+        checks.append(("home_base.position", f["home_base"].position))
+    for i, t in enumerate(targets or ()):
+        if t is not None:
+            checks.append((f"targets[{i}].position", t.position))
+    for path, pt in checks:
+        if zl is not None and not zl[0] <= pt[2] <= zl[1]:
+            p.add(path, f"z = {pt[2]:g} lies outside z_limits [{zl[0]:g}, {zl[1]:g}]")
+        hits = [(lab, c) for lab, c in obstacles if c.contains(pt)] if scan else []
+        if hits:
+            more = f" (and {len(hits) - 1} more)" if len(hits) > 1 else ""
+            p.add(path, f"{show(list(pt))} lies inside {hits[0][0]} "
+                        f"({_describe(hits[0][1])}){more}")
+    p.raise_if_any()
+    return Task(targets=tuple(targets),  # type: ignore[arg-type]
+                obstacles=tuple(c for _, c in obstacles), **f)
+
+
+# ------------------------------------------------------------------------ Task -> Task
+
+def _check_each(p: Problems, name: str, seq: object, cls: type, limit_name: str,
+                parse: Callable[[str, Any], Any]) -> list | None:
+    vals = seq if isinstance(seq, (tuple, list)) else None
+    if vals is None:
+        p.add(name, f"expected a tuple of {cls.__name__}, got {show(seq)}")
+        return None
+    if not p.count(name, len(vals), limit_name):
+        return None
+    out = []
+    for i, item in enumerate(vals):
+        path = f"{name}[{i}]"
+        if isinstance(item, cls):
+            out.append(parse(path, item))
+        else:
+            p.add(path, f"expected a {cls.__name__}, got {show(item)}")
+            out.append(None)
+    return out
+
+
+def validate_task(task: Task) -> Task:
+    """Validate a :class:`Task` built in Python; return it normalised (floats, tuples).
+
+    Applies the same rules as the file schema; problems name the Task's attributes
+    (``angle_bounds_x``, ``targets[0].position``, ...).
+
+    Raises:
+        TaskError: listing every problem found.
+    """
+    if not isinstance(task, Task):
+        raise TaskError([f"task: expected a Task, got {show(task)}"])
+    p = Problems()
+    t = task
+    f = scalar_fields(p, lambda k: getattr(t, k), integral_n_links=False)
+    f.update({
+        "angle_bounds_x": bounds(p, "angle_bounds_x", t.angle_bounds_x, "angle"),
+        "angle_bounds_y": bounds(p, "angle_bounds_y", t.angle_bounds_y, "angle"),
+        "first_joint_angle": p.vector("first_joint_angle", t.first_joint_angle, 2,
+                                      magnitude=MAX_ANGLE),
+        "home_base": None,
+    })
+    if isinstance(t.home_base, HomeBase):
+        f["home_base"] = home(p, "home_base", t.home_base.position, t.home_base.orientation)
+    else:
+        p.add("home_base", f"expected a HomeBase, got {show(t.home_base)}")
+    targets = _check_each(p, "targets", t.targets, Target, "targets",
+                          lambda path, x: target(p, path, x.position, x.orientation,
+                                                 x.segment_end))
+    cyls = _check_each(p, "obstacles", t.obstacles, Cylinder, "cylinders",
+                       lambda path, c: cylinder(p, path, c.x, c.y, c.z_base, c.radius,
+                                                c.height))
+    obstacles = [(f"obstacles[{i}]", c) for i, c in enumerate(cyls or ()) if c is not None]
+    return finish(p, f, targets, obstacles)
+
