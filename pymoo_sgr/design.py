@@ -14,6 +14,7 @@ from .constraints import N_G
 from .evaluate import Evaluation
 from .objectives import OBJECTIVES
 from .task.model import Task
+from .validation import escape
 
 #: Names of the per-configuration constraints g1..g9 (SPEC §7).
 CONSTRAINTS: tuple[str, ...] = (
@@ -60,6 +61,15 @@ class Configuration:
     def feasible(self) -> bool:
         """True if every constraint of this configuration holds."""
         return bool(np.all(self.constraints <= 0))
+
+    @property
+    def theta_eps(self) -> tuple[float, float] | None:
+        """θε = (θx, θy) in degrees at joint ε, or None when ε is the tip (ε = n + 1:
+        there is no joint there to re-aim)."""
+        if self.eps > len(self.joint_angles):
+            return None
+        ax, ay = self.joint_angles[self.eps - 1]
+        return (float(ax), float(ay))
 
 
 @dataclass(frozen=True)
@@ -117,7 +127,8 @@ class Design:
         """A short human-readable description (cm, degrees)."""
         o = self.objectives
         lines = [
-            f"Design for {self.task.name}: {'feasible' if self.feasible else 'INFEASIBLE'}"
+            f"Design for {escape(self.task.name)}: "
+            f"{'feasible' if self.feasible else 'INFEASIBLE'}"
             f" (penalty {self.penalty:g})",
             f"  IK {o['IK']:.3f} cm | LtS {o['LtS']:.0f} | UND {o['UND']:.0f} % | "
             f"LoS {o['LoS']:.0f} | LEN {o['LEN']:.2f} cm",
@@ -125,10 +136,11 @@ class Design:
             + ", ".join(f"{v:.2f}" for v in self.used_link_lengths) + " cm",
         ]
         for c in self.configurations:
-            ax, ay = c.joint_angles[c.eps - 1]
+            th = c.theta_eps
+            angles = "θε=— (ε is the tip)" if th is None else f"θε=({th[0]:.2f}, {th[1]:.2f}) deg"
             lines.append(
                 f"  target {c.target + 1}: ε={c.eps} n̄={c.n_bar} l_n̄={c.l_cut:.2f} cm "
-                f"θε=({ax:.2f}, {ay:.2f}) deg ik={c.ik:.3f} cm"
+                f"{angles} ik={c.ik:.3f} cm"
                 + ("" if c.reached else " UNREACHABLE")
                 + ("" if c.feasible else " violates "
                    + ",".join(CONSTRAINTS[k].split("_")[0] for k in np.flatnonzero(

@@ -15,16 +15,47 @@ from .geometry import cylinder_array, orientation_segments
 from .kinematics import rotation_xy
 from .objectives import OBJECTIVES
 from .task import Task, resolve_task, validate_task
+from .validation import MAX_ANGLE, Problems, is_integer, limit, limit_hint, show
 
 
 def _threads(threads: int | str) -> int:
-    if threads == "auto":
+    if isinstance(threads, str) and threads == "auto":
         import numba
 
         return int(numba.config.NUMBA_NUM_THREADS)
-    if isinstance(threads, bool) or not isinstance(threads, int | np.integer) or threads < 1:
-        raise SGRError(f"threads: expected an integer >= 1 or 'auto', got {threads!r}")
-    return int(threads)
+    if not is_integer(threads) or threads < 1:  # type: ignore[operator]
+        raise SGRError(f"threads: expected an integer >= 1 or 'auto', got {show(threads)}")
+    return int(threads)  # type: ignore[call-overload]
+
+
+def _floats(x: Any, kind: str) -> np.ndarray:
+    """x as a float array, or an SGRError naming ``kind`` (strings, ragged lists, ...)."""
+    try:
+        return np.asarray(x, dtype=float)
+    except (TypeError, ValueError, OverflowError):
+        raise SGRError(f"{kind}: expected an array of numbers, got {show(x)}") from None
+
+
+#: The ranges of the numeric options: name -> (minimum, maximum).
+_OPTION_RANGES = {"R": (0.0, 1e12), "sweep_step": (0.01, 90.0), "round_decimals": (0, 15)}
+
+
+def _options(R: Any, fixed_in_x: Any, round_decimals: Any, full_sweep_at_eps: Any,
+             sweep_step: Any) -> dict[str, Any]:
+    """The constructor's options checked for type and range (one SGRError naming the
+    first bad one); ``bool("no")`` is True, so booleans must be booleans."""
+    p = Problems(lambda probs: SGRError(probs[0]), first=True)
+    lo, hi = _OPTION_RANGES["round_decimals"]
+    return {
+        "R": p.number("R", R, minimum=_OPTION_RANGES["R"][0], maximum=_OPTION_RANGES["R"][1]),
+        "fixed_in_x": p.boolean("fixed_in_x", fixed_in_x),
+        "round_decimals": None if round_decimals is None else p.integer(
+            "round_decimals", round_decimals, lo, hi, integral_float=True),
+        "full_sweep_at_eps": p.boolean("full_sweep_at_eps", full_sweep_at_eps),
+        "sweep_step": p.number("sweep_step", sweep_step, what="a number of degrees",
+                               minimum=_OPTION_RANGES["sweep_step"][0],
+                               maximum=_OPTION_RANGES["sweep_step"][1]),
+    }
 
 
 class SGRProblem(Problem):
@@ -75,21 +106,14 @@ class SGRProblem(Problem):
         **kwargs: Any,
     ) -> None:
         task = validate_task(resolve_task(task))
-        if not (np.isfinite(R) and R >= 0):
-            raise SGRError(f"R: expected a finite number >= 0, got {R!r}")
-        if not (np.isfinite(sweep_step) and sweep_step > 0):
-            raise SGRError(f"sweep_step: expected a positive number of degrees, got {sweep_step!r}")
-        if round_decimals is not None and (int(round_decimals) != round_decimals
-                                           or round_decimals < 0):
-            raise SGRError(f"round_decimals: expected None or an integer >= 0, "
-                           f"got {round_decimals!r}")
+        opts = _options(R, fixed_in_x, round_decimals, full_sweep_at_eps, sweep_step)
         self.threads = _threads(threads)
         self.task = task
-        self.R = float(R)
-        self.fixed_in_x = bool(fixed_in_x)
-        self.round_decimals = round_decimals
-        self.full_sweep_at_eps = bool(full_sweep_at_eps)
-        self.sweep_step = float(sweep_step)
+        self.R = opts["R"]
+        self.fixed_in_x = opts["fixed_in_x"]
+        self.round_decimals = opts["round_decimals"]
+        self.full_sweep_at_eps = opts["full_sweep_at_eps"]
+        self.sweep_step = opts["sweep_step"]
 
         n, T = task.n_links, task.n_targets
         self.n_links, self.n_targets = n, T
@@ -120,7 +144,6 @@ class SGRProblem(Problem):
         self._src_x = np.full(lo.shape, -1, dtype=np.int64)
         self._src_x[self._in_x] = np.arange(int(self._in_x.sum()))
         self._src_psi = np.arange(lo.size, dtype=np.int64).reshape(lo.shape)
-        self._length_cols = self._src_x[-1]
         super().__init__(
             n_var=int(self._in_x.sum()),
             n_obj=len(OBJECTIVES),
@@ -176,11 +199,9 @@ class SGRProblem(Problem):
 
     def evaluate_psi(self, psi: np.ndarray, nodes: bool = True) -> Evaluation:
         """Every result (see ``Evaluation``) for a stack of ψ (N, 2|t|+1, n), first-joint
-        angles as given; ``nodes=False`` leaves ``Evaluation.nodes`` None."""
-        psi = np.asarray(psi, dtype=float)
-        if psi.ndim != 3 or psi.shape[1:] != self._psi_lo.shape:
-            raise SGRError(f"psi: expected shape (N, *{self._psi_lo.shape}), got {psi.shape}")
-        return self._run(psi.reshape(psi.shape[0], -1), self._src_psi, nodes)
+        angles as given; ``nodes=False`` leaves ``Evaluation.nodes`` None. ψ is checked
+        as x is (see :meth:`_check_x`)."""
+        return self._run(self._check_x(psi, "psi"), self._src_psi, nodes)
 
     #: dtypes of the extra outputs; pymoo's ``evaluate`` casts every output to float64
     _OUT_DTYPES = {"sgr_eps": np.int64, "sgr_n_bar": np.int64, "sgr_reached": bool}
@@ -208,21 +229,49 @@ class SGRProblem(Problem):
                     res[key] = res[key].astype(dtype)
         return res
 
-    def _check_x(self, x: np.ndarray) -> None:
-        """Check that x (N, n_var) is finite with positive link lengths."""
-        if x.ndim != 2 or x.shape[1] != self.n_var:
-            raise SGRError(f"x: expected shape ({self.n_var},) or (N, {self.n_var}), "
-                           f"got {x.shape}")
-        if not np.isfinite(x).all():
-            bad = ~np.isfinite(x)
+    def _check_x(self, x: Any, kind: str = "x") -> np.ndarray:
+        """x (N, n_var) — or with ``kind="psi"`` a stack of ψ (N, 2|t|+1, n) — as a float
+        matrix for the kernel (ψ flattened row by row), checked: every entry finite,
+        joint angles within ±360°, link lengths positive and within the ``length`` limit.
+        The one check of every evaluation path (evaluate, evaluate_psi, decode).
+
+        Raises:
+            SGRError: naming the entry, e.g. ``x[1, 4]: not a finite number (nan)``.
+        """
+        a = _floats(x, kind)
+        if kind == "psi":
+            if a.ndim != 3 or a.shape[1:] != self._psi_lo.shape:
+                raise SGRError(f"psi: expected shape (N, *{self._psi_lo.shape}), "
+                               f"got {a.shape}")
+            a, src = a.reshape(a.shape[0], -1), self._src_psi
+        elif a.ndim != 2 or a.shape[1] != self.n_var:
+            raise SGRError(f"x: expected shape (N, {self.n_var}), got {a.shape}")
+        else:
+            src = self._src_x
+        n = self.n_links
+
+        def where(i: int, j: int) -> str:
+            return f"x[{i}, {j}]" if kind == "x" else f"psi[{i}, {j // n}, {j % n}]"
+
+        bad = ~np.isfinite(a)
+        if bad.any():
             i, j = np.argwhere(bad)[0]
-            raise SGRError(f"x[{i}, {j}]: not a finite number ({x[i, j]!r}); "
+            raise SGRError(f"{where(i, j)}: not a finite number ({a[i, j]!r}); "
                            f"{int(bad.sum())} such entries in the population")
-        lens = x[:, self._length_cols]
-        if not (lens > 0).all():
-            i, j = np.argwhere(lens <= 0)[0]
-            raise SGRError(f"x[{i}]: link length l_{j + 1} = {lens[i, j]!r} cm is not "
-                           "positive")
+        lens = a[:, src[-1]]
+        big = limit("length")
+        if not ((lens > 0) & (lens <= big)).all():
+            i, j = np.argwhere((lens <= 0) | (lens > big))[0]
+            what = "is not positive" if lens[i, j] <= 0 else (
+                f"is longer than {big:g} cm ({limit_hint('length')})")
+            raise SGRError(f"{kind}[{i}]: link length l_{j + 1} = {lens[i, j]!r} cm {what}")
+        cols = src[:-1][src[:-1] >= 0]
+        far = np.abs(a[:, cols]) > MAX_ANGLE
+        if far.any():
+            i, k = np.argwhere(far)[0]
+            raise SGRError(f"{where(i, int(cols[k]))}: joint angle {a[i, cols[k]]!r} deg is "
+                           f"larger in magnitude than {MAX_ANGLE:g} deg")
+        return a
 
     @property
     def options(self) -> dict[str, Any]:
@@ -233,8 +282,7 @@ class SGRProblem(Problem):
                 "full_sweep_at_eps": self.full_sweep_at_eps, "sweep_step": self.sweep_step}
 
     def _evaluate(self, x: np.ndarray, out: dict, *args: Any, **kwargs: Any) -> None:
-        x = np.atleast_2d(np.asarray(x, dtype=float))
-        self._check_x(x)
+        x = self._check_x(x)
         ev = self._run(x, self._src_x, nodes=False)
         out["F"], out["G"], out["sgr_penalty"] = ev.F, ev.G, ev.penalty
         if not getattr(self, "_phenotype_out", True):
@@ -247,11 +295,10 @@ class SGRProblem(Problem):
 
     def decode(self, x: np.ndarray) -> Design:
         """The Design of one decision vector: everything a person needs to build it."""
-        x = np.asarray(x, dtype=float)
+        x = _floats(x, "x")
         if x.ndim != 1:
             raise SGRError(f"x: decode takes one decision vector ({self.n_var},), "
                            f"got shape {x.shape}")
-        self._check_x(x[None])
-        ev = self._run(x[None], self._src_x, nodes=True)
+        ev = self._run(self._check_x(x[None]), self._src_x, nodes=True)
         return decode_design(self.task, x, self.psi_from_x(x), ev, self._ends,
                              problem=self.options)

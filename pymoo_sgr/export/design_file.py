@@ -19,7 +19,6 @@ Targets are numbered from 1 in the file (``Configuration.target`` is 0-based).
 from __future__ import annotations
 
 import json
-import math
 import os
 from collections.abc import Mapping
 from pathlib import Path
@@ -32,6 +31,8 @@ from pymoo_sgr.errors import SGRError, TaskError
 from pymoo_sgr.export._atomic import write_text_atomic
 from pymoo_sgr.export._json import jsonable
 from pymoo_sgr.objectives import OBJECTIVES
+from pymoo_sgr.readers import InputError, parse_json, read_text
+from pymoo_sgr.validation import Problems, escape, join, show
 
 #: The design-file schema version this package reads and writes.
 DESIGN_SCHEMA_VERSION = 1
@@ -65,55 +66,45 @@ def design_to_dict(design: Design) -> dict[str, Any]:
     })
 
 
-class _Reader:
-    """Field access with errors naming the file and the field path."""
+class _Reader(Problems):
+    """The design file's field checks: stops at the first problem, naming the file and
+    the field path (see :class:`~pymoo_sgr.validation.Problems`)."""
 
     def __init__(self, source: str) -> None:
+        super().__init__(lambda probs: DesignFileError(f"{source}: {probs[0]}"), first=True)
         self.source = source
-
-    def fail(self, path: str, problem: str) -> DesignFileError:
-        return DesignFileError(f"{self.source}: {path}: {problem}")
 
     def get(self, d: Mapping[str, Any], key: str, path: str) -> Any:
         if not isinstance(d, Mapping):
-            raise self.fail(path, f"expected a mapping, got {type(d).__name__}")
+            self.add(path or "(top level)", f"expected a mapping, got {type(d).__name__}")
         if key not in d:
-            raise self.fail(f"{path}.{key}".lstrip("."), "missing")
+            self.add(join(path, key), "missing")
         return d[key]
 
     def array(self, d: Mapping[str, Any], key: str, path: str, shape: tuple[int | None, ...],
               dtype: type = float) -> np.ndarray:
-        where = f"{path}.{key}".lstrip(".")
+        where = join(path, key)
         raw = self.get(d, key, path)
         try:
             a = np.asarray(raw, dtype=dtype)
-        except (TypeError, ValueError) as exc:
-            raise self.fail(where, f"expected numbers, got {raw!r:.60}") from exc
+        except (TypeError, ValueError, OverflowError):
+            self.add(where, f"expected numbers, got {show(raw)}")
         if a.ndim != len(shape) or any(s is not None and s != t
                                        for s, t in zip(shape, a.shape, strict=True)):
             want = "×".join("?" if s is None else str(s) for s in shape)
-            raise self.fail(where, f"expected shape {want}, got {'×'.join(map(str, a.shape))}")
+            self.add(where, f"expected shape {want}, got {'×'.join(map(str, a.shape))}")
         if dtype is float and not np.all(np.isfinite(a)):
-            raise self.fail(where, "contains a missing or non-finite number")
+            self.add(where, "contains a missing or non-finite number")
         return a
 
-    def number(self, d: Mapping[str, Any], key: str, path: str) -> float:
-        v = self.get(d, key, path)
-        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-            raise self.fail(f"{path}.{key}".lstrip("."), f"expected a finite number, got {v!r}")
-        return float(v)
+    def real(self, d: Mapping[str, Any], key: str, path: str) -> float:
+        return self.number(join(path, key), self.get(d, key, path))  # type: ignore[return-value]
 
-    def integer(self, d: Mapping[str, Any], key: str, path: str) -> int:
-        v = self.get(d, key, path)
-        if isinstance(v, bool) or not isinstance(v, int):
-            raise self.fail(f"{path}.{key}".lstrip("."), f"expected an integer, got {v!r}")
-        return v
+    def int_(self, d: Mapping[str, Any], key: str, path: str) -> int:
+        return self.integer(join(path, key), self.get(d, key, path))  # type: ignore
 
     def flag(self, d: Mapping[str, Any], key: str, path: str) -> bool:
-        v = self.get(d, key, path)
-        if not isinstance(v, bool):
-            raise self.fail(f"{path}.{key}".lstrip("."), f"expected true or false, got {v!r}")
-        return v
+        return self.boolean(join(path, key), self.get(d, key, path))  # type: ignore
 
 
 def design_from_dict(data: Mapping[str, Any], *, verify: bool = False,
@@ -129,53 +120,49 @@ def design_from_dict(data: Mapping[str, Any], *, verify: bool = False,
 
     r = _Reader(source)
     if not isinstance(data, Mapping):
-        raise r.fail("(top level)", f"expected a mapping, got {type(data).__name__}")
+        r.add("(top level)", f"expected a mapping, got {type(data).__name__}")
     if data.get("kind", _KIND) != _KIND:
-        raise r.fail("kind", f"expected {_KIND!r}, got {data.get('kind')!r}")
+        r.add("kind", f"expected {_KIND!r}, got {show(data.get('kind'))}")
     schema = r.get(data, "schema", "")
     if schema != DESIGN_SCHEMA_VERSION:
-        raise r.fail("schema", f"this version reads schema {DESIGN_SCHEMA_VERSION}, "
-                               f"got {schema!r}")
+        r.add("schema", f"this version reads schema {DESIGN_SCHEMA_VERSION}, got {show(schema)}")
     try:
         task = task_from_dict(r.get(data, "task", ""))
     except TaskError as exc:
-        raise r.fail("task", str(exc)) from exc
+        r.add("task", str(exc))
     n, T = task.n_links, task.n_targets
-    problem = r.get(data, "problem", "")
-    meta = data.get("meta", {}) or {}
-    if not isinstance(problem, Mapping) or not isinstance(meta, Mapping):
-        raise r.fail("problem" if not isinstance(problem, Mapping) else "meta",
-                     "expected a mapping")
+    problem = r.mapping("problem", r.get(data, "problem", ""))
+    meta = r.mapping("meta", data.get("meta", {}) or {})
     x = r.array(data, "x", "", (None,))
     psi = r.array(data, "psi", "", (2 * T + 1, n))
     G = r.array(data, "G", "", (len(CONSTRAINTS) * T,))
     objectives = r.get(data, "objectives", "")
-    obj = {k: r.number(objectives, k, "objectives") for k in OBJECTIVES}
+    obj = {k: r.real(objectives, k, "objectives") for k in OBJECTIVES}
     raw_configs = r.get(data, "configurations", "")
     if not isinstance(raw_configs, list) or len(raw_configs) != T:
-        raise r.fail("configurations", f"expected a list of {T} configurations (one per "
-                                       f"target), got {raw_configs!r:.60}")
+        r.add("configurations", f"expected a list of {T} configurations (one per target), "
+                                f"got {show(raw_configs)}")
     configs = []
     for i, c in enumerate(raw_configs):
         p = f"configurations[{i}]"
-        if r.integer(c, "target", p) != i + 1:
-            raise r.fail(f"{p}.target", f"expected {i + 1}, got {c['target']!r}")
+        if r.int_(c, "target", p) != i + 1:
+            r.add(f"{p}.target", f"expected {i + 1}, got {show(c['target'])}")
         cons = r.get(c, "constraints", p)
         configs.append(Configuration(
             target=i, joint_angles=r.array(c, "joint_angles", p, (n, 2)),
             everted_lengths=r.array(c, "everted_lengths", p, (n,)),
-            nodes=r.array(c, "nodes", p, (n + 1, 3)), eps=r.integer(c, "eps", p),
-            n_bar=r.integer(c, "n_bar", p), l_cut=r.number(c, "l_cut", p),
-            reached=r.flag(c, "reached", p), ik=r.number(c, "ik", p),
-            und=r.number(c, "und", p),
-            constraints=np.array([r.number(cons, k, f"{p}.constraints") for k in CONSTRAINTS]),
+            nodes=r.array(c, "nodes", p, (n + 1, 3)), eps=r.int_(c, "eps", p),
+            n_bar=r.int_(c, "n_bar", p), l_cut=r.real(c, "l_cut", p),
+            reached=r.flag(c, "reached", p), ik=r.real(c, "ik", p),
+            und=r.real(c, "und", p),
+            constraints=np.array([r.real(cons, k, f"{p}.constraints") for k in CONSTRAINTS]),
             segment=r.array(c, "segment", p, (2, 3)),
         ))
-    sgr_problem = _check_consistent(task, dict(problem), x, psi, configs, r)
+    sgr_problem = _check_consistent(task, dict(problem), x, psi, configs, r)  # type: ignore
     design = Design(
         task=task, x=x, psi=psi, link_lengths=psi[-1].copy(), objectives=obj, G=G,
-        penalty=r.number(data, "penalty", ""), configurations=tuple(configs),
-        problem=dict(problem), meta=dict(meta),
+        penalty=r.real(data, "penalty", ""), configurations=tuple(configs),
+        problem=dict(problem), meta=dict(meta),  # type: ignore[arg-type]
     )
     if verify:
         _verify(design, sgr_problem, r)
@@ -186,10 +173,10 @@ def _problem(task: Any, options: dict[str, Any], r: _Reader) -> Any:
     """The SGRProblem the design was made with; bad options name ``problem.<key>``."""
     from pymoo_sgr.problem import SGRProblem
 
-    unknown = sorted(set(options) - set(_PROBLEM_OPTIONS))
+    unknown = sorted((k for k in options if k not in _PROBLEM_OPTIONS), key=str)
     if unknown:
-        raise r.fail(f"problem.{unknown[0]}", f"unknown SGRProblem option (known: "
-                                              f"{', '.join(_PROBLEM_OPTIONS)})")
+        r.add(f"problem.{escape(str(unknown[0]))}", f"unknown SGRProblem option (known: "
+                                                    f"{', '.join(_PROBLEM_OPTIONS)})")
     try:
         return SGRProblem(task, **options)
     except SGRError as exc:
@@ -206,18 +193,18 @@ def _check_consistent(task: Any, options: dict[str, Any], x: np.ndarray, psi: np
     are node / link numbers of this robot. Returns the SGRProblem of the options."""
     problem = _problem(task, options, r)
     if x.shape != (problem.n_var,):
-        raise r.fail("x", f"expected {problem.n_var} values for this task and problem "
-                          f"options, got {x.size}")
+        r.add("x", f"expected {problem.n_var} values for this task and problem options, "
+                   f"got {x.size}")
     if not np.array_equal(problem.psi_from_x(x), psi):
-        raise r.fail("psi", "does not match x (the same genes laid out as the paper's ψ)")
+        r.add("psi", "does not match x (the same genes laid out as the paper's ψ)")
     n = task.n_links
     for i, c in enumerate(configs):
         if not 2 <= c.eps <= n + 1:
-            raise r.fail(f"configurations[{i}].eps", f"expected a node number 2..{n + 1}, "
-                                                     f"got {c.eps}")
+            r.add(f"configurations[{i}].eps", f"expected a node number 2..{n + 1}, "
+                                              f"got {c.eps}")
         if not 1 <= c.n_bar <= n:
-            raise r.fail(f"configurations[{i}].n_bar", f"expected a link number 1..{n}, "
-                                                       f"got {c.n_bar}")
+            r.add(f"configurations[{i}].n_bar", f"expected a link number 1..{n}, "
+                                                f"got {c.n_bar}")
     return problem
 
 
@@ -239,7 +226,7 @@ def _verify(design: Design, problem: Any, r: _Reader) -> None:
             checks.append((f"configurations[{i}].{name}", getattr(a, name), getattr(b, name)))
     for path, a, b in checks:
         if not same(a, b):
-            raise r.fail(path, "differs from a fresh evaluation of x "
+            r.add(path, "differs from a fresh evaluation of x "
                                f"(stored {np.asarray(a).ravel()[:4]}, evaluated "
                                f"{np.asarray(b).ravel()[:4]}); edited by hand or made by "
                                "an incompatible version?")
@@ -255,12 +242,14 @@ def load_design(path: str | os.PathLike[str], *, verify: bool = False) -> Design
     """Read a design file written by :func:`save_design` (see :func:`design_from_dict`)."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise DesignFileError(f"{path}: cannot read ({exc.strerror})") from exc
+        text = read_text(path)
+    except InputError as exc:
+        raise DesignFileError(f"{path}: cannot read ({exc})") from None
     try:
-        data = json.loads(text)
+        data = parse_json(text)
     except json.JSONDecodeError as exc:
         raise DesignFileError(f"{path}: not valid JSON (line {exc.lineno}, column "
-                              f"{exc.colno}: {exc.msg})") from exc
+                              f"{exc.colno}: {exc.msg})") from None
+    except ValueError as exc:  # a duplicate key, an integer of too many digits
+        raise DesignFileError(f"{path}: not valid JSON ({exc})") from None
     return design_from_dict(data, verify=verify, source=str(path))
