@@ -15,6 +15,7 @@ from matplotlib.figure import Figure
 from matplotlib.image import imread
 from scipy.stats import friedmanchisquare
 
+from pymoo_sgr.algorithms import paper_settings
 from pymoo_sgr.errors import SGRError
 from pymoo_sgr.plot.study import (
     _cliques,
@@ -31,14 +32,13 @@ from pymoo_sgr.study.analysis import (
     load_study,
     top_share,
 )
+from pymoo_sgr.study.seeds import run_seed
 from pymoo_sgr.study.stats import friedman
+from pymoo_sgr.task import paper_task, task_to_dict
 
-SETTINGS = [
-    {"id": 1, "algorithm": "GA", "name": "GA α=0.500 pm=0.2", "params": {}},
-    {"id": 2, "algorithm": "GA", "name": "GA α=0.500 pm=0.4", "params": {}},
-    {"id": 13, "algorithm": "PSO", "name": "PSO ω=0.6 c1=0.5 c2=0.5", "params": {}},
-    {"id": 40, "algorithm": "DE", "name": "DE rand/1 F=0.50", "params": {}},
-]
+# the paper's settings 1, 2, 13, 40 (a manifest's paper ids carry the paper's settings)
+SETTINGS = [{"id": s.id, "algorithm": s.algorithm, "name": s.name, "params": s.params}
+            for s in paper_settings() if s.id in (1, 2, 13, 40)]
 TASKS = [{"key": "paper:1", "slug": "paper-1", "name": "Task 1"},
          {"key": "paper:2", "slug": "paper-2", "name": "Task 2"}]
 
@@ -51,7 +51,8 @@ def write_json(path: Path, obj: Any) -> None:
 def write_manifest(d: Path, tasks=TASKS, settings=SETTINGS, runs: int = 3) -> None:
     write_json(d / "manifest.json", {
         "schema": 1, "kind": "pymoo_sgr.study",
-        "tasks": [{**t, "task": {}} for t in tasks], "settings": settings, "runs": runs,
+        "tasks": [{**t, "task": task_to_dict(paper_task(t["key"]))} for t in tasks],
+        "settings": settings, "runs": runs,
         "pop_size": 10, "n_gen": 3, "root_seed": 0, "created": "2025-01-01T00:00:00",
         "versions": {"pymoo_sgr": "test"},
     })
@@ -61,7 +62,8 @@ def _spec(task: dict, setting: dict, run: int) -> dict[str, Any]:
     return {"schema": 1, "task_key": task["key"], "task_slug": task["slug"],
             "task_name": task["name"], "setting_id": setting["id"],
             "algorithm": setting["algorithm"], "setting_name": setting["name"],
-            "params": setting["params"], "run": run, "seed": 1000 * setting["id"] + run,
+            "params": setting["params"], "run": run,
+            "seed": run_seed(0, paper_task(task["key"]), setting["id"], run),
             "pop_size": 10, "n_gen": 3}
 
 
@@ -389,7 +391,8 @@ def test_real_tiny_runs_end_to_end(tmp_path: Path):
     recs = []
     for s in chosen:
         for run in (1, 2):
-            rec = _real_record(problem, task_entry, s, run, seed=100 * s.id + run)
+            rec = _real_record(problem, task_entry, s, run,
+                               seed=run_seed(0, paper_task(1), s.id, run))
             write_json(_path(d, task_entry, s.id, run), json.loads(json.dumps(rec)))
             recs.append(rec)
     report = analyze(d)

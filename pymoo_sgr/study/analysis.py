@@ -129,88 +129,37 @@ def algorithm_order(names: Iterable[str]) -> list[str]:
 
 def _iter_raw_records(directory: Path) -> Iterator[tuple[str, dict[str, Any]]]:
     """(where, record) for every valid ok record and every failed run without one."""
-    for rec in store.iter_records(directory, include_failed=True):
+    for rec in store.iter_records(directory, include_failed=True, invalid=StudyAnalysisError):
         where = (f"record {rec.get('task_slug')}/s{rec.get('setting_id')}/"
                  f"r{rec.get('run')}")
         yield where, rec
 
 
-def _num(where: str, rec: Mapping[str, Any], key: str, value: Any = ...) -> float:
-    v = rec.get(key) if value is ... else value
-    if v is None:
-        return math.nan
-    if isinstance(v, bool) or not isinstance(v, int | float):
-        raise StudyAnalysisError(f"{where}: {key} must be a number or null, got {v!r}")
-    return float(v)
-
-
-def _int(where: str, rec: Mapping[str, Any], key: str) -> int:
-    v = rec.get(key)
-    if isinstance(v, bool) or not isinstance(v, int):
-        raise StudyAnalysisError(f"{where}: {key} must be an integer, got {v!r}")
-    return v
-
-
-def _str(where: str, rec: Mapping[str, Any], key: str) -> str:
-    v = rec.get(key)
-    if not isinstance(v, str):
-        raise StudyAnalysisError(f"{where}: {key} must be a string, got {v!r}")
-    return v
-
-
 def _row(where: str, rec: Mapping[str, Any]) -> dict[str, Any]:
-    F = rec.get("F")
-    if not isinstance(F, list) or len(F) != len(OBJECTIVE_COLUMNS):
-        raise StudyAnalysisError(
-            f"{where}: F must be a list of {len(OBJECTIVE_COLUMNS)} numbers "
-            f"{list(OBJECTIVE_COLUMNS)}, got {F!r}"
-        )
-    feasible = rec.get("feasible")
-    if not isinstance(feasible, bool):
-        raise StudyAnalysisError(f"{where}: feasible must be true or false, got {feasible!r}")
-    row: dict[str, Any] = {
-        "task_key": _str(where, rec, "task_key"),
-        "setting_id": _int(where, rec, "setting_id"),
-        "algorithm": _str(where, rec, "algorithm"),
-        "setting_name": _str(where, rec, "setting_name"),
-        "run": _int(where, rec, "run"),
-    }
-    for name, v in zip(OBJECTIVE_COLUMNS, F, strict=True):
-        row[name] = _num(where, rec, f"F[{name}]", v)
-    row["penalty"] = _num(where, rec, "penalty")
-    row["feasible"] = feasible
-    row["wall_time"] = _num(where, rec, "wall_time")
+    """The table row of an ok record (checked by :func:`store.iter_records` against the
+    manifest: :class:`pymoo_sgr.study.checks.RecordCheck`); null numbers are NaN."""
+    def num(v: Any) -> float:
+        return math.nan if v is None else float(v)
+
+    row: dict[str, Any] = {k: rec[k] for k in ("task_key", "setting_id", "algorithm",
+                                                "setting_name", "run")}
+    for name, v in zip(OBJECTIVE_COLUMNS, rec["F"], strict=True):
+        row[name] = num(v)
+    row["penalty"] = num(rec["penalty"])
+    row["feasible"] = rec["feasible"]
+    row["wall_time"] = num(rec.get("wall_time"))
     return row
 
 
 def _manifest_lists(
     directory: Path, manifest: Mapping[str, Any]
 ) -> tuple[list[dict[str, Any]], list[dict[str, Any]], int | None]:
-    where = f"{directory / 'manifest.json'}"
-    tasks_raw, settings_raw = manifest.get("tasks"), manifest.get("settings")
-    if not isinstance(tasks_raw, list):
-        raise StudyAnalysisError(f"{where}: tasks must be a list")
-    if not isinstance(settings_raw, list):
-        raise StudyAnalysisError(f"{where}: settings must be a list")
-    tasks = []
-    for n, t in enumerate(tasks_raw, 1):
-        if not isinstance(t, dict):
-            raise StudyAnalysisError(f"{where}: tasks[{n - 1}] must be an object")
-        w = f"{where}: tasks[{n - 1}]"
-        key = _str(w, t, "key")
-        tasks.append({"key": key, "slug": t.get("slug", key), "name": t.get("name", key),
-                      "position": n})
-    settings = []
-    for n, s in enumerate(settings_raw):
-        if not isinstance(s, dict):
-            raise StudyAnalysisError(f"{where}: settings[{n}] must be an object")
-        w = f"{where}: settings[{n}]"
-        settings.append({"id": _int(w, s, "id"), "algorithm": _str(w, s, "algorithm"),
-                         "name": _str(w, s, "name")})
-    runs = manifest.get("runs")
-    if runs is not None and (isinstance(runs, bool) or not isinstance(runs, int) or runs < 0):
-        raise StudyAnalysisError(f"{where}: runs must be a non-negative integer, got {runs!r}")
-    return tasks, settings, runs
+    """The tasks and settings of a manifest checked by :func:`store.read_manifest`."""
+    tasks = [{"key": t["key"], "slug": t["slug"], "name": t["name"], "position": n}
+             for n, t in enumerate(manifest["tasks"], 1)]
+    settings = [{"id": s["id"], "algorithm": s["algorithm"], "name": s["name"]}
+                for s in manifest["settings"]]
+    return tasks, settings, manifest["runs"]
 
 
 def load_study(directory: str | os.PathLike[str]) -> StudyData:
@@ -233,14 +182,9 @@ def load_study(directory: str | os.PathLike[str]) -> StudyData:
     failed_runs: set[tuple[str, int, int]] = set()
     notes: list[str] = []
     for where, rec in _iter_raw_records(d):
-        status = rec.get("status")
-        if status == "failed":
-            ident = (_str(where, rec, "task_key"), _int(where, rec, "setting_id"),
-                     _int(where, rec, "run"))
-            failed_runs.add(ident)
+        if rec["status"] == "failed":
+            failed_runs.add((rec["task_key"], rec["setting_id"], rec["run"]))
             continue
-        if status != "ok":
-            raise StudyAnalysisError(f"{where}: status must be 'ok' or 'failed', got {status!r}")
         row = _row(where, rec)
         ident = (row["task_key"], row["setting_id"], row["run"])
         if ident in seen:

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import datetime as _dt
 import json
-import numbers
 import os
 import re
 from collections.abc import Iterator, Mapping, Sequence
@@ -20,8 +19,10 @@ from typing import Any
 from pymoo_sgr.algorithms import Setting, paper_settings
 from pymoo_sgr.errors import SGRError
 from pymoo_sgr.task import Task, paper_task, resolve_task, task_from_dict, task_to_dict
+from pymoo_sgr.validation import Problems, is_integer, show
 from pymoo_sgr.versions import versions
 
+from .checks import MANIFEST_INTS, setting_problem
 from .seeds import seed_from_hash, task_digest
 
 __all__ = [
@@ -41,7 +42,6 @@ SPEC_FIELDS = ("schema", "kind", "tasks", "settings", "runs", "pop_size", "n_gen
 MANIFEST_SCHEMA = 1
 MANIFEST_KIND = "pymoo_sgr.study"
 _PAPER_SPEC = re.compile(r"^\s*paper(?:\s*:\s*|-task-)(\S+?)\s*$", re.IGNORECASE)
-_ALGORITHMS = ("GA", "PSO", "DE", "BBBC")
 
 
 class StudySpecError(SGRError, ValueError):
@@ -128,16 +128,19 @@ class RunJob:
         return f"{self.task.slug}/s{self.setting.id:03d}/r{self.run:03d}"
 
 
-def _int_field(name: str, value: Any, minimum: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum:
-        raise StudySpecError(f"{name}: expected an integer >= {minimum}, got {value!r}")
-    return int(value)
+def _error(probs: list[str]) -> StudySpecError:
+    return StudySpecError(probs[0])
+
+
+def _int_field(name: str, value: Any, minimum: int, maximum: str | None = None) -> int:
+    """An integer >= minimum (and within limit ``maximum``), or a StudySpecError."""
+    return Problems(_error, first=True).integer(name, value, minimum, maximum)  # type: ignore
 
 
 def _check_list(field: str, items: Any, scalars: tuple[type, ...], expected: str) -> None:
     """A non-empty sequence that is not itself one item (a str, a Task, ...)."""
     if isinstance(items, scalars) or not isinstance(items, Sequence):
-        raise StudySpecError(f"{field}: expected a list of {expected}, got {items!r}")
+        raise StudySpecError(f"{field}: expected a list of {expected}, got {show(items)}")
     if len(items) == 0:
         raise StudySpecError(f"{field}: the list is empty")
 
@@ -150,24 +153,18 @@ def _resolve_settings(items: Sequence[Setting | int] | None) -> tuple[Setting, .
     out: list[Setting] = []
     for i, s in enumerate(items):
         if isinstance(s, Setting):
-            if isinstance(s.id, bool) or not isinstance(s.id, numbers.Integral) or s.id < 1:
-                raise StudySpecError(f"settings[{i}].id: expected an integer >= 1, got {s.id!r}")
-            if s.algorithm not in _ALGORITHMS:
-                raise StudySpecError(f"settings[{i}].algorithm: expected one of "
-                                     f"{list(_ALGORITHMS)}, got {s.algorithm!r}")
-            try:
-                json.dumps(s.params, allow_nan=False)
-            except (TypeError, ValueError) as exc:
-                raise StudySpecError(f"settings[{i}].params: not JSON-serialisable "
-                                     f"({exc})") from None
+            problem = setting_problem(s)
+            if problem is not None:
+                raise StudySpecError(f"settings[{i}].{problem}")
             out.append(s)
-        elif isinstance(s, numbers.Integral) and not isinstance(s, bool):
+        elif is_integer(s):
             if int(s) not in paper:
                 raise StudySpecError(f"settings: unknown setting id {s} (the paper's settings "
                                      f"are {min(paper)}..{max(paper)})")
             out.append(paper[int(s)])
         else:
-            raise StudySpecError(f"settings[{i}]: expected a setting id or a Setting, got {s!r}")
+            raise StudySpecError(f"settings[{i}]: expected a setting id or a Setting, "
+                                 f"got {show(s)}")
     seen: set[int] = set()
     for s in out:
         if s.id in seen:
@@ -220,10 +217,15 @@ class StudySpec:
     max_attempts: int = 3
 
     def __post_init__(self) -> None:
-        for name, minimum in (("runs", 1), ("pop_size", 1), ("n_gen", 1), ("root_seed", 0),
-                              ("max_attempts", 1)):
-            object.__setattr__(self, name, _int_field(name, getattr(self, name), minimum))
+        for name, minimum, maximum in (*MANIFEST_INTS, ("max_attempts", 1, None)):
+            object.__setattr__(self, name, _int_field(name, getattr(self, name), minimum,
+                                                      maximum))
         object.__setattr__(self, "tasks", _resolve_tasks(self.tasks))
+        p = Problems(_error, first=True)
+        for i, t in enumerate(self.tasks):
+            genes = (2 * t.task.n_targets + 1) * t.task.n_links
+            p.count("pop_size", self.pop_size * genes, "pop_genes",
+                    f"genes in a population of tasks[{i}] ({self.pop_size} × {genes})")
         settings = _resolve_settings(self.settings)
         for s in settings:
             try:

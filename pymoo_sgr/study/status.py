@@ -7,6 +7,8 @@ import os
 from pathlib import Path
 from typing import Any
 
+from pymoo_sgr.validation import escape
+
 from . import store
 
 __all__ = ["format_status", "study_status"]
@@ -22,17 +24,18 @@ def study_status(directory: str | os.PathLike[str]) -> dict[str, Any]:
     """The state of the study in ``directory``.
 
     Each run of the manifest's grid is in exactly one state: ``done`` (a valid record),
-    ``failed`` (a valid ``.failed.json``), ``corrupt`` (only unreadable files) or
-    ``missing``. Returns ``{"directory", "spec", "cells", "totals", "temp_files",
-    "failed_runs", "corrupt_files"}``; ``cells`` has one dict per task × algorithm (task_key,
-    task_slug, algorithm, n_settings, the counts and ``mean_wall_time`` in seconds or None),
-    ``totals`` the counts over the study.
+    ``failed`` (a valid ``.failed.json``), ``corrupt`` (only files that are unreadable or
+    do not fit the manifest) or ``missing``. Returns ``{"directory", "spec", "cells",
+    "totals", "temp_files", "failed_runs", "corrupt_files", "corrupt_reasons"}``
+    (``corrupt_reasons``: path -> why it is corrupt); ``cells`` has one dict per task ×
+    algorithm (task_key, task_slug, algorithm, n_settings, the counts and
+    ``mean_wall_time`` in seconds or None), ``totals`` the counts over the study.
 
     Raises:
         StoreError: if ``directory`` holds no readable manifest.
     """
     manifest = store.read_manifest(directory)
-    index = store.scan(directory)
+    index = store.scan(directory, manifest=manifest)
     runs = range(1, int(manifest["runs"]) + 1)
     algorithms: list[str] = []
     for s in manifest["settings"]:
@@ -80,6 +83,7 @@ def study_status(directory: str | os.PathLike[str]) -> dict[str, Any]:
         "temp_files": len(index.temp),
         "failed_runs": failed_runs,
         "corrupt_files": sorted(str(p) for ps in index.corrupt.values() for p in ps),
+        "corrupt_reasons": {str(p): why for p, why in sorted(index.reasons.items())},
     }
 
 
@@ -119,7 +123,9 @@ def format_status(status: dict[str, Any]) -> str:
                      + " — `study run` again retries them")
     if status["corrupt_files"]:
         lines.append(f"corrupt files (re-run on resume): {len(status['corrupt_files'])}")
-        lines += [f"  {p}" for p in status["corrupt_files"][:10]]
+        reasons = status.get("corrupt_reasons", {})
+        lines += [f"  {p}" + (f": {reasons[p]}" if p in reasons else "")
+                  for p in status["corrupt_files"][:10]]
     if t["done"] == t["expected"]:
         lines.append("complete")
-    return "\n".join(lines)
+    return "\n".join(escape(line) for line in lines)

@@ -19,7 +19,7 @@ import contextlib
 import json
 import os
 import re
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -27,6 +27,9 @@ from typing import Any
 from pymoo_sgr.errors import SGRError
 from pymoo_sgr.export._atomic import write_text_atomic
 from pymoo_sgr.export._json import jsonable
+from pymoo_sgr.readers import InputError, parse_json, read_text
+
+from .checks import RecordCheck, check_manifest
 
 __all__ = [
     "MANIFEST",
@@ -48,8 +51,6 @@ RUNS = "runs"
 TMP_SUFFIX = ".tmp"
 _RECORD = re.compile(r"^r(\d{3,})(\.failed)?\.json$")
 _SETTING = re.compile(r"^s(\d{3,})$")
-_REQUIRED_OK = ("task_slug", "setting_id", "run", "seed", "x", "F", "G", "penalty",
-                "feasible", "objectives")
 
 
 class StoreError(SGRError):
@@ -94,108 +95,35 @@ def failed_path(directory: str | os.PathLike[str], task_slug: str, setting_id: i
 
 # ------------------------------------------------------------------------ reading
 def read_manifest(directory: str | os.PathLike[str]) -> dict[str, Any]:
-    """The study's manifest.
+    """The study's manifest, validated: the one reader of ``manifest.json`` that every
+    command uses (``study run`` on a resume, ``status``, ``analyze``).
 
     Raises:
-        StoreError: if ``DIR/manifest.json`` is missing or not a study manifest, or a field
-            the study needs (tasks, settings, runs, pop_size, n_gen, root_seed) is missing
-            or of the wrong type; the message names the file and the field.
+        StoreError: if ``DIR/manifest.json`` is missing, unreadable or not a study manifest,
+            or a field the study needs is missing or wrong (see
+            :func:`pymoo_sgr.study.checks.check_manifest`: the fields' types, every task a
+            valid task, every setting a buildable one that keeps the paper's ids); the
+            message names the file and the field.
     """
     path = Path(directory) / MANIFEST
-    if not path.is_file():
+    if not path.exists():
         raise StoreError(f"{directory}: not a study directory (no {MANIFEST})")
     try:
-        manifest = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError) as exc:
+        manifest = parse_json(read_text(path))
+    except InputError as exc:
         raise StoreError(f"{path}: cannot read the manifest ({exc})") from None
-    if not isinstance(manifest, dict) or manifest.get("kind") != "pymoo_sgr.study":
-        raise StoreError(f"{path}: not a pymoo_sgr study manifest")
-    if manifest.get("schema") != 1:
-        raise StoreError(f"{path}: unsupported manifest schema {manifest.get('schema')!r} "
-                         f"(this version reads schema 1)")
-    _check_manifest(path, manifest)
+    except ValueError as exc:  # JSONDecodeError, duplicate keys
+        raise StoreError(f"{path}: cannot read the manifest ({exc})") from None
+    check_manifest(manifest, lambda msg: StoreError(f"{path}: {msg}"))
     return manifest
-
-
-_SLUG = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
-#: The manifest's integer fields and their minimum.
-_MANIFEST_INTS = (("runs", 1), ("pop_size", 1), ("n_gen", 1), ("root_seed", 0))
-
-
-def _field(path: Path, obj: Mapping[str, Any], name: str, where: str = "") -> Any:
-    if name not in obj:
-        raise StoreError(f"{path}: {where + ': ' if where else ''}missing field {name!r}")
-    return obj[name]
-
-
-def _expect(path: Path, ok: bool, name: str, what: str, value: Any) -> None:
-    if not ok:
-        raise StoreError(f"{path}: {name}: expected {what}, got {value!r}")
-
-
-def _is_int(v: Any, minimum: int) -> bool:
-    return isinstance(v, int) and not isinstance(v, bool) and v >= minimum
-
-
-def _entries(path: Path, manifest: Mapping[str, Any], name: str) -> list[dict[str, Any]]:
-    items = _field(path, manifest, name)
-    _expect(path, isinstance(items, list) and len(items) > 0, name, "a non-empty list", items)
-    for i, item in enumerate(items):
-        _expect(path, isinstance(item, dict), f"{name}[{i}]", "an object", item)
-    return items
-
-
-def _check_manifest(path: Path, manifest: Mapping[str, Any]) -> None:
-    """Raise StoreError naming the file and the field if a field the study needs is missing
-    or of the wrong type (tasks, settings, runs, pop_size, n_gen, root_seed)."""
-    for name, minimum in _MANIFEST_INTS:
-        value = _field(path, manifest, name)
-        _expect(path, _is_int(value, minimum), name, f"an integer >= {minimum}", value)
-    slugs: set[str] = set()
-    for i, t in enumerate(_entries(path, manifest, "tasks")):
-        w = f"tasks[{i}]"
-        for name in ("key", "name"):
-            v = _field(path, t, name, w)
-            _expect(path, isinstance(v, str), f"{w}.{name}", "a string", v)
-        slug = _field(path, t, "slug", w)
-        _expect(path, isinstance(slug, str) and bool(_SLUG.match(slug)), f"{w}.slug",
-                "a folder name (letters, digits, '.', '_', '-')", slug)
-        if slug in slugs:
-            raise StoreError(f"{path}: {w}.slug: {slug!r} appears more than once")
-        slugs.add(slug)
-        task = _field(path, t, "task", w)
-        _expect(path, isinstance(task, dict), f"{w}.task", "an object (a task)", task)
-    ids: set[int] = set()
-    for i, s in enumerate(_entries(path, manifest, "settings")):
-        w = f"settings[{i}]"
-        sid = _field(path, s, "id", w)
-        _expect(path, _is_int(sid, 1), f"{w}.id", "an integer >= 1", sid)
-        if sid in ids:
-            raise StoreError(f"{path}: {w}.id: {sid} appears more than once")
-        ids.add(sid)
-        for name in ("algorithm", "name"):
-            v = _field(path, s, name, w)
-            _expect(path, isinstance(v, str), f"{w}.{name}", "a string", v)
-        params = s.get("params", {})
-        _expect(path, isinstance(params, dict), f"{w}.params", "an object", params)
 
 
 def _load(path: Path) -> dict[str, Any] | None:
     try:
-        obj = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+        obj = parse_json(read_text(path))
+    except ValueError:  # InputError, JSONDecodeError, duplicate keys
         return None
     return obj if isinstance(obj, dict) else None
-
-
-def _valid(obj: dict[str, Any] | None, key: tuple[str, int, int], failed: bool) -> bool:
-    if obj is None or obj.get("schema") != 1:
-        return False
-    if obj.get("status") != ("failed" if failed else "ok"):
-        return False
-    if (obj.get("task_slug"), obj.get("setting_id"), obj.get("run")) != key:
-        return False
-    return failed or all(k in obj for k in _REQUIRED_OK)
 
 
 Key = tuple[str, int, int]
@@ -206,8 +134,11 @@ class RunIndex:
     """What a study directory holds, by (task slug, setting id, run).
 
     done: valid records; failed: valid ``.failed.json`` (without a valid record);
-    corrupt: files that do not parse or do not match their path; temp: stray temporary
-    files (never counted); wall_time: seconds of each valid record (None if absent).
+    corrupt: files that do not parse, do not match their path or do not fit the manifest
+    (another budget or seed, F not a list of numbers, ...; see
+    :class:`~pymoo_sgr.study.checks.RecordCheck`), with ``reasons`` saying why; temp: stray
+    temporary files (never counted); wall_time: seconds of each valid record (None if
+    absent).
     """
 
     done: dict[Key, Path] = field(default_factory=dict)
@@ -215,14 +146,20 @@ class RunIndex:
     corrupt: dict[Key, list[Path]] = field(default_factory=dict)
     temp: list[Path] = field(default_factory=list)
     wall_time: dict[Key, float | None] = field(default_factory=dict)
+    reasons: dict[Path, str] = field(default_factory=dict)
 
 
-def scan(directory: str | os.PathLike[str], load: bool = True) -> RunIndex:
-    """Index the run files under ``DIR/runs`` (parsing each one unless ``load=False``)."""
+def scan(directory: str | os.PathLike[str], load: bool = True,
+         manifest: dict[str, Any] | None = None) -> RunIndex:
+    """Index the run files under ``DIR/runs`` (parsing and checking each one against the
+    manifest — ``manifest``, or DIR's own if there is one — unless ``load=False``)."""
     index = RunIndex()
     root = Path(directory) / RUNS
     if not root.is_dir():
         return index
+    if load and manifest is None and (Path(directory) / MANIFEST).exists():
+        manifest = read_manifest(directory)
+    check = RecordCheck(manifest) if load else None
     for task_dir in sorted(p for p in root.iterdir() if p.is_dir()):
         for set_dir in sorted(p for p in task_dir.iterdir() if p.is_dir()):
             ms = _SETTING.match(set_dir.name)
@@ -236,8 +173,13 @@ def scan(directory: str | os.PathLike[str], load: bool = True) -> RunIndex:
                 key = (task_dir.name, int(ms.group(1)), int(mr.group(1)))
                 is_failed = mr.group(2) is not None
                 obj = _load(f) if load else None
-                if load and not _valid(obj, key, is_failed):
+                why = None
+                if check is not None:
+                    why = ("not a readable JSON object" if obj is None
+                           else check.problem(obj, key, is_failed))
+                if why is not None:
                     index.corrupt.setdefault(key, []).append(f)
+                    index.reasons[f] = why
                 elif is_failed:
                     index.failed[key] = f
                 else:
@@ -250,16 +192,25 @@ def scan(directory: str | os.PathLike[str], load: bool = True) -> RunIndex:
     return index
 
 
-def iter_records(directory: str | os.PathLike[str],
-                 include_failed: bool = False) -> Iterator[dict[str, Any]]:
+def iter_records(directory: str | os.PathLike[str], include_failed: bool = False,
+                 invalid: Callable[[str], Exception] | None = None
+                 ) -> Iterator[dict[str, Any]]:
     """The valid run records of the study's grid, sorted by task (manifest order), setting
-    (manifest order) and run. Corrupt files and runs outside the manifest's grid are skipped;
+    (manifest order) and run. Corrupt files and runs outside the manifest's grid are skipped
+    — unless ``invalid`` is given: then a corrupt file of a run of the grid that has no
+    valid record raises ``invalid(message)`` (the message names the run and the problem);
     ``include_failed`` also yields the ``.failed.json`` of runs that have no record."""
     manifest = read_manifest(directory)
     task_pos = {t["slug"]: i for i, t in enumerate(manifest["tasks"])}
     set_pos = {s["id"]: i for i, s in enumerate(manifest["settings"])}
     n_runs = int(manifest["runs"])
-    index = scan(directory)
+    index = scan(directory, manifest=manifest)
+    if invalid is not None:
+        for key, paths in sorted(index.corrupt.items()):
+            if key[0] in task_pos and key[1] in set_pos and 1 <= key[2] <= n_runs:
+                raise invalid(f"record {key[0]}/s{key[1]:03d}/r{key[2]:03d}: "
+                              f"{index.reasons[paths[0]]} ({paths[0]}; a resumed "
+                              "`pymoo-sgr study run` runs it again)")
     files = dict(index.done)
     if include_failed:
         files.update({k: p for k, p in index.failed.items() if k not in files})

@@ -1,0 +1,244 @@
+"""The study's rules, one home: the manifest, its settings and every run record.
+
+:func:`check_manifest` is what every command that reads a manifest runs (through
+:func:`pymoo_sgr.study.store.read_manifest`): ``study run`` (a resume), ``status``,
+``analyze``. It checks the fields a study needs, that every task is a valid task and
+that every setting is buildable and keeps the paper's ids (ids 1..58 are the paper's
+settings, exactly; another id must not carry one of them). :class:`RecordCheck` checks a
+run record against its manifest: the same task, setting, budget and seed, and values of
+the right types — a record that does not fit is *corrupt*: listed by ``status``, run
+again on resume, refused by ``analyze``.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from collections.abc import Callable, Mapping
+from typing import Any
+
+from pymoo_sgr.algorithms.settings import Setting, paper_settings
+from pymoo_sgr.errors import SGRError, TaskError
+from pymoo_sgr.objectives import OBJECTIVES
+from pymoo_sgr.task import task_from_dict
+from pymoo_sgr.validation import Problems, is_integer, is_real, show
+
+from .seeds import seed_from_hash, task_digest
+
+__all__ = ["ALGORITHMS", "RecordCheck", "SLUG_RULE", "check_manifest",
+           "setting_problem"]
+
+#: The algorithms a setting can name.
+ALGORITHMS = ("GA", "PSO", "DE", "BBBC")
+#: A task's folder name under runs/.
+SLUG_RULE = r"^[A-Za-z0-9][A-Za-z0-9._-]*$"
+#: The manifest's integer fields, their minimum and maximum (a limit name or None).
+MANIFEST_INTS = (("runs", 1, "runs"), ("pop_size", 1, "pop_size"), ("n_gen", 1, "n_gen"),
+                 ("root_seed", 0, None))
+
+
+def _paper() -> dict[int, Setting]:
+    return {s.id: s for s in paper_settings()}
+
+
+def _same_params(a: Mapping[str, Any], b: Mapping[str, Any]) -> bool:
+    return json.dumps(dict(a), sort_keys=True) == json.dumps(dict(b), sort_keys=True)
+
+
+def setting_problem(s: Setting, pop_size: int | None = None) -> str | None:
+    """What is wrong with setting ``s`` (``"id: ..."``, ``"algorithm: ..."``), or None.
+
+    The paper's ids are the paper's settings: a setting with id 1..58 must be that
+    setting (algorithm, name, params); a setting with another id must not be one of them.
+    With ``pop_size`` the setting must also build with that population size.
+    """
+    if not is_integer(s.id) or s.id < 1:
+        return f"id: expected an integer >= 1, got {show(s.id)}"
+    if not isinstance(s.algorithm, str) or s.algorithm not in ALGORITHMS:
+        return f"algorithm: expected one of {list(ALGORITHMS)}, got {show(s.algorithm)}"
+    if not isinstance(s.name, str):
+        return f"name: expected a string, got {show(s.name)}"
+    if not isinstance(s.params, Mapping):
+        return f"params: expected a mapping, got {show(s.params)}"
+    try:
+        json.dumps(dict(s.params), allow_nan=False)
+    except (TypeError, ValueError) as exc:
+        return f"params: not JSON-serialisable ({exc})"
+    paper = _paper()
+    mine = paper.get(int(s.id))
+    if mine is not None:
+        if (s.algorithm, s.name) != (mine.algorithm, mine.name) or not _same_params(
+                s.params, mine.params):
+            return (f"id: {s.id} is the paper's setting {mine.id} ({mine.name}, params "
+                    f"{show(mine.params)}), got {s.algorithm} {show(s.name)} with params "
+                    f"{show(s.params)}; give your own setting an id above {max(paper)}")
+        return None
+    for other in paper.values():
+        if s.algorithm == other.algorithm and _same_params(s.params, other.params):
+            return (f"id: this is the paper's setting {other.id} ({other.name}) under id "
+                    f"{s.id}; use id {other.id}")
+    if pop_size is not None:
+        try:
+            s.build(pop_size=pop_size)
+        except Exception as exc:  # noqa: BLE001 - any build error is a bad setting
+            return f"params: cannot be built with pop_size={pop_size}: {exc}"
+    return None
+
+
+def check_manifest(manifest: Any, error: Callable[[str], Exception]) -> None:
+    """Check a study manifest; raises ``error(message)`` at the first problem, the message
+    naming the field (``runs: expected an integer >= 1, got '2'``)."""
+    p = Problems(lambda probs: error(probs[0]), first=True)
+    if not isinstance(manifest, Mapping) or manifest.get("kind") != "pymoo_sgr.study":
+        p.add("", "not a pymoo_sgr study manifest")
+    m = manifest
+    if m.get("schema") != 1:
+        p.add("", f"unsupported manifest schema {show(m.get('schema'))} (this version reads "
+                  "schema 1)")
+    for name, minimum, maximum in MANIFEST_INTS:
+        if name not in m:
+            p.add("", f"missing field {name!r}")
+        p.integer(name, m[name], minimum, maximum)
+    slugs: set[str] = set()
+    for i, t in enumerate(_entries(p, m, "tasks")):
+        w = f"tasks[{i}]"
+        for name in ("key", "name", "slug", "task"):
+            if name not in t:
+                p.add(w, f"missing field {name!r}")
+        p.string(f"{w}.key", t["key"])
+        p.string(f"{w}.name", t["name"])
+        slug = t["slug"]
+        if not (isinstance(slug, str) and re.match(SLUG_RULE, slug)):
+            p.add(f"{w}.slug", f"expected a folder name (letters, digits, '.', '_', '-'), "
+                               f"got {show(slug)}")
+        if slug in slugs:
+            p.add(f"{w}.slug", f"{show(slug)} appears more than once")
+        slugs.add(slug)
+        if p.mapping(f"{w}.task", t["task"], "an object (a task)") is not None:
+            try:
+                task_from_dict(t["task"])
+            except TaskError as exc:
+                p.add(f"{w}.task", str(exc))
+    ids: set[int] = set()
+    for i, s in enumerate(_entries(p, m, "settings")):
+        w = f"settings[{i}]"
+        for name in ("id", "algorithm", "name"):
+            if name not in s:
+                p.add(w, f"missing field {name!r}")
+        sid = p.integer(f"{w}.id", s["id"], 1)
+        if sid in ids:
+            p.add(f"{w}.id", f"{sid} appears more than once")
+        ids.add(sid)  # type: ignore[arg-type]
+        for name in ("algorithm", "name"):
+            p.string(f"{w}.{name}", s[name])
+        params = p.mapping(f"{w}.params", s.get("params", {}), "an object")
+        problem = setting_problem(Setting(sid, s["algorithm"], s["name"], dict(params or {})),
+                                  m["pop_size"])
+        if problem is not None:
+            p.add(f"{w}.{problem.split(': ', 1)[0]}", problem.split(": ", 1)[1])
+
+
+def _entries(p: Problems, m: Mapping[str, Any], name: str) -> list[Mapping[str, Any]]:
+    if name not in m:
+        p.add("", f"missing field {name!r}")
+    items = m[name]
+    if not isinstance(items, list) or not items:
+        p.add(name, f"expected a non-empty list, got {show(items)}")
+        return []
+    for i, item in enumerate(items):
+        p.mapping(f"{name}[{i}]", item, "an object")
+    return items
+
+
+# ----------------------------------------------------------------------------- records
+
+class RecordCheck:
+    """Checks run records against one (valid) manifest.
+
+    ``problem(record, key, failed)`` returns what is wrong with the record found at
+    ``key`` = (task slug, setting id, run) — a ``.failed.json`` when ``failed`` — or None.
+    Records outside the manifest's grid are checked for their own consistency only.
+    """
+
+    def __init__(self, manifest: Mapping[str, Any] | None) -> None:
+        self.manifest = manifest
+        self.tasks = {t["slug"]: t for t in manifest["tasks"]} if manifest else {}
+        self.settings = {s["id"]: s for s in manifest["settings"]} if manifest else {}
+        self._hash = {slug: int(task_digest(t["task"])[:8], 16)
+                      for slug, t in self.tasks.items()}
+
+    def problem(self, rec: Any, key: tuple[str, int, int], failed: bool) -> str | None:
+        p = Problems(lambda probs: SGRError(probs[0]), first=True)
+        try:
+            self._check(p, rec, key, failed)
+        except SGRError as exc:
+            return str(exc)
+        return None
+
+    def _check(self, p: Problems, rec: Any, key: tuple[str, int, int], failed: bool) -> None:
+        if not isinstance(rec, Mapping):
+            p.add("", "not a JSON object")
+        if rec.get("schema") != 1:
+            p.add("schema", f"expected 1, got {show(rec.get('schema'))}")
+        want = "failed" if failed else "ok"
+        if rec.get("status") != want:
+            p.add("status", f"expected {want!r} in a file of this name, got "
+                            f"{show(rec.get('status'))}")
+        slug, sid, run = key
+        if "task_key" not in rec:
+            p.add("task_key", "missing")
+        for name, value in (("task_slug", slug), ("setting_id", sid), ("run", run)):
+            if rec.get(name) != value or isinstance(rec.get(name), bool):
+                p.add(name, f"{show(rec.get(name))} does not match the file's place "
+                            f"({slug}/s{sid:03d}/r{run:03d})")
+        if not failed:
+            self._values(p, rec)
+        if self.manifest is None or slug not in self.tasks or sid not in self.settings \
+                or not 1 <= run <= self.manifest["runs"]:
+            return  # outside the grid: listed, never used
+        self._against_manifest(p, rec, slug, sid, run, failed)
+
+    def _values(self, p: Problems, rec: Mapping[str, Any]) -> None:
+        for name in ("x", "F", "G", "penalty", "feasible", "objectives", "seed"):
+            if name not in rec:
+                p.add(name, "missing")
+        F = rec["F"]
+        if not isinstance(F, list) or len(F) != len(OBJECTIVES):
+            p.add("", f"F must be a list of {len(OBJECTIVES)} numbers "
+                      f"{list(OBJECTIVES)}, got {show(F)}")
+        for name, v in zip(OBJECTIVES, F, strict=True):
+            _number_or_null(p, f"F[{name}]", v)
+        for name in ("x", "G"):
+            vals = rec[name]
+            if not isinstance(vals, list) or not all(v is None or is_real(v) for v in vals):
+                p.add("", f"{name} must be a list of numbers, got {show(vals)}")
+        _number_or_null(p, "penalty", rec["penalty"])
+        _number_or_null(p, "wall_time", rec.get("wall_time"))
+        p.boolean("feasible", rec["feasible"])
+        p.mapping("objectives", rec["objectives"], "an object")
+
+    def _against_manifest(self, p: Problems, rec: Mapping[str, Any], slug: str, sid: int,
+                          run: int, failed: bool) -> None:
+        m, task, setting = self.manifest, self.tasks[slug], self.settings[sid]
+        assert m is not None
+        expected = {
+            "task_key": task["key"], "algorithm": setting["algorithm"],
+            "setting_name": setting["name"], "pop_size": m["pop_size"], "n_gen": m["n_gen"],
+            "seed": seed_from_hash(m["root_seed"], self._hash[slug], sid, run),
+        }
+        for name, value in expected.items():
+            if name not in rec and failed:
+                continue  # a failed record keeps what it had
+            got = rec.get(name)
+            if got != value or isinstance(got, bool):
+                p.add(name, f"{show(got)} differs from the manifest's {show(value)}")
+        if "params" in rec and not (isinstance(rec["params"], Mapping) and _same_params(
+                rec["params"], setting.get("params", {}))):
+            p.add("params", f"{show(rec['params'])} differs from the manifest's "
+                            f"{show(setting.get('params', {}))}")
+
+
+def _number_or_null(p: Problems, name: str, v: Any) -> None:
+    """A number, or null (NaN is written as null; it ranks last)."""
+    if v is not None and not is_real(v):
+        p.add("", f"{name} must be a number or null, got {show(v)}")
