@@ -3,41 +3,39 @@
 A task (targets with approach directions, cylinder obstacles, a link budget and joint
 limits) becomes a 5-objective pymoo Problem ranked lexicographically by Rank
 Partitioning (arXiv 2501.00368). Units: cm and degrees; z points down.
+
+The public names below are imported when first used (PEP 562), so that ``import
+pymoo_sgr`` — and the ``pymoo-sgr`` command, which starts by importing the package — is
+quick, and a Ctrl-C during the start of the command reaches the command's own handler.
 """
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
 
 from ._numba_cache import ensure_consistent_cache
 
 ensure_consistent_cache()
 
-from .algorithms import BBBC, DE, GA, PSO, Setting, paper_settings  # noqa: E402
-from .callbacks import ConvergenceCallback  # noqa: E402
-from .design import CONSTRAINTS, Configuration, Design  # noqa: E402
-from .errors import SGRError, TaskError  # noqa: E402
-from .export import load_design, save_design, write_cutlist  # noqa: E402
-from .objectives import OBJECTIVES  # noqa: E402
-from .output import SGROutput  # noqa: E402
-from .problem import SGRProblem  # noqa: E402
-from .survival.rank_partitioning import (  # noqa: E402
-    RankPartitioning,
-    rank_partitioning,
-    rank_partitioning_better,
-)
-from .task import (  # noqa: E402
-    Cylinder,
-    HomeBase,
-    Target,
-    Task,
-    box_around,
-    load_task,
-    paper_task,
-    resolve_task,
-    save_task,
-    validate_task,
-    wall,
-    wall_with_hole,
-)
-
 __version__ = "0.1.0"
+
+#: public name -> the module that defines it
+_EXPORTS: dict[str, str] = {
+    **dict.fromkeys(("BBBC", "DE", "GA", "PSO", "Setting", "paper_settings"), "algorithms"),
+    "ConvergenceCallback": "callbacks",
+    **dict.fromkeys(("CONSTRAINTS", "Configuration", "Design"), "design"),
+    **dict.fromkeys(("SGRError", "TaskError"), "errors"),
+    **dict.fromkeys(("load_design", "save_design", "write_cutlist"), "export"),
+    "OBJECTIVES": "objectives",
+    "SGROutput": "output",
+    "SGRProblem": "problem",
+    **dict.fromkeys(("RankPartitioning", "rank_partitioning", "rank_partitioning_better"),
+                    "survival.rank_partitioning"),
+    **dict.fromkeys(("Cylinder", "HomeBase", "Target", "Task", "box_around", "load_task",
+                     "paper_task", "resolve_task", "save_task", "validate_task", "wall",
+                     "wall_with_hole"), "task"),
+}
 
 __all__ = [
     "CONSTRAINTS",
@@ -75,3 +73,53 @@ __all__ = [
     "wall_with_hole",
     "write_cutlist",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """Import a public name (or a submodule, e.g. ``pymoo_sgr.problem``) on first use."""
+    if name in _EXPORTS:
+        value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    if name.startswith("__"):
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    try:
+        return importlib.import_module(f".{name}", __name__)
+    except ModuleNotFoundError as exc:
+        if exc.name != f"{__name__}.{name}":
+            raise
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_EXPORTS})
+
+
+if TYPE_CHECKING:  # the names as static tools see them
+    from .algorithms import BBBC, DE, GA, PSO, Setting, paper_settings
+    from .callbacks import ConvergenceCallback
+    from .design import CONSTRAINTS, Configuration, Design
+    from .errors import SGRError, TaskError
+    from .export import load_design, save_design, write_cutlist
+    from .objectives import OBJECTIVES
+    from .output import SGROutput
+    from .problem import SGRProblem
+    from .survival.rank_partitioning import (
+        RankPartitioning,
+        rank_partitioning,
+        rank_partitioning_better,
+    )
+    from .task import (
+        Cylinder,
+        HomeBase,
+        Target,
+        Task,
+        box_around,
+        load_task,
+        paper_task,
+        resolve_task,
+        save_task,
+        validate_task,
+        wall,
+        wall_with_hole,
+    )

@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import argparse
 import re
+from collections.abc import Callable
 from pathlib import Path
+
+from pymoo_sgr.validation import limit, limit_hint
 
 #: Image formats the commands write (by the suffix of the file name).
 IMAGE_SUFFIXES = (".png", ".svg", ".pdf", ".jpg", ".jpeg", ".eps", ".ps", ".tif", ".tiff",
@@ -23,6 +26,21 @@ def _int_at_least(text: str, minimum: int, expected: str) -> int:
     if v < minimum:
         raise argparse.ArgumentTypeError(f"expected {expected}, got {text!r}")
     return v
+
+
+def bounded_int(limit_name: str, expected: str = "a positive integer") -> Callable[[str], int]:
+    """An argparse type: an integer >= 1 and at most the limit ``limit_name`` (see
+    :data:`pymoo_sgr.validation.LIMITS`), read when the option is parsed."""
+    def parse(text: str) -> int:
+        v = _int_at_least(text, 1, expected)
+        most = limit(limit_name)
+        if v > most:
+            raise argparse.ArgumentTypeError(
+                f"expected at most {most}, got {text!r} ({limit_hint(limit_name)})")
+        return v
+
+    parse.__name__ = limit_name
+    return parse
 
 
 def positive_int(text: str) -> int:

@@ -4,22 +4,27 @@ log.csv in an output folder, and the design summary on stdout."""
 from __future__ import annotations
 
 import argparse
+import contextlib
+import glob
+import math
 import os
 import shlex
 import shutil
 import tempfile
 import time
+from collections.abc import Iterator
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 from pymoo_sgr.cli._types import (
+    bounded_int,
     non_negative_int,
-    positive_int,
     positive_int_or_auto,
     probability_or_dynamic,
     slug,
 )
+from pymoo_sgr.validation import escape, limit, limit_hint
 
 #: Algorithm-specific options: flag dest -> algorithms that accept it.
 _ALGO_OPTIONS: dict[str, tuple[str, ...]] = {
@@ -30,6 +35,17 @@ _ALGO_OPTIONS: dict[str, tuple[str, ...]] = {
     "elitist": ("PSO", "DE", "BBBC"),
 }
 _OUTPUTS = ("design.json", "cutlist.csv", "design.png", "log.csv", "design.html")
+#: The order in which finished files replace the old ones: the design file last, so a
+#: design.json is never newer than the files made from it.
+_PUBLISH_ORDER = (*_OUTPUTS[1:], _OUTPUTS[0])
+#: The staging folder beside --out: ``.<out name>.<random>.partial``, holding ``.lock``.
+_STAGE_SUFFIX, _STAGE_LOCK = ".partial", ".lock"
+#: Seconds after which a staging folder without a lock file counts as left behind.
+_STAGE_GRACE = 3600.0
+#: The ranges of the algorithms' number options (the paper's values lie well inside; F's
+#: lower end is open).
+RANGES = {"alpha": (0.0, 10.0), "w": (0.0, 10.0), "c1": (0.0, 10.0), "c2": (0.0, 10.0),
+          "F": (0.0, 2.0), "CR": (0.0, 1.0)}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -48,9 +64,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--setting", type=int, metavar="ID",
                    help="use setting ID (1-58) of the paper's study (see `pymoo-sgr study`); "
                    "overrides --algorithm and its parameters")
-    p.add_argument("--pop", type=positive_int, default=500, metavar="N",
+    p.add_argument("--pop", type=bounded_int("pop_size"), default=500, metavar="N",
                    help="population size (default 500)")
-    p.add_argument("--gen", type=positive_int, default=500, metavar="G",
+    p.add_argument("--gen", type=bounded_int("n_gen"), default=500, metavar="G",
                    help="generations (default 500)")
     p.add_argument("--seed", type=non_negative_int, default=1,
                    help="random seed, an integer >= 0 (default 1)")
@@ -68,18 +84,24 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="also write design.html, an interactive 3D view (needs plotly)")
     p.add_argument("--no-plot", action="store_true", help="do not draw design.png")
     g = p.add_argument_group("GA")
-    g.add_argument("--alpha", type=float, help="BLX-α (default 0.5)")
+    g.add_argument("--alpha", type=float,
+                   help="BLX-α, in [0, 10] (default 0.5)")
     g.add_argument("--prob-mut", type=probability_or_dynamic, dest="prob_mut",
                    help="mutation probability per individual or 'dynamic' (default dynamic)")
     g = p.add_argument_group("PSO")
-    g.add_argument("--w", type=float, help="inertia ω (default 0.8)")
-    g.add_argument("--c1", type=float, help="cognitive coefficient (default 2.5)")
-    g.add_argument("--c2", type=float, help="social coefficient (default 2.5)")
+    g.add_argument("--w", type=float, help="inertia ω, in [0, 10] "
+                   "(default 0.8)")
+    g.add_argument("--c1", type=float,
+                   help="cognitive coefficient, in [0, 10] (default 2.5)")
+    g.add_argument("--c2", type=float,
+                   help="social coefficient, in [0, 10] (default 2.5)")
     g = p.add_argument_group("DE")
     g.add_argument("--variant", help="rand/1, best/1, rand/2, best/2, current-to-best/1, "
                    "current-to-rand/1 (default rand/1)")
-    g.add_argument("--F", type=float, dest="F", help="scaling factor F (default 0.5)")
-    g.add_argument("--CR", type=float, dest="CR", help="crossover rate (default 1.0)")
+    g.add_argument("--F", type=float, dest="F",
+                   help="scaling factor F, in (0, 2] (default 0.5)")
+    g.add_argument("--CR", type=float, dest="CR",
+                   help="crossover rate, in [0, 1] (default 1.0)")
     g = p.add_argument_group("BBBC")
     g.add_argument("--centre", choices=("best", "mass"),
                    help="big-crunch centre (default best)")
@@ -114,6 +136,11 @@ def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
     if wrong:
         parser.error(", ".join(f"--{k.replace('_', '-')}" for k in wrong)
                      + f" does not apply to {args.algorithm}")
+    for k, v in given.items():
+        if k in RANGES and not _in_range(k, v):
+            lo, hi = RANGES[k]
+            parser.error(f"{args.algorithm}: {k} must be a number in {'(' if k == 'F' else '['}"
+                         f"{lo:g}, {hi:g}], got {v!r} (--{k})")
     cls = {"GA": GA, "PSO": PSO, "DE": DE, "BBBC": BBBC}[args.algorithm]
     try:
         algorithm = cls(pop_size=args.pop, **given)
@@ -121,6 +148,11 @@ def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
         parser.error(f"{args.algorithm}: {exc}")
     return algorithm, {"algorithm": args.algorithm, "params": effective_params(cls, given),
                        "given": sorted(given)}
+
+
+def _in_range(name: str, v: float) -> bool:
+    lo, hi = RANGES[name]
+    return math.isfinite(v) and (v > lo if name == "F" else v >= lo) and v <= hi
 
 
 #: Constructor arguments that are objects or the budget, not settings to record.
@@ -172,17 +204,70 @@ def _claim_default_dir(task_name: str, algorithm: str, seed: int) -> Path:
 
 
 def _publish(stage: Path, out: Path) -> list[Path]:
-    """Move the finished files from ``stage`` into ``out``; earlier results of ours in ``out``
-    (all of ``_OUTPUTS``) are removed first, so no stale picture or log stays behind."""
+    """Move the finished files from ``stage`` into ``out``, each by one rename over the old
+    one (so there is never a moment without a design), the design file last; then remove
+    earlier results of ours (``_OUTPUTS``) that this run did not make, so no stale picture
+    or log stays behind."""
     out.mkdir(parents=True, exist_ok=True)
-    for name in _OUTPUTS:
-        (out / name).unlink(missing_ok=True)
     written = []
-    for name in _OUTPUTS:
+    for name in _PUBLISH_ORDER:
         if (stage / name).exists():
             os.replace(stage / name, out / name)
             written.append(out / name)
-    return written
+    for name in _OUTPUTS:
+        if out / name not in written:
+            (out / name).unlink(missing_ok=True)
+    return sorted(written, key=lambda p: _OUTPUTS.index(p.name))
+
+
+def _lock(path: Path) -> IO[str] | None:
+    """``path`` opened and locked (flock, exclusive, non-blocking); None if it is locked
+    by a live process. The lock goes with the process, however it ends."""
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - Windows: no stale-folder detection
+        return open(path, "a")
+    fh = open(path, "a")  # held for the process's lifetime
+    try:
+        fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        fh.close()
+        return None
+    return fh
+
+
+def _remove_stale_stages(out: Path) -> None:
+    """Remove staging folders of earlier runs for ``out`` that were killed (SIGKILL, a
+    power cut): their lock is free. A live run's folder is left alone."""
+    pattern = f".{glob.escape(out.name)}.*{_STAGE_SUFFIX}"
+    for folder in out.parent.glob(pattern):
+        if not folder.is_dir() or folder.is_symlink():
+            continue
+        lock_file = folder / _STAGE_LOCK
+        if lock_file.exists():
+            fh = _lock(lock_file)
+            if fh is None:
+                continue  # in use
+            fh.close()
+        elif time.time() - folder.stat().st_mtime < _STAGE_GRACE:
+            continue  # being set up right now
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+@contextlib.contextmanager
+def _staging(out: Path) -> Iterator[Path]:
+    """A hidden staging folder beside ``out``, locked while this run lives and removed
+    when it ends (also on Ctrl-C or SIGTERM); one left by a killed run is removed by the
+    next run for the same ``out``."""
+    _remove_stale_stages(out)
+    stage = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=_STAGE_SUFFIX, dir=out.parent))
+    fh = _lock(stage / _STAGE_LOCK)
+    try:
+        yield stage
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
+        if fh is not None:
+            fh.close()
 
 
 def run(args: argparse.Namespace) -> int:
@@ -202,41 +287,45 @@ def run(args: argparse.Namespace) -> int:
     task = resolve_task(args.task)
     algorithm, info = _algorithm(args)
     problem = SGRProblem(task, threads=args.threads)
+    if args.pop * problem.n_var > limit("pop_genes"):
+        args._parser.error(f"--pop {args.pop}: a population of {args.pop} × {problem.n_var} "
+                           f"genes is more than {limit('pop_genes')} "
+                           f"({limit_hint('pop_genes')})")
     claimed = args.out is None
     out = args.out or _claim_default_dir(task.name, info["algorithm"], args.seed)
     out.parent.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".partial", dir=out.parent))
     written: list[Path] = []
     try:
-        log = _log_callback(stage / "log.csv", args.gen, args.display == "progress")
-        t0 = time.perf_counter()
-        res = minimize(problem, algorithm, ("n_gen", args.gen), seed=args.seed,
-                       verbose=args.display == "table", callback=log)
-        wall = time.perf_counter() - t0
-        argv = getattr(args, "argv", None)
-        design = replace(problem.decode(res.X), meta={
-            **info, "task_spec": str(args.task), "pop_size": args.pop, "n_gen": args.gen,
-            "seed": args.seed, "n_eval": int(res.algorithm.evaluator.n_eval),
-            "wall_time_s": round(wall, 3), "versions": versions(),
-            "command": "pymoo-sgr " + shlex.join(argv) if argv else None,
-        })
-        save_design(design, stage / "design.json")
-        write_cutlist(design, stage / "cutlist.csv")
-        if not args.no_plot:
-            _plot(design, stage / "design.png")
-        if args.html:
-            from pymoo_sgr.plot import design_html
+        with _staging(out) as stage:
+            log = _log_callback(stage / "log.csv", args.gen, args.display == "progress")
+            t0 = time.perf_counter()
+            res = minimize(problem, algorithm, ("n_gen", args.gen), seed=args.seed,
+                           verbose=args.display == "table", callback=log)
+            wall = time.perf_counter() - t0
+            argv = getattr(args, "argv", None)
+            design = replace(problem.decode(res.X), meta={
+                **info, "task_spec": str(args.task), "pop_size": args.pop, "n_gen": args.gen,
+                "seed": args.seed, "n_eval": int(res.algorithm.evaluator.n_eval),
+                "wall_time_s": round(wall, 3), "versions": versions(),
+                "command": "pymoo-sgr " + shlex.join(argv) if argv else None,
+            })
+            summary = design.summary()  # before anything is published
+            save_design(design, stage / "design.json")
+            write_cutlist(design, stage / "cutlist.csv")
+            if not args.no_plot:
+                _plot(design, stage / "design.png")
+            if args.html:
+                from pymoo_sgr.plot import design_html
 
-            design_html(design, stage / "design.html")
-        written = _publish(stage, out)
+                design_html(design, stage / "design.html")
+            written = _publish(stage, out)
     finally:
-        shutil.rmtree(stage, ignore_errors=True)
         if claimed and not written:
             shutil.rmtree(out, ignore_errors=True)  # the folder this run made, still empty
-    print(design.summary())
+    print(summary)
     print(f"({args.gen} generations of {args.pop}, {info['algorithm']}, seed {args.seed}, "
           f"{wall:.1f} s)")
-    print("wrote " + ", ".join(str(p) for p in written))
+    print(escape("wrote " + ", ".join(str(p) for p in written)))
     return 0
 
 

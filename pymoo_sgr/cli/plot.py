@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from pymoo_sgr.validation import escape
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``plot`` sub-command."""
@@ -53,5 +55,5 @@ def run(args: argparse.Namespace) -> int:
         html = out.with_suffix(".html")
         design_html(design, html)
         written.append(html)
-    print("wrote " + ", ".join(str(p) for p in written))
+    print(escape("wrote " + ", ".join(str(p) for p in written)))
     return 0

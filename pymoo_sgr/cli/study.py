@@ -20,6 +20,9 @@ _RANGE = re.compile(r"^(\d+)(?:-(\d+))?$")
 
 def parse_settings(text: str) -> list[int]:
     """``"1,13,47"`` or ranges ``"1-12,40"`` → setting ids (in the order given)."""
+    from pymoo_sgr.algorithms.settings import paper_settings
+
+    n_paper = len(paper_settings())
     ids: list[int] = []
     for part in text.split(","):
         m = _RANGE.match(part.strip())
@@ -30,6 +33,9 @@ def parse_settings(text: str) -> list[int]:
         hi = int(m.group(2)) if m.group(2) else lo
         if hi < lo:
             raise argparse.ArgumentTypeError(f"empty range {part.strip()!r} in {text!r}")
+        if lo < 1 or hi > n_paper:  # checked before the range is made
+            raise argparse.ArgumentTypeError(f"the paper's settings are 1..{n_paper}, got "
+                                             f"{part.strip()!r}")
         ids.extend(range(lo, hi + 1))
     return ids
 

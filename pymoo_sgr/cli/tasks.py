@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from pymoo_sgr.errors import TaskError
+from pymoo_sgr.validation import escape
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -44,7 +45,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def describe(task: Any) -> str:
     """One line: name, targets, obstacles, link budget and bounds (cm, degrees)."""
     lo, hi = task.length_bounds
-    return (f"{task.name}: {task.n_targets} targets, {len(task.obstacles)} cylinders, "
+    return (f"{escape(task.name)}: {task.n_targets} targets, {len(task.obstacles)} cylinders, "
             f"{task.n_links} links of {lo:g}–{hi:g} cm, joints θx {task.angle_bounds_x[0]:g}"
             f"..{task.angle_bounds_x[1]:g}°, θy {task.angle_bounds_y[0]:g}.."
             f"{task.angle_bounds_y[1]:g}°")
@@ -57,7 +58,7 @@ def _list(args: argparse.Namespace) -> int:
         task = paper_task(k)
         print(f"paper:{k}  {describe(task)}")
         if task.description:
-            print(f"          {task.description.strip().splitlines()[0]}")
+            print(f"          {escape(task.description.strip().splitlines()[0])}")
     return 0
 
 
@@ -80,9 +81,9 @@ def _validate(args: argparse.Namespace) -> int:
         except TaskError as exc:
             bad += 1
             for problem in exc.problems:
-                print(f"{f}: {problem}")
+                print(escape(f"{f}: {problem}"))
         else:
-            print(f"{f}: ok ({describe(task)})")
+            print(f"{escape(f)}: ok ({describe(task)})")
     if bad:
         print(f"{bad} of {len(args.files)} task file(s) invalid", file=sys.stderr)
     return 1 if bad else 0
@@ -105,5 +106,5 @@ def _plot(args: argparse.Namespace) -> int:
     fig = plot_task(task)
     fig.savefig(out, dpi=120, bbox_inches="tight")
     plt.close(fig)
-    print(f"wrote {out}")
+    print(f"wrote {escape(str(out))}")
     return 0
