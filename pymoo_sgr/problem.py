@@ -14,6 +14,7 @@ from .evaluate import Evaluation, evaluate_population
 from .geometry import cylinder_array, orientation_segments
 from .kinematics import rotation_xy
 from .objectives import OBJECTIVES
+from .options import RANGES
 from .task import Task, resolve_task, validate_task
 from .validation import MAX_ANGLE, Problems, is_integer, limit, limit_hint, show
 
@@ -36,25 +37,20 @@ def _floats(x: Any, kind: str) -> np.ndarray:
         raise SGRError(f"{kind}: expected an array of numbers, got {show(x)}") from None
 
 
-#: The ranges of the numeric options: name -> (minimum, maximum).
-_OPTION_RANGES = {"R": (0.0, 1e12), "sweep_step": (0.01, 90.0), "round_decimals": (0, 15)}
-
-
 def _options(R: Any, fixed_in_x: Any, round_decimals: Any, full_sweep_at_eps: Any,
              sweep_step: Any) -> dict[str, Any]:
     """The constructor's options checked for type and range (one SGRError naming the
     first bad one); ``bool("no")`` is True, so booleans must be booleans."""
     p = Problems(lambda probs: SGRError(probs[0]), first=True)
-    lo, hi = _OPTION_RANGES["round_decimals"]
+    r, step, dec = (RANGES[k][:2] for k in ("R", "sweep_step", "round_decimals"))
     return {
-        "R": p.number("R", R, minimum=_OPTION_RANGES["R"][0], maximum=_OPTION_RANGES["R"][1]),
+        "R": p.number("R", R, minimum=r[0], maximum=r[1]),
         "fixed_in_x": p.boolean("fixed_in_x", fixed_in_x),
         "round_decimals": None if round_decimals is None else p.integer(
-            "round_decimals", round_decimals, lo, hi, integral_float=True),
+            "round_decimals", round_decimals, int(dec[0]), int(dec[1]), integral_float=True),
         "full_sweep_at_eps": p.boolean("full_sweep_at_eps", full_sweep_at_eps),
         "sweep_step": p.number("sweep_step", sweep_step, what="a number of degrees",
-                               minimum=_OPTION_RANGES["sweep_step"][0],
-                               maximum=_OPTION_RANGES["sweep_step"][1]),
+                               minimum=step[0], maximum=step[1]),
     }
 
 
@@ -256,7 +252,7 @@ class SGRProblem(Problem):
         bad = ~np.isfinite(a)
         if bad.any():
             i, j = np.argwhere(bad)[0]
-            raise SGRError(f"{where(i, j)}: not a finite number ({a[i, j]!r}); "
+            raise SGRError(f"{where(i, j)}: not a finite number ({float(a[i, j])!r}); "
                            f"{int(bad.sum())} such entries in the population")
         lens = a[:, src[-1]]
         big = limit("length")
@@ -264,12 +260,13 @@ class SGRProblem(Problem):
             i, j = np.argwhere((lens <= 0) | (lens > big))[0]
             what = "is not positive" if lens[i, j] <= 0 else (
                 f"is longer than {big:g} cm ({limit_hint('length')})")
-            raise SGRError(f"{kind}[{i}]: link length l_{j + 1} = {lens[i, j]!r} cm {what}")
+            raise SGRError(f"{kind}[{i}]: link length l_{j + 1} = {float(lens[i, j])!r} cm "
+                           f"{what}")
         cols = src[:-1][src[:-1] >= 0]
         far = np.abs(a[:, cols]) > MAX_ANGLE
         if far.any():
             i, k = np.argwhere(far)[0]
-            raise SGRError(f"{where(i, int(cols[k]))}: joint angle {a[i, cols[k]]!r} deg is "
+            raise SGRError(f"{where(i, int(cols[k]))}: joint angle {float(a[i, cols[k]])!r} deg is "
                            f"larger in magnitude than {MAX_ANGLE:g} deg")
         return a
 

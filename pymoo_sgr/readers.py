@@ -132,14 +132,22 @@ def parse_json(text: str) -> Any:
     err = _json_depth_error(text)
     if err is not None:
         raise err
-    return json.loads(text, object_pairs_hook=_no_duplicates)
+    return json.loads(text, object_pairs_hook=_no_duplicates, parse_int=_parse_int)
+
+
+def _parse_int(text: str) -> int:
+    if len(text) > MAX_DIGITS:
+        raise ValueError(f"an integer of {len(text)} digits")
+    return int(text)
 
 
 # ----------------------------------------------------------------------------- YAML
 
 #: YAML 1.2's float without a dot, e.g. ``1e-5`` (YAML 1.1 needs ``1.0e-5``).
 YAML_EXPONENT_FLOAT = re.compile(r"^[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+$")
-YAML_INT = re.compile(r"^[-+]?[0-9]+$")
+YAML_INT = re.compile(r"^[-+]?(?:0|[1-9][0-9]*)$")  # no leading zeros, as in JSON
+#: Integers of more digits are refused by the readers (Python converts at most 4300).
+MAX_DIGITS = 4000
 YAML_FLOAT = re.compile(r"""^(?:[-+]?(?:[0-9]+\.[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9]+)?
                         |[-+]?[0-9]+[eE][-+]?[0-9]+
                         |[-+]?\.(?:inf|Inf|INF)
@@ -160,8 +168,14 @@ class YamlLoader(yaml.SafeLoader):
         super().__init__(stream)
         self._depth = 0
         self._aliases = 0
+        self._nodes = 0
 
     def compose_node(self, parent: Any, index: Any) -> Any:
+        self._nodes += 1
+        if self._nodes > limit("yaml_nodes"):  # PyYAML composes some 10^5 values a second
+            raise yaml.composer.ComposerError(
+                None, None, f"more than {limit('yaml_nodes')} values (the limit; raise it "
+                f"with {LIMITS_ENV}=yaml_nodes=...)", self.peek_event().start_mark)
         if self.check_event(yaml.AliasEvent):
             self._aliases += 1
             if self._aliases > limit("yaml_aliases"):
@@ -201,7 +215,10 @@ class YamlLoader(yaml.SafeLoader):
         value = self.construct_scalar(node)
         if not YAML_INT.match(value):
             raise yaml.constructor.ConstructorError(
-                None, None, f"{value!r} is not a decimal integer", node.start_mark)
+                None, None, f"{value[:40]!r} is not a decimal integer", node.start_mark)
+        if len(value) > MAX_DIGITS:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"an integer of {len(value)} digits", node.start_mark)
         return int(value)
 
     def construct_yaml_float(self, node: yaml.ScalarNode) -> float:

@@ -79,22 +79,24 @@ LIMITS: dict[str, Limit] = {lim.name: lim for lim in (
     Limit("links", 1000, "links", "the link budget n_links of a task"),
     Limit("targets", 100, "targets", "the targets of a task"),
     Limit("genes", 20_000, "genes", "the genes of a task, (2·targets + 1)·n_links"),
-    Limit("cylinders", 2000, "cylinders", "the cylinders of a task, walls and boxes "
-                                          "expanded"),
+    Limit("cylinders", 500, "cylinders", "the cylinders of a task, walls and boxes "
+                                         "expanded (drawing one takes about 0.05 s)"),
     Limit("coordinate", 1e6, "cm", "the magnitude of a coordinate (x, y, z)"),
     Limit("length", 1e6, "cm", "a length (link lengths, radius, height, spacing, ...)"),
     Limit("pop_size", 100_000, "individuals", "the population size"),
     Limit("n_gen", 1_000_000, "generations", "the number of generations"),
-    Limit("pop_genes", 10**8, "genes", "population size × genes of the task (the size of "
+    Limit("pop_genes", 2 * 10**7, "genes", "population size × genes of the task (the size of "
                                        "one population's decision matrix)"),
     Limit("runs", 10_000, "runs", "the runs per task and setting of a study"),
+    Limit("attempts", 100, "attempts", "the attempts per run of a study (--max-attempts)"),
+    Limit("workers", 256, "workers", "the workers of a local study cluster (--workers)"),
     Limit("file_size", 64 * 2**20, "bytes", "a file read as input (task, design, "
                                              "manifest, run record, log)"),
     Limit("depth", 64, "levels", "the nesting of lists and mappings in a YAML or JSON "
                                  "file"),
     Limit("yaml_aliases", 100, "aliases", "the aliases (*name) in a YAML file"),
-    Limit("yaml_nodes", 1_000_000, "values", "the values of a YAML file with its aliases "
-                                             "expanded"),
+    Limit("yaml_nodes", 50_000, "values", "the values of a YAML file, its aliases "
+                                          "expanded"),
     Limit("text", 100_000, "characters", "a string (a task's name or description)"),
 )}
 #: Angles (degrees) are bounded by a full turn; that bound is not a tunable limit.
@@ -295,8 +297,8 @@ class Problems:
         lim = limit(name)
         if n <= lim:
             return True
-        lim_ = LIMITS[name]
-        self.add(path, f"{n} {what or lim_.unit} is more than {lim} ({limit_hint(name)})")
+        self.add(path, f"has {n} {what or LIMITS[name].unit}, more than {lim} "
+                       f"({limit_hint(name)})")
         return False
 
     # --- scalars -------------------------------------------------------------------
@@ -305,7 +307,8 @@ class Problems:
                magnitude: str | float | None = None, what: str | None = None
                ) -> float | None:
         """A finite number as float; ``positive`` (> 0), ``minimum``/``maximum``
-        (inclusive), ``magnitude``: a limit name (or a number) bounding ``abs(v)``."""
+        (inclusive), ``magnitude``: a limit name (or ``"angle"``: :data:`MAX_ANGLE` deg, or
+        a number) bounding ``abs(v)``."""
         if v is MISSING:
             return None
         if not (is_real(v) and _finite(v)) or (positive and not v > 0):  # type: ignore
@@ -326,6 +329,8 @@ class Problems:
             return True
         if magnitude is None:
             bound, unit, hint = math.inf, "", ""
+        elif magnitude == "angle":
+            bound, unit, hint = MAX_ANGLE, "deg", ""
         elif isinstance(magnitude, str):
             bound, unit = limit(magnitude), LIMITS[magnitude].unit
             hint = f" ({limit_hint(magnitude)})"
@@ -367,8 +372,8 @@ class Problems:
             return None
         if isinstance(v, bool):
             return v
-        if type(v).__name__ == "bool_":  # numpy's bool
-            return bool(v)
+        if type(v).__module__ == "numpy" and type(v).__name__ in ("bool", "bool_"):
+            return bool(v)  # numpy's bool
         self.add(path, f"expected true or false, got {show(v)}")
         return None
 
@@ -459,7 +464,8 @@ class Problems:
                 close = difflib.get_close_matches(str(k), known, n=1)
                 hint = (f" (did you mean {close[0]!r}?)" if close
                         else f" (expected one of {known})")
-                self.add(join(path, escape(str(k))), "unknown key" + hint)
+                name = str(k) if str(k) and str(k) == str(k).strip() else repr(k)
+                self.add(join(path, escape(name)), "unknown key" + hint)
         for k in required:
             if k not in d:
                 self.add(join(path, k), "missing required key")

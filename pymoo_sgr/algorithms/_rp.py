@@ -18,6 +18,7 @@ from pymoo_sgr.algorithms.ga import (
     rank_partitioning_best,
     single_optimum_result,
 )
+from pymoo_sgr.options import check_options
 from pymoo_sgr.survival.rank_partitioning import (
     RankPartitioning,
     rank_partitioning_better,
@@ -98,10 +99,9 @@ class RPAlgorithm(RPMixin, Algorithm):
     ) -> None:
         from pymoo_sgr.output import SGROutput
 
+        check_options(pop_size=pop_size, elitist=elitist)
         kwargs.setdefault("return_least_infeasible", True)
         super().__init__(output=SGROutput() if output is None else output, **kwargs)
-        if int(pop_size) != pop_size or pop_size < 1:
-            raise ValueError(f"pop_size must be a positive integer, got {pop_size}")
         self.pop_size = int(pop_size)
         self.initialization = Initialization(
             FloatRandomSampling() if sampling is None else sampling

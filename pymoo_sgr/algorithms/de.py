@@ -11,6 +11,7 @@ from pymoo.core.population import Population
 
 from pymoo_sgr.algorithms._rp import RPAlgorithm
 from pymoo_sgr.algorithms.ga import rank_partitioning_best
+from pymoo_sgr.options import check_options
 
 #: The paper's variants and how many distinct random partners r1, r2, ... each needs.
 DE_VARIANTS: dict[str, int] = {
@@ -106,12 +107,9 @@ class DE(RPAlgorithm):
         output: Any = None,
         **kwargs: Any,
     ) -> None:
+        check_options(F=F, CR=CR)
         super().__init__(pop_size, sampling, survival, elitist, output, **kwargs)
         self.variant = normalize_variant(variant)
-        if not (np.isfinite(F) and F > 0):
-            raise ValueError(f"F must be positive, got {F}")
-        if not (0.0 <= CR <= 1.0):
-            raise ValueError(f"CR must be in [0, 1], got {CR}")
         if isinstance(K, str) and K not in ("random", "F"):
             raise ValueError(f"K must be 'random', 'F' or a number, got {K!r}")
         if self.pop_size < DE_VARIANTS[self.variant] + 1:

@@ -11,6 +11,7 @@ from pymoo.core.result import Result
 from pymoo.operators.sampling.rnd import FloatRandomSampling
 
 from pymoo_sgr.operators import BLXAlphaCrossover, RandomResetMutation, RankTournamentSelection
+from pymoo_sgr.options import check_options
 from pymoo_sgr.survival.rank_partitioning import RankPartitioning, rank_partitioning, static_penalty
 
 
@@ -89,6 +90,7 @@ class GA(PymooGA):
     ) -> None:
         from pymoo_sgr.output import SGROutput
 
+        check_options(pop_size=pop_size, alpha=alpha, prob_mut=prob_mut)
         kwargs.setdefault("return_least_infeasible", True)
         termination = kwargs.pop("termination", None)
         super().__init__(

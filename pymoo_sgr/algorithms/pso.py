@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
@@ -12,6 +11,7 @@ from pymoo.core.population import Population
 from pymoo.operators.sampling.rnd import FloatRandomSampling
 
 from pymoo_sgr.algorithms._rp import RPMixin, rp_better
+from pymoo_sgr.options import check_options
 from pymoo_sgr.survival.rank_partitioning import RankPartitioning
 
 
@@ -55,14 +55,8 @@ class PSO(RPMixin, PymooPSO):
     ) -> None:
         from pymoo_sgr.output import SGROutput
 
-        for name, v in (("w", w), ("c1", c1), ("c2", c2)):
-            if isinstance(v, bool) or not isinstance(v, int | float) or not (
-                    math.isfinite(v) and v >= 0):
-                raise ValueError(f"{name} must be a finite number >= 0, got {v!r}")
-        if max_velocity_rate is not None and not (
-                math.isfinite(max_velocity_rate) and max_velocity_rate > 0):
-            raise ValueError(f"max_velocity_rate must be a positive number or None, got "
-                             f"{max_velocity_rate!r}")
+        check_options(pop_size=pop_size, w=w, c1=c1, c2=c2, adaptive=adaptive,
+                      max_velocity_rate=max_velocity_rate, elitist=elitist)
         if initial_velocity not in ("zero", "random"):
             raise ValueError(
                 f"initial_velocity must be 'zero' or 'random', got {initial_velocity!r}"

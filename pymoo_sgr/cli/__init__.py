@@ -18,12 +18,18 @@ import signal
 import sys
 from collections.abc import Iterator, Sequence
 
-from pymoo_sgr._malloc import tune_malloc
 from pymoo_sgr.errors import SGRError
 from pymoo_sgr.validation import escape
 
 EXIT_OK, EXIT_FAILURE, EXIT_USAGE = 0, 1, 2
 EXIT_INTERRUPTED, EXIT_TERMINATED = 130, 143
+
+
+def tune_malloc() -> bool:
+    """:func:`pymoo_sgr._malloc.tune_malloc` (imported when the command runs: ctypes)."""
+    from pymoo_sgr._malloc import tune_malloc as tune
+
+    return tune()
 
 
 class Terminated(KeyboardInterrupt):

@@ -6,7 +6,6 @@ from __future__ import annotations
 import argparse
 import contextlib
 import glob
-import math
 import os
 import shlex
 import shutil
@@ -24,6 +23,7 @@ from pymoo_sgr.cli._types import (
     probability_or_dynamic,
     slug,
 )
+from pymoo_sgr.options import range_text
 from pymoo_sgr.validation import escape, limit, limit_hint
 
 #: Algorithm-specific options: flag dest -> algorithms that accept it.
@@ -42,10 +42,7 @@ _PUBLISH_ORDER = (*_OUTPUTS[1:], _OUTPUTS[0])
 _STAGE_SUFFIX, _STAGE_LOCK = ".partial", ".lock"
 #: Seconds after which a staging folder without a lock file counts as left behind.
 _STAGE_GRACE = 3600.0
-#: The ranges of the algorithms' number options (the paper's values lie well inside; F's
-#: lower end is open).
-RANGES = {"alpha": (0.0, 10.0), "w": (0.0, 10.0), "c1": (0.0, 10.0), "c2": (0.0, 10.0),
-          "F": (0.0, 2.0), "CR": (0.0, 1.0)}
+
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -85,23 +82,22 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--no-plot", action="store_true", help="do not draw design.png")
     g = p.add_argument_group("GA")
     g.add_argument("--alpha", type=float,
-                   help="BLX-α, in [0, 10] (default 0.5)")
+                   help=f"BLX-α, in {range_text('alpha')} (default 0.5)")
     g.add_argument("--prob-mut", type=probability_or_dynamic, dest="prob_mut",
                    help="mutation probability per individual or 'dynamic' (default dynamic)")
     g = p.add_argument_group("PSO")
-    g.add_argument("--w", type=float, help="inertia ω, in [0, 10] "
-                   "(default 0.8)")
+    g.add_argument("--w", type=float, help=f"inertia ω, in {range_text('w')} (default 0.8)")
     g.add_argument("--c1", type=float,
-                   help="cognitive coefficient, in [0, 10] (default 2.5)")
+                   help=f"cognitive coefficient, in {range_text('c1')} (default 2.5)")
     g.add_argument("--c2", type=float,
-                   help="social coefficient, in [0, 10] (default 2.5)")
+                   help=f"social coefficient, in {range_text('c2')} (default 2.5)")
     g = p.add_argument_group("DE")
     g.add_argument("--variant", help="rand/1, best/1, rand/2, best/2, current-to-best/1, "
                    "current-to-rand/1 (default rand/1)")
     g.add_argument("--F", type=float, dest="F",
-                   help="scaling factor F, in (0, 2] (default 0.5)")
+                   help=f"scaling factor F, in {range_text('F')} (default 0.5)")
     g.add_argument("--CR", type=float, dest="CR",
-                   help="crossover rate, in [0, 1] (default 1.0)")
+                   help=f"crossover rate, in {range_text('CR')} (default 1.0)")
     g = p.add_argument_group("BBBC")
     g.add_argument("--centre", choices=("best", "mass"),
                    help="big-crunch centre (default best)")
@@ -136,23 +132,16 @@ def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
     if wrong:
         parser.error(", ".join(f"--{k.replace('_', '-')}" for k in wrong)
                      + f" does not apply to {args.algorithm}")
-    for k, v in given.items():
-        if k in RANGES and not _in_range(k, v):
-            lo, hi = RANGES[k]
-            parser.error(f"{args.algorithm}: {k} must be a number in {'(' if k == 'F' else '['}"
-                         f"{lo:g}, {hi:g}], got {v!r} (--{k})")
     cls = {"GA": GA, "PSO": PSO, "DE": DE, "BBBC": BBBC}[args.algorithm]
     try:
         algorithm = cls(pop_size=args.pop, **given)
     except ValueError as exc:
-        parser.error(f"{args.algorithm}: {exc}")
+        name = str(exc).split(":", 1)[0]
+        flag = "--pop" if name == "pop_size" else f"--{name.replace('_', '-')}"
+        parser.error(f"{args.algorithm}: {exc}"
+                     + (f" ({flag})" if name in given or name == "pop_size" else ""))
     return algorithm, {"algorithm": args.algorithm, "params": effective_params(cls, given),
                        "given": sorted(given)}
-
-
-def _in_range(name: str, v: float) -> bool:
-    lo, hi = RANGES[name]
-    return math.isfinite(v) and (v > lo if name == "F" else v >= lo) and v <= hi
 
 
 #: Constructor arguments that are objects or the budget, not settings to record.

@@ -31,24 +31,19 @@ def run(args: argparse.Namespace) -> int:
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
-    from pymoo_sgr.cli._types import image_path
+    from pymoo_sgr.cli._types import image_path, save_figure
     from pymoo_sgr.export import load_design
     from pymoo_sgr.plot import plot_convergence, plot_design
+    from pymoo_sgr.plot.convergence import read_log
 
     out = image_path(args._parser, args.out or args.design.with_suffix(".png"), "--out")
+    log = None if args.log is None else read_log(args.log)  # every input read before drawing
     design = load_design(args.design, verify=args.verify)
-    fig = plot_design(design)
-    fig.savefig(out, dpi=120, bbox_inches="tight")
-    plt.close(fig)
-    written = [out]
-    if args.log is not None:
-        fig = plot_convergence(args.log)
+    written = [save_figure(plot_design(design), out)]
+    if log is not None:
         conv = out.with_name(f"{out.stem}_convergence{out.suffix}")
-        fig.savefig(conv, dpi=120, bbox_inches="tight")
-        plt.close(fig)
-        written.append(conv)
+        written.append(save_figure(plot_convergence(log), conv))
     if args.html:
         from pymoo_sgr.plot import design_html
 

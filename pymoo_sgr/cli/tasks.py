@@ -93,9 +93,8 @@ def _plot(args: argparse.Namespace) -> int:
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
-    from pymoo_sgr.cli._types import image_path, slug
+    from pymoo_sgr.cli._types import image_path, save_figure, slug
     from pymoo_sgr.plot import plot_task
     from pymoo_sgr.task import resolve_task
 
@@ -103,8 +102,6 @@ def _plot(args: argparse.Namespace) -> int:
         image_path(args._parser, args.out, "--out")
     task = resolve_task(args.task)
     out = image_path(args._parser, args.out or Path(f"{slug(task.name)}.png"), "--out")
-    fig = plot_task(task)
-    fig.savefig(out, dpi=120, bbox_inches="tight")
-    plt.close(fig)
+    save_figure(plot_task(task), out)
     print(f"wrote {escape(str(out))}")
     return 0

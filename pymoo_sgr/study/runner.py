@@ -27,6 +27,7 @@ import numpy as np
 from pymoo_sgr._malloc import tune_malloc
 from pymoo_sgr.algorithms import Setting
 from pymoo_sgr.errors import SGRError
+from pymoo_sgr.validation import Problems
 from pymoo_sgr.versions import versions
 
 from . import store
@@ -445,9 +446,9 @@ def run_study(directory: str | os.PathLike[str], spec: StudySpec | None = None, 
     """
     start = time.monotonic()
     directory = Path(directory)
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
-                                or workers < 1):
-        raise SGRError(f"workers: expected an integer >= 1, got {workers!r}")
+    if workers is not None:
+        Problems(lambda probs: SGRError(probs[0]), first=True).integer(
+            "workers", workers, 1, "workers")
     if serial and (scheduler is not None or workers is not None):
         raise SGRError("serial: cannot be combined with workers or scheduler")
     if scheduler is not None and workers is not None:

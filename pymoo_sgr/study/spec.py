@@ -139,10 +139,11 @@ def _int_field(name: str, value: Any, minimum: int, maximum: str | None = None) 
 
 def _check_list(field: str, items: Any, scalars: tuple[type, ...], expected: str) -> None:
     """A non-empty sequence that is not itself one item (a str, a Task, ...)."""
+    p = Problems(_error, first=True)
     if isinstance(items, scalars) or not isinstance(items, Sequence):
-        raise StudySpecError(f"{field}: expected a list of {expected}, got {show(items)}")
+        p.add(field, f"expected a list of {expected}, got {show(items)}")
     if len(items) == 0:
-        raise StudySpecError(f"{field}: the list is empty")
+        p.add(field, "the list is empty")
 
 
 def _resolve_settings(items: Sequence[Setting | int] | None) -> tuple[Setting, ...]:
@@ -217,7 +218,7 @@ class StudySpec:
     max_attempts: int = 3
 
     def __post_init__(self) -> None:
-        for name, minimum, maximum in (*MANIFEST_INTS, ("max_attempts", 1, None)):
+        for name, minimum, maximum in (*MANIFEST_INTS, ("max_attempts", 1, "attempts")):
             object.__setattr__(self, name, _int_field(name, getattr(self, name), minimum,
                                                       maximum))
         object.__setattr__(self, "tasks", _resolve_tasks(self.tasks))

@@ -12,7 +12,7 @@ from collections.abc import Callable
 from typing import Any
 
 from ..errors import TaskError
-from ..validation import MAX_ANGLE, Problems, join, show
+from ..validation import Problems, join, show
 from .model import Cylinder, HomeBase, Pair, Target, Task, Vec3
 
 __all__ = ["bounds", "cylinder", "finish", "home", "scalar_fields", "target", "validate_task"]
@@ -20,8 +20,8 @@ __all__ = ["bounds", "cylinder", "finish", "home", "scalar_fields", "target", "v
 #: (lo, hi) names of each kind of bounds in messages.
 _BOUND_NAMES = {"length": ("lmin", "lmax"), "angle": ("θmin", "θmax"), "z": ("zmin", "zmax")}
 #: The magnitude limit of each kind of bounds (lengths in cm, z as a coordinate).
-_BOUND_LIMIT: dict[str, str | float] = {"length": "length", "angle": MAX_ANGLE,
-                                        "z": "coordinate"}
+_BOUND_LIMIT: dict[str, str] = {"length": "length", "angle": "angle",
+                                "z": "coordinate"}
 
 
 def bounds(p: Problems, path: str, v: object, kind: str) -> Pair | None:
@@ -62,7 +62,7 @@ def target(p: Problems, path: str, position: object, orientation: object,
            segment_end: object) -> Target | None:
     """A target: position (and segment_end) coordinates, orientation angles."""
     pos = p.vector(join(path, "position"), position, 3, magnitude="coordinate")
-    ori = p.vector(join(path, "orientation"), orientation, 2, magnitude=MAX_ANGLE)
+    ori = p.vector(join(path, "orientation"), orientation, 2, magnitude="angle")
     end = None if segment_end is None else p.vector(join(path, "segment_end"), segment_end,
                                                     3, magnitude="coordinate")
     if pos is None or ori is None or (segment_end is not None and end is None):
@@ -73,7 +73,7 @@ def target(p: Problems, path: str, position: object, orientation: object,
 def home(p: Problems, path: str, position: object, orientation: object) -> HomeBase | None:
     """The home base pose: a position and an orientation (deg)."""
     pos = p.vector(join(path, "position"), position, 3, magnitude="coordinate")
-    ori = p.vector(join(path, "orientation"), orientation, 2, magnitude=MAX_ANGLE)
+    ori = p.vector(join(path, "orientation"), orientation, 2, magnitude="angle")
     return None if pos is None or ori is None else HomeBase(pos, ori)  # type: ignore
 
 
@@ -167,7 +167,7 @@ def validate_task(task: Task) -> Task:
         "angle_bounds_x": bounds(p, "angle_bounds_x", t.angle_bounds_x, "angle"),
         "angle_bounds_y": bounds(p, "angle_bounds_y", t.angle_bounds_y, "angle"),
         "first_joint_angle": p.vector("first_joint_angle", t.first_joint_angle, 2,
-                                      magnitude=MAX_ANGLE),
+                                      magnitude="angle"),
         "home_base": None,
     })
     if isinstance(t.home_base, HomeBase):

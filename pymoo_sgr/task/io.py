@@ -92,8 +92,8 @@ def loads_task(text: str, fmt: Format = "yaml", source: str | None = None) -> Ta
                          f"column {exc.colno}"], source=source) from None
     except yaml.YAMLError as exc:
         raise TaskError([f"malformed YAML: {yaml_message(exc)}"], source=source) from None
-    except ValueError as exc:  # duplicate JSON key, too many digits
-        raise TaskError([f"malformed JSON: {exc}"], source=source) from None
+    except ValueError as exc:  # a duplicate JSON key, too many digits
+        raise TaskError([f"malformed {fmt.upper()}: {exc}"], source=source) from None
     try:
         return task_from_dict(data)
     except TaskError as exc:

@@ -15,7 +15,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from ..errors import TaskError
-from ..validation import MAX_ANGLE, MISSING, Problems, is_real, join, show
+from ..validation import MISSING, Problems, is_real, join, show
 from . import builders
 from .checks import bounds, cylinder, finish, home, scalar_fields, target, validate_task
 from .model import Cylinder, Target, Task
@@ -151,10 +151,10 @@ def _fields_from(p: Problems, d: Mapping[str, Any]) -> dict[str, Any]:
         f["angle_bounds_x"] = f["angle_bounds_y"] = bounds(p, "angle_bounds", ab, "angle")
     fja = d.get("first_joint_angle", _DEFAULT.first_joint_angle)
     if is_real(fja):
-        a = p.number("first_joint_angle", fja, magnitude=MAX_ANGLE)
+        a = p.number("first_joint_angle", fja, magnitude="angle")
         f["first_joint_angle"] = None if a is None else (a, a)
     else:
-        f["first_joint_angle"] = p.vector("first_joint_angle", fja, 2, magnitude=MAX_ANGLE)
+        f["first_joint_angle"] = p.vector("first_joint_angle", fja, 2, magnitude="angle")
     hb = d.get("home_base", {})
     if p.keys("home_base", hb, (), ("position", "orientation")):
         f["home_base"] = home(p, "home_base", hb.get("position", _DEFAULT.home_base.position),

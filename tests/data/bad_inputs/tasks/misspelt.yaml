@@ -1,0 +1,2 @@
+version: 1
+targets: [{position: [100, 0, 100], orientaton: [0, 30]}]

@@ -1,0 +1,2 @@
+version: 1
+targets: [{position: [100, .nan, 100]}]

@@ -1,0 +1,3 @@
+version: 1
+targets:
+	- {position: [100, 0, 100]}

@@ -1,0 +1,2 @@
+version: 2
+targets: [{position: [100, 0, 100]}]
