@@ -18,6 +18,7 @@ from .objectives import OBJECTIVES  # noqa: E402
 from .output import SGROutput  # noqa: E402
 from .problem import SGRProblem  # noqa: E402
 from .survival.rank_partitioning import (  # noqa: E402
+    Ranking,
     RankPartitioning,
     rank_partitioning,
     rank_partitioning_better,
@@ -53,6 +54,7 @@ __all__ = [
     "Design",
     "HomeBase",
     "RankPartitioning",
+    "Ranking",
     "SGROutput",
     "SGRError",
     "SGRProblem",

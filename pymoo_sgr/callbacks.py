@@ -13,14 +13,8 @@ from pymoo.core.callback import Callback
 from pymoo.core.population import Population
 from pymoo.core.variable import get
 
-from pymoo_sgr.algorithms.ga import current_best
 from pymoo_sgr.errors import SGRError
-from pymoo_sgr.survival.rank_partitioning import (
-    RankPartitioning,
-    first_partition_size,
-    static_penalty,
-)
-from pymoo_sgr.survival.rank_partitioning.classes import INFO_KEY
+from pymoo_sgr.survival.rank_partitioning import current_best, ranking_of, static_penalty
 
 #: The recorded fields, in column order.
 FIELDS = (
@@ -50,7 +44,8 @@ class ConvergenceCallback(Callback):
 
     Per generation: n_gen, n_eval, the best individual's IK, LtS, UND, LoS, LEN (raw),
     its static penalty and feasibility, the size of the first IK partition of the
-    population, the mutation probability used for that generation's offspring (NaN when
+    population (by the algorithm's ranking: for PSO the personal bests), the mutation
+    probability used for that generation's offspring (NaN when
     no mutation ran yet) and the adaptive-penalty factor (1 unless adaptive).
 
     Args:
@@ -85,19 +80,12 @@ class ConvergenceCallback(Callback):
     def record(self, algorithm: Any) -> dict[str, Any]:
         """The row for the current generation (without storing it)."""
         problem, pop = algorithm.problem, algorithm.pop
+        ranking = ranking_of(algorithm)
         best = current_best(algorithm)
         F = np.asarray(best.F, dtype=float)
         pen = float(static_penalty(problem, Population.create(best))[0])
-        info = algorithm.data.get(INFO_KEY) if isinstance(algorithm.data, dict) else None
-        survival = getattr(algorithm, "survival", None)
-        if info is not None and info.get("n_gen") == algorithm.n_gen:
-            first, mult = info["first_partition_size"], info["penalty_multiplier"]
-        elif isinstance(survival, RankPartitioning):  # e.g. generation 1: no survival yet
-            first = survival.first_partition_size(problem, pop, algorithm)
-            mult = survival.penalty_multiplier(algorithm)
-        else:
-            first = first_partition_size(pop.get("F"), static_penalty(problem, pop))
-            mult = 1.0
+        first = ranking.first_partition_size(problem, pop)
+        mult = ranking.multiplier
         obj = [float(F[0]), *(int(round(v)) for v in F[1:4]), float(F[4])] if len(F) >= 5 \
             else [float(v) for v in F] + [math.nan] * (5 - len(F))
         row = dict(zip(FIELDS, [

@@ -7,7 +7,7 @@ from typing import Any
 from pymoo.util.display.column import Column
 from pymoo.util.display.output import Output
 
-from pymoo_sgr.algorithms.ga import current_best
+from pymoo_sgr.survival.rank_partitioning import current_best
 
 #: (column name, width, format) of the five objectives, in SGRProblem's order.
 _OBJ_COLUMNS = (("IK", 10, "{:.4f}"), ("LtS", 5, "{:d}"), ("UND", 5, "{:d}"),
@@ -18,7 +18,8 @@ class SGROutput(Output):
     """Columns n_gen, n_eval, IK, LtS, UND, LoS, LEN, feasible of the current best design.
 
     The best design is the algorithm's optimum when it is a single individual (as in
-    :class:`pymoo_sgr.GA`), else the population's Rank-Partitioning-best. IK is the raw
+    :class:`pymoo_sgr.GA`), else the best of the population by the algorithm's ranking
+    (:func:`~pymoo_sgr.survival.rank_partitioning.current_best`). IK is the raw
     objective (no penalty); ``feasible`` is CV <= 0.
     """
 

@@ -14,7 +14,11 @@ from .evaluate import Evaluation, evaluate_population
 from .geometry import cylinder_array, orientation_segments
 from .kinematics import rotation_xy
 from .objectives import OBJECTIVES
+from .survival.rank_partitioning.penalty import PENALTY_KEY
 from .task import Task, resolve_task, validate_task
+
+#: The phenotype outputs SGRProblem gives on request (per individual and target).
+PHENOTYPE_KEYS = ("sgr_eps", "sgr_n_bar", "sgr_theta_eps", "sgr_l_cut", "sgr_reached")
 
 
 def _threads(threads: int | str) -> int:
@@ -41,12 +45,13 @@ class SGRProblem(Problem):
     LoS, LEN (cm) — raw, without penalty. Constraints G (≤ 0 feasible): g1..g9 of every
     target, target-major: ``G[:, 9*i + k - 1]`` is g_k of target i (SPEC §7).
     Extra outputs: the static penalty ``sgr_penalty`` (N,) = R·Σ terms (SPEC §8), always
-    (the ranking reads it from each individual), and the phenotype ``sgr_eps`` and
-    ``sgr_n_bar`` (N, |t|) 1-based node/link numbers, ``sgr_theta_eps`` (N, |t|, 2) deg,
-    ``sgr_l_cut`` (N, |t|) cm, ``sgr_reached`` (N, |t|) bool — returned by
-    ``evaluate(X, return_as_dictionary=True)``, and stored on a population only when
-    asked for (``Evaluator(evaluate_values_of=["F", "G", "sgr_eps", ...])``; see
-    :meth:`evaluate`).
+    (the ranking reads it from each individual), and, only when asked for, the phenotype
+    (:data:`PHENOTYPE_KEYS`): ``sgr_eps`` and ``sgr_n_bar`` (N, |t|) 1-based node/link
+    numbers, ``sgr_theta_eps`` (N, |t|, 2) deg, ``sgr_l_cut`` (N, |t|) cm, ``sgr_reached``
+    (N, |t|) — e.g. ``evaluate(X, return_values_of=["F", *SGRProblem.PHENOTYPE_KEYS],
+    return_as_dictionary=True)`` or ``Evaluator(evaluate_values_of=["F", "G", "sgr_eps"])``
+    (pymoo returns every output as float64); an optimisation stores just F, G and
+    ``sgr_penalty`` on each individual. :meth:`evaluation` returns all of it typed.
 
     Options:
         R: static penalty weight (paper: 100).
@@ -182,31 +187,16 @@ class SGRProblem(Problem):
             raise SGRError(f"psi: expected shape (N, *{self._psi_lo.shape}), got {psi.shape}")
         return self._run(psi.reshape(psi.shape[0], -1), self._src_psi, nodes)
 
-    #: dtypes of the extra outputs; pymoo's ``evaluate`` casts every output to float64
-    _OUT_DTYPES = {"sgr_eps": np.int64, "sgr_n_bar": np.int64, "sgr_reached": bool}
     #: The phenotype outputs (see the class docstring).
-    PHENOTYPE_KEYS = ("sgr_eps", "sgr_n_bar", "sgr_theta_eps", "sgr_l_cut", "sgr_reached")
+    PHENOTYPE_KEYS = PHENOTYPE_KEYS
 
-    def evaluate(self, X: Any, *args: Any, return_values_of: Any = None,
-                 **kwargs: Any) -> Any:
-        """pymoo's ``Problem.evaluate``, with the integer and boolean outputs restored.
-
-        With ``return_values_of`` given (pymoo's Evaluator asks for F, G and H), the
-        phenotype outputs are returned only when asked for, so an optimisation stores
-        just F, G and ``sgr_penalty`` (the ranking's input) on each individual — use
-        ``Evaluator(evaluate_values_of=["F", "G", "sgr_eps", ...])`` to keep more.
+    def evaluation(self, X: np.ndarray) -> Evaluation:
+        """Every result of the evaluation kernel (see ``Evaluation``: F, G, penalty and the
+        phenotype with its integer and boolean fields typed) for X (n_var,) or (N, n_var).
         """
-        self._phenotype_out = return_values_of is None or any(
-            k in self.PHENOTYPE_KEYS for k in return_values_of)
-        try:
-            res = super().evaluate(X, *args, return_values_of=return_values_of, **kwargs)
-        finally:
-            self._phenotype_out = True
-        if isinstance(res, dict):
-            for key, dtype in self._OUT_DTYPES.items():
-                if key in res:
-                    res[key] = res[key].astype(dtype)
-        return res
+        x = np.atleast_2d(np.asarray(X, dtype=float))
+        self._check_x(x)
+        return self._run(x, self._src_x, nodes=False)
 
     def _check_x(self, x: np.ndarray) -> None:
         """Check that x (N, n_var) is finite with positive link lengths."""
@@ -233,17 +223,14 @@ class SGRProblem(Problem):
                 "full_sweep_at_eps": self.full_sweep_at_eps, "sweep_step": self.sweep_step}
 
     def _evaluate(self, x: np.ndarray, out: dict, *args: Any, **kwargs: Any) -> None:
-        x = np.atleast_2d(np.asarray(x, dtype=float))
-        self._check_x(x)
-        ev = self._run(x, self._src_x, nodes=False)
-        out["F"], out["G"], out["sgr_penalty"] = ev.F, ev.G, ev.penalty
-        if not getattr(self, "_phenotype_out", True):
-            return
-        out["sgr_eps"] = ev.eps
-        out["sgr_n_bar"] = ev.nbar
-        out["sgr_theta_eps"] = ev.theta_eps
-        out["sgr_l_cut"] = ev.l_cut
-        out["sgr_reached"] = ev.reached
+        """F, G and the static penalty always; the phenotype outputs only when asked for
+        (pymoo hands ``_evaluate`` an ``out`` keyed by what was requested)."""
+        ev = self.evaluation(x)
+        out["F"], out["G"], out[PENALTY_KEY] = ev.F, ev.G, ev.penalty
+        for key, value in zip(PHENOTYPE_KEYS, (ev.eps, ev.nbar, ev.theta_eps, ev.l_cut,
+                                               ev.reached), strict=True):
+            if key in out:
+                out[key] = value
 
     def decode(self, x: np.ndarray) -> Design:
         """The Design of one decision vector: everything a person needs to build it."""

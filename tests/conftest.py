@@ -25,3 +25,9 @@ def paper_problem(request):
 def load_npz(path: Path) -> dict[str, np.ndarray]:
     with np.load(path) as f:
         return {k: f[k] for k in f.files}
+
+
+def all_outputs(problem, X) -> dict[str, np.ndarray]:
+    """Every output of an SGRProblem for X, as pymoo's ``evaluate`` returns it (float64)."""
+    keys = ["F", "G", "sgr_penalty", *problem.PHENOTYPE_KEYS]
+    return problem.evaluate(X, return_values_of=keys, return_as_dictionary=True)

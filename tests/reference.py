@@ -7,6 +7,7 @@ present, by the slow full replay. Each function returns {field: (agree, compared
 from __future__ import annotations
 
 import numpy as np
+from conftest import all_outputs
 
 from pymoo_sgr import SGRProblem
 
@@ -22,7 +23,7 @@ def _rate(ok: np.ndarray, mask: np.ndarray) -> tuple[int, int]:
 def evaluate_genes(problem: SGRProblem, genes: np.ndarray) -> dict[str, np.ndarray]:
     """Evaluate a stack of ψ through the public pymoo interface."""
     X = problem.x_from_psi(genes)
-    return problem.evaluate(X, return_as_dictionary=True)
+    return all_outputs(problem, X)
 
 
 def compare_oracle(problem: SGRProblem, ref: dict[str, np.ndarray]) -> dict[str, tuple]:

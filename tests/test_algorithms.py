@@ -42,8 +42,8 @@ class BestTracker(Callback):
 
     def notify(self, algorithm):
         self.opt.append(algorithm.opt[0])
-        if getattr(algorithm, "pbest", None) is not None:
-            self.pbest.append(list(algorithm.pbest))
+        if isinstance(algorithm, PSO):  # pymoo's PSO state: pop = the personal bests
+            self.pbest.append(list(algorithm.pop))
 
 
 # ------------------------------------------------------------------ settings
@@ -113,7 +113,7 @@ def test_pso_velocity_update_and_clipping(task2):
     algo.setup(task2, seed=7)
     algo.next()  # initial swarm, v0 = 0
     np.testing.assert_array_equal(algo.particles.get("V"), 0.0)
-    X, P, G = algo.particles.get("X"), algo.pbest.get("X"), algo.opt[0].X
+    X, P, G = algo.particles.get("X"), algo.pop.get("X"), algo.opt[0].X
     state = algo.random_state.bit_generator.state
     off = algo._infill()
     rng = np.random.default_rng()
@@ -225,12 +225,12 @@ def test_bbbc_mass_centre_weights_by_inverse_f1(task2):
 @pytest.mark.parametrize("cls", [PSO, DE, BBBC])
 @pytest.mark.parametrize("mode", ["adaptive", "feasibility"])
 def test_penalty_modes_with_every_algorithm(cls, mode):
-    """The survival's penalty mode reaches the comparisons of PSO, DE and BBBC too."""
-    from pymoo_sgr import ConvergenceCallback, RankPartitioning
+    """The ranking's penalty mode reaches the comparisons of PSO, DE and BBBC too."""
+    from pymoo_sgr import ConvergenceCallback, Ranking
 
     problem = SGRProblem(paper_task(1))
     cb = ConvergenceCallback()
-    algo = cls(pop_size=20, survival=RankPartitioning(penalty=mode))
+    algo = cls(pop_size=20, ranking=Ranking(penalty=mode))
     res = run(problem, algo, n_gen=14, seed=2, callback=cb)
     assert res.X is not None and res.F.shape == (5,)
     mult = cb.data["penalty_multiplier"]
@@ -239,8 +239,8 @@ def test_penalty_modes_with_every_algorithm(cls, mode):
         for prev, cur in zip(mult, mult[1:], strict=False):  # only the rule's three moves
             assert cur in (prev, pytest.approx(max(1.0, prev / 1.75)),
                            pytest.approx(1.05 * prev)), (prev, cur)
-        alg = res.algorithm  # the logged factor is the one the survival ranks with
-        assert alg.survival.penalty_multiplier(alg) == pytest.approx(mult[-1])
+        alg = res.algorithm  # the logged factor is the one the ranking ranks with
+        assert alg.ranking.multiplier == pytest.approx(mult[-1])
     else:
         assert set(mult) == {1.0}
         # feasibility first: once a feasible design is the optimum it stays feasible

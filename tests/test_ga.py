@@ -6,6 +6,7 @@ import json
 
 import numpy as np
 import pytest
+from conftest import all_outputs
 from pymoo.algorithms.soo.nonconvex.ga import GA as PymooGA
 from pymoo.core.callback import Callback
 from pymoo.core.population import Population
@@ -344,8 +345,7 @@ def test_headline_usage_on_task1():
     problem = sgr_problem(1)
     res = minimize(problem, GA(survival=RankPartitioning()), ("n_gen", 20), seed=1)
     assert res.X.shape == (problem.n_var,) and res.F.shape == (5,)
-    assert res.opt[0].get("sgr_penalty") == problem.evaluate(res.X[None],
-                                                             return_as_dictionary=True)[
+    assert res.opt[0].get("sgr_penalty") == all_outputs(problem, res.X[None])[
         "sgr_penalty"][0]
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import DATA, load_npz
+from conftest import DATA, all_outputs, load_npz
 from pymoo.core.evaluator import Evaluator
 from pymoo.core.population import Population
 
@@ -63,18 +63,27 @@ def test_x_from_psi_rejects_moved_fixed_joint(problem1):
 def test_fixed_in_x_gives_same_results(problem1):
     full = SGRProblem(paper_task(1), fixed_in_x=True)
     psi = problem1.psi_from_x(_random_x(problem1, 50))
-    a = problem1.evaluate(problem1.x_from_psi(psi), return_as_dictionary=True)
-    b = full.evaluate(full.x_from_psi(psi), return_as_dictionary=True)
+    a = all_outputs(problem1, problem1.x_from_psi(psi))
+    b = all_outputs(full, full.x_from_psi(psi))
     for key in ("F", "G", "sgr_penalty", "sgr_eps"):
         np.testing.assert_array_equal(a[key], b[key])
     assert np.all(full.xl[full.xl == full.xu] == 0)
 
 
 def test_extra_outputs(problem1):
-    out = problem1.evaluate(_random_x(problem1, 30), return_as_dictionary=True)
+    X = _random_x(problem1, 30)
+    out = all_outputs(problem1, X)
     assert out["F"].shape == (30, 5) and out["G"].shape == (30, 18)
-    assert out["sgr_eps"].shape == (30, 2) and out["sgr_eps"].dtype == np.int64
-    assert out["sgr_n_bar"].dtype == np.int64 and out["sgr_reached"].dtype == bool
+    assert out["sgr_eps"].shape == (30, 2)
+    ev = problem1.evaluation(X)  # the same, typed
+    assert ev.eps.dtype == np.int64 and ev.nbar.dtype == np.int64 and ev.reached.dtype == bool
+    for key, typed in (("sgr_eps", ev.eps), ("sgr_n_bar", ev.nbar), ("sgr_reached", ev.reached),
+                       ("sgr_theta_eps", ev.theta_eps), ("sgr_l_cut", ev.l_cut),
+                       ("F", ev.F), ("G", ev.G), ("sgr_penalty", ev.penalty)):
+        np.testing.assert_array_equal(out[key], typed)
+    # asked for nothing but F: the phenotype is not computed into the output
+    only_f = problem1.evaluate(X, return_values_of=["F"], return_as_dictionary=True)
+    assert sorted(only_f) == ["F", "G", "sgr_penalty"]
     assert out["sgr_theta_eps"].shape == (30, 2, 2)
     assert out["sgr_l_cut"].shape == (30, 2) and out["sgr_penalty"].shape == (30,)
     assert np.all((out["sgr_eps"] >= 2) & (out["sgr_eps"] <= 21))
@@ -88,7 +97,7 @@ def test_penalty_layout_target_major(problem1):
     """G[:, 9 i + k − 1] is g_k of target i; the penalty weighs ceil(g1..g5) and g6..g9."""
     ref = load_npz(DATA / "oracle_task1.npz")
     X = problem1.x_from_psi(ref["genes"])
-    out = problem1.evaluate(X, return_as_dictionary=True)
+    out = all_outputs(problem1, X)
     G = out["G"].reshape(len(X), 2, 9)
     ok = ~(ref["tflag_no_cut"] | ref["tflag_epsilon_tip"]).any(axis=1)
     np.testing.assert_array_equal(np.ceil(G[ok, :, :5]), ref["g"][ok, :, :5])
@@ -108,7 +117,7 @@ def test_population_carries_penalty_and_phenotype_on_request(problem1):
     Evaluator(evaluate_values_of=["F", "G", "sgr_eps", "sgr_theta_eps"]).eval(problem1, pop)
     assert pop.get("sgr_theta_eps").shape == (10, 2, 2)
     assert pop[0].get("sgr_eps").shape == (2,)
-    full = problem1.evaluate(X, return_as_dictionary=True)
+    full = all_outputs(problem1, X)
     np.testing.assert_array_equal(pop.get("sgr_eps"), full["sgr_eps"])
     np.testing.assert_array_equal(pop.get("F"), full["F"])
     lean = problem1.evaluate(X, return_values_of=["F", "G"], return_as_dictionary=True)
@@ -118,7 +127,7 @@ def test_population_carries_penalty_and_phenotype_on_request(problem1):
 
 def test_decode_matches_evaluate(problem1):
     X = _random_x(problem1, 20, seed=3)
-    out = problem1.evaluate(X, return_as_dictionary=True)
+    out = all_outputs(problem1, X)
     for i in range(20):
         d = problem1.decode(X[i])
         np.testing.assert_array_equal(d.F, out["F"][i])
@@ -174,15 +183,14 @@ def test_bad_options(kwargs, match):
 def test_options_change_what_they_should():
     base = SGRProblem(paper_task(3))
     X = _random_x(base, 300, seed=5)
-    a = base.evaluate(X, return_as_dictionary=True)
-    exact = SGRProblem(paper_task(3), round_decimals=None).evaluate(X, return_as_dictionary=True)
+    a = all_outputs(base, X)
+    exact = all_outputs(SGRProblem(paper_task(3), round_decimals=None), X)
     assert np.max(np.abs(exact["F"][:, 0] - a["F"][:, 0])) <= 5e-4 + 1e-12
-    sweep = SGRProblem(paper_task(3), full_sweep_at_eps=True).evaluate(
-        X, return_as_dictionary=True)
+    sweep = all_outputs(SGRProblem(paper_task(3), full_sweep_at_eps=True), X)
     g8 = a["G"].reshape(300, -1, 9)[..., 7]
     g8s = sweep["G"].reshape(300, -1, 9)[..., 7]
     assert np.all(g8s >= g8) and np.any(g8s > g8)  # the full sweep checks strictly more
-    heavy = SGRProblem(paper_task(3), R=1000).evaluate(X, return_as_dictionary=True)
+    heavy = all_outputs(SGRProblem(paper_task(3), R=1000), X)
     np.testing.assert_allclose(heavy["sgr_penalty"], 10 * a["sgr_penalty"])
 
 
@@ -194,12 +202,12 @@ def test_task_spec_strings():
 def test_threads_give_bit_identical_results(k):
     base = SGRProblem(paper_task(k))
     X = np.random.default_rng(11).uniform(base.xl, base.xu, (37, base.n_var))
-    ref = base.evaluate(X, return_as_dictionary=True)
+    ref = all_outputs(base, X)
     for threads in (2, 5, "auto"):
-        out = SGRProblem(paper_task(k), threads=threads).evaluate(X, return_as_dictionary=True)
+        out = all_outputs(SGRProblem(paper_task(k), threads=threads), X)
         for key, v in ref.items():
             np.testing.assert_array_equal(out[key], v, err_msg=f"{key}, threads={threads}")
-    one = SGRProblem(paper_task(k), threads=8).evaluate(X[:1], return_as_dictionary=True)
+    one = all_outputs(SGRProblem(paper_task(k), threads=8), X[:1])
     np.testing.assert_array_equal(one["F"], ref["F"][:1])
 
 
@@ -215,7 +223,7 @@ def test_objectives_and_penalty_from_the_configurations(k):
     p = SGRProblem(paper_task(k))
     X = _random_x(p, 60, seed=k)
     ev = p.evaluate_psi(p.psi_from_x(X), nodes=False)
-    out = p.evaluate(X, return_as_dictionary=True)
+    out = all_outputs(p, X)
     np.testing.assert_array_equal(out["F"], ev.F)
     np.testing.assert_array_equal(out["G"], ev.G)
     np.testing.assert_allclose(ev.F[:, 0], ev.ik.mean(axis=1), rtol=1e-14)

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import all_outputs
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
@@ -40,7 +41,7 @@ def tasks(draw):
 
 
 def _check_invariants(problem: SGRProblem, X: np.ndarray) -> None:
-    out = problem.evaluate(X, return_as_dictionary=True)
+    out = all_outputs(problem, X)
     assert np.all(np.isfinite(out["F"])) and np.all(np.isfinite(out["G"]))
     assert np.all(np.isfinite(out["sgr_penalty"]))
     assert np.all(out["G"] >= 0)

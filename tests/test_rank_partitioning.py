@@ -272,30 +272,55 @@ def _adaptive_step(surv, algo, feasible_best: bool):
 
 def test_adaptive_penalty_schedule():
     surv = RankPartitioning(penalty="adaptive")
+    ranking = surv.ranking
     algo = fake_algorithm()
-    assert surv.penalty_multiplier(algo) == 50.0
+    assert ranking.multiplier == 50.0
     for _ in range(10):  # the window fills first: no change
         _adaptive_step(surv, algo, feasible_best=False)
-    assert surv.penalty_multiplier(algo) == 50.0
+    assert ranking.multiplier == 50.0
     _adaptive_step(surv, algo, feasible_best=False)  # 10 infeasible bests
-    assert surv.penalty_multiplier(algo) == pytest.approx(50.0 * 1.05)
+    assert ranking.multiplier == pytest.approx(50.0 * 1.05)
     _adaptive_step(surv, algo, feasible_best=True)  # mixed window: unchanged
-    assert surv.penalty_multiplier(algo) == pytest.approx(50.0 * 1.05)
+    assert ranking.multiplier == pytest.approx(50.0 * 1.05)
     for _ in range(8):
         _adaptive_step(surv, algo, feasible_best=True)
-    assert surv.penalty_multiplier(algo) == pytest.approx(50.0 * 1.05)  # 9 feasible + 1 not
+    assert ranking.multiplier == pytest.approx(50.0 * 1.05)  # 9 feasible + 1 not
     _adaptive_step(surv, algo, feasible_best=True)  # 10 feasible bests
-    assert surv.penalty_multiplier(algo) == pytest.approx(50.0 * 1.05 / 1.75)
+    assert ranking.multiplier == pytest.approx(50.0 * 1.05 / 1.75)
     for _ in range(30):
         _adaptive_step(surv, algo, feasible_best=True)
-    assert surv.penalty_multiplier(algo) == 1.0  # never below 1
-    # state lives in the run's algorithm.data; a second call in one generation is no update
-    lam = algo.data["sgr_adaptive_penalty"]["lambda"]
+    assert ranking.multiplier == 1.0  # never below 1
+    # λ rises again after 10 infeasible bests; a second call in one generation is no update
+    for _ in range(10):
+        _adaptive_step(surv, algo, feasible_best=False)
+    assert ranking.multiplier == pytest.approx(1.05)
     F = np.zeros((2, 5))
     surv.do(None, population(F, [1.0, 1.0]), algorithm=algo)
     surv.do(None, population(F, [1.0, 1.0]), algorithm=algo)
-    assert algo.data["sgr_adaptive_penalty"]["lambda"] == lam
-    assert RankPartitioning(penalty="adaptive").penalty_multiplier(fake_algorithm()) == 50.0
+    assert ranking.adaptive.value == pytest.approx(1.05 ** 2)  # one update, not two
+    ranking.reset()
+    assert ranking.multiplier == 50.0 and ranking.adaptive.history == []
+    assert RankPartitioning(penalty="adaptive").ranking.multiplier == 50.0
+
+
+def test_ranking_is_shared_by_survival_and_algorithm():
+    from pymoo_sgr import BBBC, DE, GA, PSO, Ranking
+    from pymoo_sgr.survival.rank_partitioning import PAPER_RANKING, ranking_of
+
+    r = Ranking(penalty="adaptive")
+    for cls in (GA, DE, BBBC):
+        alg = cls(pop_size=10, ranking=r)
+        assert alg.ranking is r and alg.survival.ranking is r and ranking_of(alg) is r
+        alg = cls(pop_size=10, survival=RankPartitioning(r))
+        assert alg.ranking is r
+        with pytest.raises(ValueError, match="ranking"):
+            cls(pop_size=10, survival=RankPartitioning(), ranking=r)
+    assert PSO(pop_size=10, ranking=r).ranking is r
+    # a third-party algorithm: the survival's ranking, else the paper's
+    assert ranking_of(SimpleNamespace(survival=RankPartitioning(r))) is r
+    assert ranking_of(SimpleNamespace()) is PAPER_RANKING
+    with pytest.raises(TypeError, match="not both"):
+        RankPartitioning(r, penalty="static")
 
 
 def test_adaptive_multiplier_changes_the_order():

@@ -11,7 +11,7 @@ import json
 
 import numpy as np
 import pytest
-from conftest import DATA, SHARED_REFERENCE, load_npz
+from conftest import DATA, SHARED_REFERENCE, all_outputs, load_npz
 from reference import compare_oracle, compare_stored, min_rate
 
 from pymoo_sgr import SGRProblem, paper_task
@@ -55,11 +55,11 @@ def test_unreachable_records_report_shortfall(paper_problem):
     ref = load_npz(DATA / f"oracle_task{k}.npz")
     rows = np.flatnonzero(ref["tflag_no_cut"].any(axis=1))
     assert rows.size > 0
-    out = problem.evaluate(problem.x_from_psi(ref["genes"][rows]), return_as_dictionary=True)
+    out = all_outputs(problem, problem.x_from_psi(ref["genes"][rows]))
     no_cut = ref["tflag_no_cut"][rows]
     G = out["G"].reshape(len(rows), -1, 9)
     assert np.all(G[..., 8][no_cut] > 0)
-    assert np.all(~out["sgr_reached"][no_cut])
+    assert np.all(out["sgr_reached"][no_cut] == 0)  # pymoo returns it as 0.0 / 1.0
     assert np.all(out["sgr_n_bar"][no_cut] == problem.n_links)
     assert np.all(out["sgr_penalty"] > 0)
 

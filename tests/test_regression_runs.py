@@ -17,7 +17,7 @@ CASES = json.loads((Path(__file__).parent / "data" / "regression_runs.json").rea
 
 @pytest.mark.parametrize("case", CASES["cases"], ids=lambda c: f"task{c['task']}-{c['name']}")
 def test_pinned_run(case):
-    got = run_case(case["task"], case["algorithm"], case["kwargs"], case["survival"])
+    got = run_case(case["task"], case["algorithm"], case["kwargs"], case["ranking"])
     assert got["F"] == case["F"]
     assert got["x"] == case["x"]
     assert got["log"] == case["log"]

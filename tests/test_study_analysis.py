@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+from conftest import all_outputs
 from matplotlib.figure import Figure
 from matplotlib.image import imread
 from scipy.stats import friedmanchisquare
@@ -361,7 +362,7 @@ def _real_record(problem, task_entry, setting, run: int, seed: int) -> dict[str,
     from pymoo.optimize import minimize
 
     res = minimize(problem, setting.build(pop_size=10), ("n_gen", 3), seed=seed)
-    out = problem.evaluate(np.atleast_2d(res.X), return_as_dictionary=True)
+    out = all_outputs(problem, np.atleast_2d(res.X))
     F = out["F"][0].tolist()
     pen = float(out["sgr_penalty"][0])
     return {

@@ -2,7 +2,7 @@
 
 from pymoo_sgr.algorithms.bbbc import BBBC
 from pymoo_sgr.algorithms.de import DE, DE_VARIANTS, de_mutant
-from pymoo_sgr.algorithms.ga import GA, current_best, rank_partitioning_best
+from pymoo_sgr.algorithms.ga import GA
 from pymoo_sgr.algorithms.pso import PSO
 from pymoo_sgr.algorithms.settings import Setting, paper_settings
 
@@ -13,8 +13,6 @@ __all__ = [
     "GA",
     "PSO",
     "Setting",
-    "current_best",
     "de_mutant",
     "paper_settings",
-    "rank_partitioning_best",
 ]

@@ -8,9 +8,8 @@ import numpy as np
 from numpy.typing import NDArray
 from pymoo.core.population import Population
 
-from pymoo_sgr.algorithms._rp import RPAlgorithm
-from pymoo_sgr.algorithms.ga import rank_partitioning_best
-from pymoo_sgr.survival.rank_partitioning import RankPartitioning, static_penalty
+from pymoo_sgr.algorithms._base import RankedAlgorithm
+from pymoo_sgr.survival.rank_partitioning import Ranking
 
 CENTRES = ("best", "mass")
 RESCALES = ("all", "variable", "individual")
@@ -31,12 +30,12 @@ def rescaled_noise(
     return 2.0 * (z - lo) / span - 1.0
 
 
-class BBBC(RPAlgorithm):
+class BBBC(RankedAlgorithm):
     """Big Bang–Big Crunch: crunch the population to a centre, then scatter around it.
 
     Big crunch: ``centre="best"`` (the paper's) takes the Rank-Partitioning rank-1
     individual of the current population; ``"mass"`` the centre of mass weighted by
-    1/f1', f1' = IK + penalty (the survival's penalty factor included; f1' ≤ 0 is
+    1/f1', f1' = IK + penalty (the ranking's adaptive factor included; f1' ≤ 0 is
     treated as 1e-12). Big bang: x = c + (xu − xl)·r̃/k clipped to the bounds, with r̃
     from :func:`rescaled_noise` (``rescale``) and k the number of the big bang (1 for the
     first offspring, i.e. generation 2; k = n_gen − 1).
@@ -54,9 +53,10 @@ class BBBC(RPAlgorithm):
         survival: Any = None,
         elitist: bool = False,
         output: Any = None,
+        ranking: Ranking | None = None,
         **kwargs: Any,
     ) -> None:
-        super().__init__(pop_size, sampling, survival, elitist, output, **kwargs)
+        super().__init__(pop_size, sampling, survival, elitist, output, ranking, **kwargs)
         if centre not in CENTRES:
             raise ValueError(f"centre must be one of {CENTRES}, got {centre!r}")
         if rescale not in RESCALES:
@@ -67,11 +67,8 @@ class BBBC(RPAlgorithm):
         """The centre c of ``pop``."""
         X = pop.get("X")
         if self.centre == "best":
-            return X[rank_partitioning_best(self, pop)].copy()
-        pen = static_penalty(self.problem, pop)
-        if isinstance(self.survival, RankPartitioning):
-            pen = static_penalty(self.problem, pop, self.survival.R)
-            pen = pen * self.survival.penalty_multiplier(self)
+            return X[self.ranking.best(self.problem, pop)].copy()
+        pen = self.ranking.penalties(self.problem, pop)
         f1 = np.maximum(pop.get("F")[:, 0] + pen, 1e-12)
         w = 1.0 / f1
         return (w[:, None] * X).sum(axis=0) / w.sum()

@@ -9,8 +9,8 @@ import numpy as np
 from numpy.typing import NDArray
 from pymoo.core.population import Population
 
-from pymoo_sgr.algorithms._rp import RPAlgorithm
-from pymoo_sgr.algorithms.ga import rank_partitioning_best
+from pymoo_sgr.algorithms._base import RankedAlgorithm
+from pymoo_sgr.survival.rank_partitioning import Ranking
 
 #: The paper's variants and how many distinct random partners r1, r2, ... each needs.
 DE_VARIANTS: dict[str, int] = {
@@ -76,7 +76,7 @@ def de_mutant(
     return X + Kc * (r[0] - X) + F * (r[1] - r[2])
 
 
-class DE(RPAlgorithm):
+class DE(RankedAlgorithm):
     """Differential evolution whose "best" is the Rank Partitioning rank-1 individual.
 
     Per generation, for every target x_i: donor by ``variant`` (see :func:`de_mutant`;
@@ -104,9 +104,10 @@ class DE(RPAlgorithm):
         survival: Any = None,
         elitist: bool = False,
         output: Any = None,
+        ranking: Ranking | None = None,
         **kwargs: Any,
     ) -> None:
-        super().__init__(pop_size, sampling, survival, elitist, output, **kwargs)
+        super().__init__(pop_size, sampling, survival, elitist, output, ranking, **kwargs)
         self.variant = normalize_variant(variant)
         if not (np.isfinite(F) and F > 0):
             raise ValueError(f"F must be positive, got {F}")
@@ -128,7 +129,7 @@ class DE(RPAlgorithm):
         K = None
         if self.variant == "current-to-rand/1":
             K = rs.random(n) if self.K == "random" else self.F if self.K == "F" else self.K
-        donor = de_mutant(X, rank_partitioning_best(self, pop), R, self.variant, self.F, K)
+        donor = de_mutant(X, self.ranking.best(problem, pop), R, self.variant, self.F, K)
         donor = np.clip(donor, problem.xl, problem.xu)
         M = rs.random((n, n_var)) < self.CR
         M[np.arange(n), rs.integers(0, n_var, n)] = True

@@ -9,33 +9,42 @@ import numpy as np
 from pymoo.algorithms.soo.nonconvex.pso import PSO as PymooPSO
 from pymoo.algorithms.soo.nonconvex.pso import pso_equation
 from pymoo.core.population import Population
-from pymoo.operators.sampling.rnd import FloatRandomSampling
 
-from pymoo_sgr.algorithms._rp import RPMixin, rp_better
-from pymoo_sgr.survival.rank_partitioning import RankPartitioning
+from pymoo_sgr.algorithms._base import RankedAlgorithm
+from pymoo_sgr.survival.rank_partitioning import Ranking
 
 
-class PSO(RPMixin, PymooPSO):
-    """pymoo's PSO with fixed ω, c1, c2 and Rank Partitioning comparisons.
+def _coefficient(name: str, v: Any) -> float:
+    if isinstance(v, bool) or not isinstance(v, int | float) or not (math.isfinite(v) and v >= 0):
+        raise ValueError(f"{name} must be a finite number >= 0, got {v!r}")
+    return float(v)
+
+
+class PSO(RankedAlgorithm):
+    """Particle swarm optimisation with fixed ω, c1, c2 and Rank Partitioning comparisons.
 
     v ← ω·v + r1·c1·(pbest − x) + r2·c2·(gbest − x) (pymoo's ``pso_equation``, r1, r2 ~
     U(0, 1) per gene from ``random_state``), x ← clip(x + v) to the bounds (v is kept).
     A personal best is replaced only by a strictly Rank-Partitioning-better position; the
     global best is the best personal best (= the best so far, also ``res.X``/``res.F``).
 
-    Differences from pymoo's PSO: ``adaptive=False`` by default (pymoo's adaptation
-    computes all pairwise swarm distances every generation, ~2.4 s at N = 500 here, and
-    is not the paper's); no velocity clamp unless ``max_velocity_rate`` is given
-    (``None`` = unbounded); v₀ = 0 by default (``initial_velocity="random"``: pymoo's
-    U(0, V_max), V_max = 0.2·(xu − xl) when unclamped); out-of-bounds positions are
-    clipped instead of redrawn/reinitialised; no perturbation of the best; comparisons by
-    Rank Partitioning instead of ``FitnessSurvival``/``ImprovementReplacement``; uniform
-    random sampling.
+    State as in pymoo's PSO: ``self.pop`` (and ``res.pop``) holds the personal bests
+    (row i belongs to particle i) and ``self.particles`` the swarm, whose individuals
+    carry their velocity ``V``.
 
-    ``self.pop`` (and ``res.pop``) is the current swarm, ``self.pbest`` the personal
-    bests (row i belongs to particle i). ``elitist=False`` (the paper's): the moved swarm
-    replaces the old. ``elitist=True``: (μ+λ) Rank Partitioning survival of old and moved
-    particles; each survivor keeps its velocity and its particle's personal best.
+    Differences from pymoo's PSO: ``adaptive=False`` by default (pymoo's adaptation of
+    ω, c1, c2 — its own ``_adapt``, reused as it is with ``adaptive=True`` — computes all
+    pairwise distances of the personal bests every generation, ~2.4 s at N = 500 here,
+    and is not the paper's); no velocity clamp
+    unless ``max_velocity_rate`` is given (``None`` = unbounded); v₀ = 0 by default
+    (``initial_velocity="random"``: pymoo's U(0, V_max), V_max = 0.2·(xu − xl) when
+    unclamped); out-of-bounds positions are clipped instead of redrawn/reinitialised; no
+    perturbation of the best; comparisons by the algorithm's :class:`~pymoo_sgr.Ranking`
+    instead of ``FitnessSurvival``/``ImprovementReplacement``; uniform random sampling.
+
+    ``elitist=False`` (the paper's): the moved swarm replaces the old. ``elitist=True``:
+    (μ+λ) Rank Partitioning survival of old and moved particles; each survivor keeps its
+    velocity and its particle's personal best.
     """
 
     def __init__(
@@ -51,40 +60,47 @@ class PSO(RPMixin, PymooPSO):
         survival: Any = None,
         elitist: bool = False,
         output: Any = None,
+        ranking: Ranking | None = None,
         **kwargs: Any,
     ) -> None:
-        from pymoo_sgr.output import SGROutput
-
-        for name, v in (("w", w), ("c1", c1), ("c2", c2)):
-            if isinstance(v, bool) or not isinstance(v, int | float) or not (
-                    math.isfinite(v) and v >= 0):
-                raise ValueError(f"{name} must be a finite number >= 0, got {v!r}")
-        if max_velocity_rate is not None and not (
-                math.isfinite(max_velocity_rate) and max_velocity_rate > 0):
+        super().__init__(pop_size, sampling, survival, elitist, output, ranking, **kwargs)
+        self.w, self.c1, self.c2 = (_coefficient(k, v) for k, v in (("w", w), ("c1", c1),
+                                                                     ("c2", c2)))
+        if max_velocity_rate is not None and (
+                isinstance(max_velocity_rate, bool)
+                or not isinstance(max_velocity_rate, int | float)
+                or not (math.isfinite(max_velocity_rate) and max_velocity_rate > 0)):
             raise ValueError(f"max_velocity_rate must be a positive number or None, got "
                              f"{max_velocity_rate!r}")
+        if not isinstance(adaptive, bool):
+            raise ValueError(f"adaptive must be True or False, got {adaptive!r}")
         if initial_velocity not in ("zero", "random"):
             raise ValueError(
                 f"initial_velocity must be 'zero' or 'random', got {initial_velocity!r}"
             )
-        kwargs.setdefault("return_least_infeasible", True)
-        super().__init__(
-            pop_size=pop_size,
-            sampling=FloatRandomSampling() if sampling is None else sampling,
-            w=w, c1=c1, c2=c2, adaptive=adaptive, initial_velocity=initial_velocity,
-            max_velocity_rate=max_velocity_rate, pertube_best=False,
-            output=SGROutput() if output is None else output, **kwargs,
-        )
-        self.survival = RankPartitioning() if survival is None else survival
-        self.elitist = bool(elitist)
-        self.pbest: Population | None = None
+        self.adaptive = adaptive
+        self.initial_velocity = initial_velocity
+        self.max_velocity_rate = max_velocity_rate
+        self.particles: Population | None = None
+        self.sbest: Population | None = None  # the global best the last move used
 
     def _setup(self, problem: Any, **kwargs: Any) -> None:
+        super()._setup(problem, **kwargs)
         span = problem.xu - problem.xl
         rate = self.max_velocity_rate
         self.V_max = np.full(problem.n_var, np.inf) if rate is None else rate * span
         self._V0_max = 0.2 * span if rate is None else self.V_max
-        self.f, self.strategy = None, None
+        self.f, self.strategy = None, None  # pymoo's adaptation state
+
+    def _rank_swarm(self, swarm: Population, n_survive: int | None = None) -> np.ndarray:
+        """Rank the (candidate) swarm: its survivors' indices, best first; sets ``rank``
+        and reports the generation's best to the ranking."""
+        order = self.ranking.order(self.problem, swarm)
+        rank = np.empty(len(swarm), dtype=int)
+        rank[order] = np.arange(len(swarm))
+        swarm.set("rank", rank)
+        self.ranking.observe(self.problem, swarm[order[0]], self.n_gen)
+        return order[:n_survive]
 
     def _initialize_advance(self, infills: Population | None = None, **kwargs: Any) -> None:
         n, n_var = len(infills), self.problem.n_var
@@ -93,41 +109,34 @@ class PSO(RPMixin, PymooPSO):
         else:
             V = np.zeros((n, n_var))
         infills.set("V", V)
-        self._survive(infills, return_indices=True)  # sets rank, keeps particle order
-        self.particles = self.pop = infills
-        self.pbest = Population.create(*infills)
-
-    def _optimum_candidates(self) -> Population:
-        return self.pbest
-
-    def _social_best(self) -> Population:
-        return Population([self.opt[0]] * len(self.pop))
+        self._rank_swarm(infills)
+        self.particles = infills
+        self.pop = Population.create(*infills)
 
     def _infill(self) -> Population:
         problem = self.problem
         X, V = self.particles.get("X", "V")
-        sbest = self._social_best()
-        Xp, Vp = pso_equation(
-            X, self.pbest.get("X"), sbest.get("X"), V, self.V_max, self.w, self.c1, self.c2,
-            random_state=self.random_state,
-        )
-        self.sbest = sbest
+        self.sbest = Population.create(self.opt[0])
+        gbest = np.broadcast_to(self.opt[0].X, X.shape)
+        Xp, Vp = pso_equation(X, self.pop.get("X"), gbest, V, self.V_max, self.w, self.c1,
+                              self.c2, random_state=self.random_state)
         return Population.new(X=np.clip(Xp, problem.xl, problem.xu), V=Vp)
 
     def _advance(self, infills: Population | None = None, **kwargs: Any) -> None:
-        assert infills is not None, "ask-and-tell: infills must be provided"
+        if infills is None:
+            raise ValueError("PSO uses ask-and-tell: tell it the evaluated offspring")
         n = len(self.particles)
         if self.elitist:
             merged = Population.merge(self.particles, infills)
-            idx = self._survive(merged, n, return_indices=True)
-            swarm, origin = merged[idx], np.asarray(idx) % n
+            idx = self._rank_swarm(merged, n)
+            swarm, origin = merged[idx], idx % n
         else:
-            self._survive(infills, return_indices=True)
+            self._rank_swarm(infills)
             swarm, origin = infills, np.arange(n)
-        pbest = self.pbest[origin]
-        improved = rp_better(self, swarm, pbest)
+        pbest = self.pop[origin]
+        improved = self.ranking.better(self.problem, swarm, pbest)
         pbest[improved] = swarm[improved]
-        self.pbest = pbest
-        self.particles = self.pop = swarm
+        self.pop = pbest
+        self.particles = swarm
         if self.adaptive:
-            self._adapt()
+            PymooPSO._adapt(self)  # pymoo's rule, on pymoo's state (pop = personal bests)

@@ -1,6 +1,7 @@
 """Survival operators of pymoo_sgr."""
 
 from pymoo_sgr.survival.rank_partitioning import (
+    Ranking,
     RankPartitioning,
     RankPartitioningError,
     first_partition_size,
@@ -13,6 +14,7 @@ from pymoo_sgr.survival.rank_partitioning import (
 __all__ = [
     "RankPartitioning",
     "RankPartitioningError",
+    "Ranking",
     "first_partition_size",
     "rank_partitioning",
     "rank_partitioning_better",

@@ -24,7 +24,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[2]
 OUT = ROOT / "tests" / "data" / "regression_runs.json"
 
-#: (case name, algorithm class name, constructor keywords, survival keywords or None)
+#: (case name, algorithm class name, constructor keywords, ranking keywords or None)
 CASES: list[tuple[str, str, dict[str, Any], dict[str, Any] | None]] = [
     ("ga", "GA", {}, None),
     ("ga_pm02_a0419", "GA", {"alpha": 0.419, "prob_mut": 0.2}, None),
@@ -61,14 +61,14 @@ def digest(a: Any) -> str:
 
 
 def run_case(task: int, alg: str, kwargs: dict[str, Any],
-             survival: dict[str, Any] | None) -> dict[str, Any]:
+             ranking: dict[str, Any] | None) -> dict[str, Any]:
     from pymoo.optimize import minimize
 
     import pymoo_sgr
-    from pymoo_sgr import ConvergenceCallback, RankPartitioning, SGRProblem, paper_task
+    from pymoo_sgr import ConvergenceCallback, Ranking, SGRProblem, paper_task
 
     cls = getattr(pymoo_sgr, alg)
-    extra = {} if survival is None else {"survival": RankPartitioning(**survival)}
+    extra = {} if ranking is None else {"ranking": Ranking(**ranking)}
     problem = SGRProblem(paper_task(task))
     algorithm = cls(pop_size=POP, **kwargs, **extra)
     res = minimize(problem, algorithm, ("n_gen", GEN), seed=SEED,
@@ -86,10 +86,10 @@ def run_case(task: int, alg: str, kwargs: dict[str, Any],
 def build() -> dict[str, Any]:
     out: dict[str, Any] = {"pop_size": POP, "n_gen": GEN, "seed": SEED, "cases": []}
     for task in TASKS:
-        for name, alg, kwargs, survival in CASES:
+        for name, alg, kwargs, ranking in CASES:
             out["cases"].append({"task": task, "name": name, "algorithm": alg,
-                                 "kwargs": kwargs, "survival": survival,
-                                 **run_case(task, alg, kwargs, survival)})
+                                 "kwargs": kwargs, "ranking": ranking,
+                                 **run_case(task, alg, kwargs, ranking)})
     return out
 
 

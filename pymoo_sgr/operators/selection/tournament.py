@@ -10,29 +10,21 @@ from pymoo.core.population import Population
 from pymoo.operators.selection.tournament import TournamentSelection
 
 from pymoo_sgr.operators.schedule import OperatorSettingsError
-from pymoo_sgr.survival.rank_partitioning import RankPartitioning, rank_partitioning, static_penalty
+from pymoo_sgr.survival.rank_partitioning import ranking_of
 
 
 def population_rank(pop: Population, algorithm: Any = None) -> NDArray[np.int_]:
     """Each individual's 0-based rank (0 = best).
 
     Uses the ``rank`` set by a survival when every individual has one; otherwise ranks
-    ``pop`` now, with the algorithm's :class:`RankPartitioning` survival when it has one,
-    else with static-penalty Rank Partitioning. (pymoo's GA does not run the survival on
-    the initial population, so the first tournament needs this.)
+    ``pop`` now with the algorithm's ranking (:func:`~pymoo_sgr.survival.rank_partitioning.
+    ranking_of`). (pymoo's GA does not run the survival on the initial population, so the
+    first tournament needs this.)
     """
     rank = pop.get("rank")
     if rank.dtype != object and len(rank) == len(pop):
         return rank.astype(int).reshape(-1)
-    problem = getattr(algorithm, "problem", None)
-    survival = getattr(algorithm, "survival", None)
-    if isinstance(survival, RankPartitioning):
-        order = survival.order(problem, pop, algorithm)
-    else:
-        order = rank_partitioning(pop.get("F"), static_penalty(problem, pop))
-    out = np.empty(len(pop), dtype=int)
-    out[order] = np.arange(len(pop))
-    return out
+    return ranking_of(algorithm).ranks(getattr(algorithm, "problem", None), pop)
 
 
 def compare_by_rank(

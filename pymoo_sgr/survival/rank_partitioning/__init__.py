@@ -1,14 +1,21 @@
-"""Rank Partitioning (SPEC §9): pure ranking, pairwise comparison and a pymoo Survival."""
+"""Rank Partitioning (SPEC §8–9): the pure ranking function, the :class:`Ranking` that
+algorithms ask which individual is better, its penalty modes, and a pymoo Survival."""
 
-from pymoo_sgr.survival.rank_partitioning.classes import (
+from pymoo_sgr.survival.rank_partitioning.penalty import (
+    PENALTY_KEY,
     PENALTY_MODES,
-    RankPartitioning,
+    AdaptivePenalty,
     static_penalty,
+)
+from pymoo_sgr.survival.rank_partitioning.ranker import (
+    PAPER_RANKING,
+    Ranking,
+    current_best,
+    ranking_of,
 )
 from pymoo_sgr.survival.rank_partitioning.ranking import (
     DEFAULT_BINS,
     DEFAULT_PRIORITY,
-    OBJECTIVES,
     RankingSpec,
     RankPartitioningError,
     first_partition_size,
@@ -16,18 +23,24 @@ from pymoo_sgr.survival.rank_partitioning.ranking import (
     rank_partitioning_better,
     ranking_spec,
 )
+from pymoo_sgr.survival.rank_partitioning.survival import RankPartitioning
 
 __all__ = [
     "DEFAULT_BINS",
     "DEFAULT_PRIORITY",
-    "OBJECTIVES",
+    "PAPER_RANKING",
+    "PENALTY_KEY",
     "PENALTY_MODES",
+    "AdaptivePenalty",
     "RankPartitioning",
     "RankPartitioningError",
+    "Ranking",
     "RankingSpec",
+    "current_best",
     "first_partition_size",
     "rank_partitioning",
     "rank_partitioning_better",
+    "ranking_of",
     "ranking_spec",
     "static_penalty",
 ]

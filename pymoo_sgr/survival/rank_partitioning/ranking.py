@@ -22,11 +22,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pymoo_sgr.errors import SGRError
+from pymoo_sgr.objectives import OBJECTIVES
 
-#: Objective names in SGRProblem's column order.
-OBJECTIVES: tuple[str, ...] = ("IK", "LtS", "UND", "LoS", "LEN")
-#: The paper's priority order (most important first).
-DEFAULT_PRIORITY: tuple[str, ...] = ("IK", "LtS", "UND", "LoS", "LEN")
+#: The paper's priority order (most important first): SGRProblem's column order.
+DEFAULT_PRIORITY: tuple[str, ...] = OBJECTIVES
 #: The paper's bin sizes (IK in cm, LEN in cm); objectives not listed are not binned.
 DEFAULT_BINS: Mapping[str, float] = {"IK": 0.5, "LEN": 5.0}
 
@@ -193,14 +192,26 @@ def rank_partitioning_better(
         raise RankPartitioningError("give both cv_a and cv_b, or neither")
     spec = ranking_spec(priority, bins)
     scalar = np.ndim(Fa) == 1 and np.ndim(Fb) == 1
-    Ka = spec.keys(Fa, penalty_a, cv_a)
-    Kb = spec.keys(Fb, penalty_b, cv_b)
+    out = rows_better(spec.keys(Fa, penalty_a, cv_a), spec.keys(Fb, penalty_b, cv_b))
+    return bool(out[0]) if scalar else out
+
+
+def rows_better(Ka: NDArray[np.float64], Kb: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """Row-wise lexicographic "strictly less" of two key matrices (broadcast); equal rows
+    are not better."""
     Ka, Kb = np.broadcast_arrays(Ka, Kb)
     diff = Ka != Kb
     first = np.argmax(diff, axis=1)
     rows = np.arange(Ka.shape[0])
-    out = diff[rows, first] & (Ka[rows, first] < Kb[rows, first])
-    return bool(out[0]) if scalar else out
+    return diff[rows, first] & (Ka[rows, first] < Kb[rows, first])
+
+
+def partition_size(K: NDArray[np.float64], j: int) -> int:
+    """How many rows of the key matrix K equal its best row on the first ``j`` keys."""
+    if K.shape[0] == 0:
+        return 0
+    best = np.lexsort(K.T[::-1])[0]
+    return int(np.count_nonzero(np.all(K[:, :j] == K[best, :j], axis=1)))
 
 
 def first_partition_size(
@@ -211,13 +222,7 @@ def first_partition_size(
     *,
     cv: ArrayLike | None = None,
 ) -> int:
-    """Number of rows sharing the best row's first key (the first IK partition by default)."""
+    """Number of rows sharing the best row's first key (the first IK partition by default;
+    with ``cv`` given, its CV too)."""
     K = ranking_spec(priority, bins).keys(F, penalty, cv)
-    if K.shape[0] == 0:
-        return 0
-    j = 1 if cv is not None else 0  # the first Rank Partitioning key (after CV)
-    best = np.lexsort(K.T[::-1])[0]
-    mask = K[:, j] == K[best, j]
-    if cv is not None:
-        mask &= K[:, 0] == K[best, 0]
-    return int(mask.sum())
+    return partition_size(K, 2 if cv is not None else 1)
