@@ -14,11 +14,12 @@ from pymoo.core.population import Population
 from pymoo.core.variable import get
 
 from pymoo_sgr.errors import SGRError
+from pymoo_sgr.objectives import COUNT_OBJECTIVES, OBJECTIVES
 from pymoo_sgr.survival.rank_partitioning import current_best, ranking_of, static_penalty
 
 #: The recorded fields, in column order.
 FIELDS = (
-    "n_gen", "n_eval", "IK", "LtS", "UND", "LoS", "LEN", "penalty", "feasible",
+    "n_gen", "n_eval", *OBJECTIVES, "penalty", "feasible",
     "first_partition_size", "p_mut", "penalty_multiplier",
 )
 
@@ -86,8 +87,10 @@ class ConvergenceCallback(Callback):
         pen = float(static_penalty(problem, Population.create(best))[0])
         first = ranking.first_partition_size(problem, pop)
         mult = ranking.multiplier
-        obj = [float(F[0]), *(int(round(v)) for v in F[1:4]), float(F[4])] if len(F) >= 5 \
-            else [float(v) for v in F] + [math.nan] * (5 - len(F))
+        values = [float(v) for v in F[:len(OBJECTIVES)]]
+        values += [math.nan] * (len(OBJECTIVES) - len(values))  # a problem with fewer
+        obj = [int(round(v)) if name in COUNT_OBJECTIVES and math.isfinite(v) else v
+               for name, v in zip(OBJECTIVES, values, strict=True)]
         row = dict(zip(FIELDS, [
             int(algorithm.n_gen), int(algorithm.evaluator.n_eval), *obj, pen,
             bool(best.feas), int(first), _mutation_prob(algorithm), float(mult),

@@ -13,6 +13,8 @@ from ._jit import kernel
 
 #: Objective names in SGRProblem's column order (the paper's priority order).
 OBJECTIVES: tuple[str, ...] = ("IK", "LtS", "UND", "LoS", "LEN")
+#: The objectives whose values are whole numbers (link counts, the rounded percentage).
+COUNT_OBJECTIVES: tuple[str, ...] = ("LtS", "UND", "LoS")
 
 _SIGN_TOL = 1e-9  # rad: angle differences below this count as zero (SPEC §6)
 

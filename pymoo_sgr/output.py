@@ -7,11 +7,20 @@ from typing import Any
 from pymoo.util.display.column import Column
 from pymoo.util.display.output import Output
 
+from pymoo_sgr.objectives import COUNT_OBJECTIVES, OBJECTIVES
 from pymoo_sgr.survival.rank_partitioning import current_best
 
-#: (column name, width, format) of the five objectives, in SGRProblem's order.
-_OBJ_COLUMNS = (("IK", 10, "{:.4f}"), ("LtS", 5, "{:d}"), ("UND", 5, "{:d}"),
-                ("LoS", 5, "{:d}"), ("LEN", 9, "{:.2f}"))
+
+def _column(name: str) -> tuple[str, int, str]:
+    """(name, width, format) of an objective's column: counts as integers, IK to 0.1 µm,
+    lengths to 0.01 cm."""
+    if name in COUNT_OBJECTIVES:
+        return name, 5, "{:d}"
+    return (name, 10, "{:.4f}") if name == "IK" else (name, 9, "{:.2f}")
+
+
+#: The objectives' columns, in SGRProblem's order.
+_OBJ_COLUMNS = tuple(_column(name) for name in OBJECTIVES)
 
 
 class SGROutput(Output):

@@ -4,9 +4,10 @@ from pymoo_sgr.algorithms.bbbc import BBBC
 from pymoo_sgr.algorithms.de import DE, DE_VARIANTS, de_mutant
 from pymoo_sgr.algorithms.ga import GA
 from pymoo_sgr.algorithms.pso import PSO
-from pymoo_sgr.algorithms.settings import Setting, paper_settings
+from pymoo_sgr.algorithms.settings import ALGORITHMS, Setting, paper_settings
 
 __all__ = [
+    "ALGORITHMS",
     "BBBC",
     "DE",
     "DE_VARIANTS",

@@ -6,6 +6,14 @@ from dataclasses import dataclass, field
 from itertools import product
 from typing import Any
 
+from pymoo_sgr.algorithms.bbbc import BBBC
+from pymoo_sgr.algorithms.de import DE
+from pymoo_sgr.algorithms.ga import GA
+from pymoo_sgr.algorithms.pso import PSO
+
+#: The algorithms by name, in the paper's order (the one list of them).
+ALGORITHMS: dict[str, type] = {"GA": GA, "PSO": PSO, "DE": DE, "BBBC": BBBC}
+
 #: The paper's population size (N = 500); override with ``build(pop_size=...)``.
 PAPER_POP_SIZE = 500
 
@@ -32,12 +40,7 @@ class Setting:
 
     def build(self, **overrides: Any) -> Any:
         """A fresh pymoo algorithm: pop_size = 500, then ``params``, then ``overrides``."""
-        from pymoo_sgr.algorithms.bbbc import BBBC
-        from pymoo_sgr.algorithms.de import DE
-        from pymoo_sgr.algorithms.ga import GA
-        from pymoo_sgr.algorithms.pso import PSO
-
-        cls = {"GA": GA, "PSO": PSO, "DE": DE, "BBBC": BBBC}[self.algorithm]
+        cls = ALGORITHMS[self.algorithm]
         return cls(**{"pop_size": PAPER_POP_SIZE, **self.params, **overrides})
 
 

@@ -13,6 +13,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from pymoo_sgr.algorithms import ALGORITHMS
 from pymoo_sgr.cli._types import (
     non_negative_int,
     positive_int,
@@ -43,7 +44,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("task", metavar="TASK", help="task file (.yaml/.json) or paper:1|2|3")
     p.add_argument("--algorithm", "-a", type=str.upper, default="GA",
-                   choices=("GA", "PSO", "DE", "BBBC"), metavar="{ga,pso,de,bbbc}",
+                   choices=tuple(ALGORITHMS), metavar="{" + ",".join(ALGORITHMS).lower() + "}",
                    help="algorithm (default ga)")
     p.add_argument("--setting", type=int, metavar="ID",
                    help="use setting ID (1-58) of the paper's study (see `pymoo-sgr study`); "
@@ -91,7 +92,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
     """(pymoo algorithm, provenance dict); usage errors exit with code 2."""
-    from pymoo_sgr.algorithms import BBBC, DE, GA, PSO, paper_settings
+    from pymoo_sgr.algorithms import paper_settings
 
     parser: argparse.ArgumentParser = args._parser
     given = {k: getattr(args, k) for k in _ALGO_OPTIONS if getattr(args, k) is not None}
@@ -114,7 +115,7 @@ def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
     if wrong:
         parser.error(", ".join(f"--{k.replace('_', '-')}" for k in wrong)
                      + f" does not apply to {args.algorithm}")
-    cls = {"GA": GA, "PSO": PSO, "DE": DE, "BBBC": BBBC}[args.algorithm]
+    cls = ALGORITHMS[args.algorithm]
     try:
         algorithm = cls(pop_size=args.pop, **given)
     except ValueError as exc:

@@ -12,11 +12,12 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..objectives import OBJECTIVES
 from . import _style
 from .scene import PlotError
 
 #: The log fields the plot needs (a subset of ``pymoo_sgr.callbacks.FIELDS``).
-REQUIRED = ("n_gen", "IK", "LtS", "UND", "LoS", "LEN", "penalty", "feasible")
+REQUIRED = ("n_gen", *OBJECTIVES, "penalty", "feasible")
 #: The small panels: field, axis label.
 PANELS = (("LtS", "LtS (links to segment)"), ("UND", "UND (%)"), ("LoS", "LoS (links on segment)"),
           ("LEN", "LEN (cm)"), ("penalty", "static penalty"))
