@@ -43,8 +43,8 @@ def numpy_partial_ms(problem: SGRProblem, n: int, repeat: int, seed: int = 0) ->
     ax = np.radians(psi[:, 0:2 * T:2])  # (N, T, n)
     ay = np.radians(psi[:, 1:2 * T:2])
     lens = psi[:, -1]
-    cyl = problem._cyls
-    t, b = problem._targets, problem._ends
+    cyl = problem._scene.cyls
+    t, b = problem._scene.targets, problem._scene.ends
 
     def fk():
         ca, sa, cb, sb = np.cos(ax), np.sin(ax), np.cos(ay), np.sin(ay)

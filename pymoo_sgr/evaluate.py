@@ -9,6 +9,7 @@ does no numpy work besides validating x. Nothing here knows pymoo.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit, prange
@@ -71,15 +72,73 @@ class Evaluation:
         return self.phenotype[..., 7] > 0.5
 
 
-@njit(cache=True)
-def _evaluate_range(lo, hi, x, src, fixed, targets, ends, cyls, p0, R0, bounds, lmin, zlim,
-                    round_scale, full_sweep, step, R_pen, F, pen, ph_out, und_out, g_out,
-                    q_out, store_nodes):
-    """Individuals lo..hi−1 × every target, with scratch arrays of its own."""
+class Scene(NamedTuple):
+    """What the kernel needs to know of a task and the problem's options, as arrays.
+
+    targets, ends: (|t|, 3) targets and the far ends of their orientation segments (cm);
+    cyls: (|o|, 5) obstacles from ``geometry.cylinder_array``; home_position (3,),
+    home_rotation (3, 3): the home base; bounds: (θx_min, θx_max, θy_min, θy_max) deg;
+    lmin: the shortest link (cm); zlim: (zmin, zmax); round_scale: 10**k to round
+    node–segment distances to k decimals as the original does (0: exact); full_sweep:
+    check the whole steering sweep at joint ε; sweep_step: its step (deg);
+    penalty_weight: R of the static penalty R·Σ terms.
+    """
+
+    targets: np.ndarray
+    ends: np.ndarray
+    cyls: np.ndarray
+    home_position: np.ndarray
+    home_rotation: np.ndarray
+    bounds: np.ndarray
+    lmin: float
+    zlim: np.ndarray
+    round_scale: float
+    full_sweep: bool
+    sweep_step: float
+    penalty_weight: float
+
+
+def make_scene(targets: np.ndarray, ends: np.ndarray, cyls: np.ndarray,
+               home_position: np.ndarray, home_rotation: np.ndarray, bounds: np.ndarray,
+               lmin: float, zlim: np.ndarray, penalty_weight: float = 100.0,
+               round_decimals: int | None = 3, full_sweep: bool = False,
+               sweep_step: float = 3.0) -> Scene:
+    """A :class:`Scene` with every array contiguous float64 (see its fields)."""
+    def arr(a: np.ndarray) -> np.ndarray:
+        return np.ascontiguousarray(a, dtype=np.float64)
+
+    return Scene(arr(targets).reshape(-1, 3), arr(ends).reshape(-1, 3),
+                 arr(cyls).reshape(-1, 5), arr(home_position), arr(home_rotation),
+                 arr(bounds), float(lmin), arr(zlim),
+                 0.0 if round_decimals is None else float(10.0**round_decimals),
+                 bool(full_sweep), float(sweep_step), float(penalty_weight))
+
+
+class Outputs(NamedTuple):
+    """The arrays the kernel writes (see :class:`Evaluation`); ``nodes`` is written only
+    when ``store_nodes``."""
+
+    F: np.ndarray
+    penalty: np.ndarray
+    phenotype: np.ndarray
+    und: np.ndarray
+    g: np.ndarray
+    nodes: np.ndarray
+    store_nodes: bool
+
+
+@njit(cache=True, nogil=True)
+def _evaluate_range(lo, hi, x, src, fixed, scene, out):
+    """Individuals lo..hi−1 × every target, with scratch arrays of its own.
+
+    x (N, m): decision vectors; src (2|t|+1, n): column of x of each ψ entry (rows θx, θy
+    of each target in turn, then the link lengths), −1 where it is ``fixed[r, j]``.
+    """
+    targets, ends, cyls = scene.targets, scene.ends, scene.cyls
     T = targets.shape[0]
     n = src.shape[1]
     P = np.empty((n + 1, 3))
-    R = np.empty((n + 1, 3, 3))
+    frames = np.empty((n + 1, 3, 3))
     D = np.empty(n + 1)
     A = np.empty((2 * T, n))
     S = np.empty((2 * T, n))
@@ -91,6 +150,8 @@ def _evaluate_range(lo, hi, x, src, fixed, targets, ends, cyls, p0, R0, bounds, 
     ph = np.empty(8)
     g = np.empty(N_G)
     cand = np.empty(max(cyls.shape[0], 1), dtype=np.int64)
+    F, pen, ph_out, und_out, g_out, q_out = (out.F, out.penalty, out.phenotype, out.und,
+                                             out.g, out.nodes)
     # Per configuration the kernels work on these scratch arrays and the results are
     # copied out element by element: a row view (q_out[i, k], ...) in this loop would
     # cost numba two atomic reference-count updates each, a quarter of the run time.
@@ -108,103 +169,65 @@ def _evaluate_range(lo, hi, x, src, fixed, targets, ends, cyls, p0, R0, bounds, 
             for c in range(3):
                 t[c] = targets[k, c]
                 b[c] = ends[k, c]
-            forward_kinematics(S, C, 2 * k, 2 * k + 1, L, p0, R0, P, R)
-            phenotype(P, R, L, t, b, round_scale, Q, D, ph)
+            forward_kinematics(S, C, 2 * k, 2 * k + 1, L, scene.home_position,
+                               scene.home_rotation, P, frames)
+            phenotype(P, frames, L, t, b, scene.round_scale, Q, D, ph)
             und_out[i, k] = undulation(Q, int(ph[0]))
-            config_constraints(P, Q, L, ph, t, b, cyls, bounds, lmin, zlim, full_sweep,
-                               step, cand, g)
+            config_constraints(P, Q, L, ph, t, b, cyls, scene.bounds, scene.lmin, scene.zlim,
+                               scene.full_sweep, scene.sweep_step, cand, g)
             for m in range(8):
                 ph_out[i, k, m] = ph[m]
             for m in range(N_G):
                 g_out[i, k, m] = g[m]
-            if store_nodes:
+            if out.store_nodes:
                 for j in range(n + 1):
                     for c in range(3):
                         q_out[i, k, j, c] = Q[j, c]
         objective_row(ph_out[i], und_out[i], L, F[i])
-        pen[i] = R_pen * penalty_terms(g_out[i])
+        pen[i] = scene.penalty_weight * penalty_terms(g_out[i])
 
 
-@njit(cache=True)
-def _evaluate_kernel(x, src, fixed, targets, ends, cyls, p0, R0, bounds, lmin, zlim,
-                     round_scale, full_sweep, step, R_pen, F, pen, ph_out, und_out, g_out,
-                     q_out, store_nodes):
-    """The whole population on the calling thread."""
-    _evaluate_range(0, x.shape[0], x, src, fixed, targets, ends, cyls, p0, R0, bounds, lmin,
-                    zlim, round_scale, full_sweep, step, R_pen, F, pen, ph_out, und_out,
-                    g_out, q_out, store_nodes)
+@njit(cache=True, nogil=True)
+def _evaluate_kernel(x, src, fixed, scene, out):
+    """The whole population on the calling thread (without the GIL, so several Python
+    threads can evaluate at once)."""
+    _evaluate_range(0, x.shape[0], x, src, fixed, scene, out)
 
 
-@njit(cache=True, parallel=True)
-def _evaluate_kernel_parallel(x, src, fixed, targets, ends, cyls, p0, R0, bounds, lmin, zlim,
-                              round_scale, full_sweep, step, R_pen, F, pen, ph_out, und_out,
-                              g_out, q_out, store_nodes, n_chunks):
+@njit(cache=True, parallel=True, nogil=True)
+def _evaluate_kernel_parallel(x, src, fixed, scene, out, n_chunks):
     """The population in n_chunks contiguous chunks on numba's threads. Each individual is
     computed by the same serial code, so results do not depend on the thread count."""
     N = x.shape[0]
     for c in prange(n_chunks):
-        _evaluate_range(c * N // n_chunks, (c + 1) * N // n_chunks, x, src, fixed, targets,
-                        ends, cyls, p0, R0, bounds, lmin, zlim, round_scale, full_sweep,
-                        step, R_pen, F, pen, ph_out, und_out, g_out, q_out, store_nodes)
+        _evaluate_range(c * N // n_chunks, (c + 1) * N // n_chunks, x, src, fixed, scene, out)
 
 
-def evaluate_population(
-    x: np.ndarray,
-    src: np.ndarray,
-    fixed: np.ndarray,
-    targets: np.ndarray,
-    ends: np.ndarray,
-    cyls: np.ndarray,
-    home_position: np.ndarray,
-    home_rotation: np.ndarray,
-    bounds: np.ndarray,
-    lmin: float,
-    zlim: np.ndarray,
-    R: float = 100.0,
-    round_decimals: int | None = 3,
-    full_sweep: bool = False,
-    sweep_step: float = 3.0,
-    store_nodes: bool = True,
-    threads: int = 1,
-) -> Evaluation:
-    """Evaluate N genotypes on |t| targets.
+def evaluate_population(x: np.ndarray, src: np.ndarray, fixed: np.ndarray, scene: Scene,
+                        store_nodes: bool = True, threads: int = 1) -> Evaluation:
+    """Evaluate N genotypes on the scene's |t| targets.
 
     x: (N, m) decision vectors; src: (2|t|+1, n) integer map of the genotype ψ (rows θx,
     θy of each target in turn, then the link lengths; degrees and cm) to columns of x,
-    −1 where the entry is the constant ``fixed[r, j]`` instead; targets, ends: (|t|, 3)
-    targets and orientation segment ends; cyls: (|o|, 5) from ``geometry.cylinder_array``;
-    bounds: (θx_min, θx_max, θy_min, θy_max); zlim: (zmin, zmax); R: the static penalty's
-    weight; round_decimals: round node–segment distances as the original does (None:
-    exact); store_nodes: False leaves ``nodes`` None (an optimisation does not need
-    them); threads: > 1 splits the population over numba's threads (same results;
-    numba's threading layer then starts, and GNU OpenMP's is not fork-safe — fork child
-    processes before, or use spawn).
+    −1 where the entry is the constant ``fixed[r, j]`` instead; scene: the task and
+    options (:func:`make_scene`); store_nodes: False leaves ``nodes`` None (an
+    optimisation does not need them); threads: > 1 splits the population over numba's
+    threads (same results; numba's threading layer then starts, and GNU OpenMP's is not
+    fork-safe — fork child processes before, or use spawn).
     """
     x = np.ascontiguousarray(x, dtype=np.float64)
     src = np.ascontiguousarray(src, dtype=np.int64)
     N = x.shape[0]
-    T, n = len(targets), src.shape[1]
-    F = np.empty((N, 5))
-    pen = np.empty(N)
-    ph = np.empty((N, T, 8))
-    und = np.empty((N, T))
-    g = np.empty((N, T, N_G))
-    q = np.empty((N, T, n + 1, 3) if store_nodes else (1, 1, n + 1, 3))
-    scale = 0.0 if round_decimals is None else float(10.0**round_decimals)
-    args = (
-        x, src, np.ascontiguousarray(fixed, dtype=np.float64),
-        np.ascontiguousarray(targets, dtype=np.float64),
-        np.ascontiguousarray(ends, dtype=np.float64),
-        np.ascontiguousarray(cyls, dtype=np.float64).reshape(-1, 5),
-        np.asarray(home_position, dtype=np.float64), np.asarray(home_rotation, np.float64),
-        np.asarray(bounds, dtype=np.float64), float(lmin), np.asarray(zlim, np.float64),
-        scale, bool(full_sweep), float(sweep_step), float(R), F, pen, ph, und, g, q,
-        bool(store_nodes),
-    )
+    T, n = len(scene.targets), src.shape[1]
+    out = Outputs(F=np.empty((N, 5)), penalty=np.empty(N), phenotype=np.empty((N, T, 8)),
+                  und=np.empty((N, T)), g=np.empty((N, T, N_G)),
+                  nodes=np.empty((N, T, n + 1, 3) if store_nodes else (1, 1, n + 1, 3)),
+                  store_nodes=bool(store_nodes))
+    fixed = np.ascontiguousarray(fixed, dtype=np.float64)
     chunks = min(int(threads), N)
     if chunks > 1:
-        _evaluate_kernel_parallel(*args, chunks)
+        _evaluate_kernel_parallel(x, src, fixed, scene, out, chunks)
     else:
-        _evaluate_kernel(*args)
-    return Evaluation(F=F, penalty=pen, g=g, und=und, phenotype=ph,
-                      nodes=q if store_nodes else None)
+        _evaluate_kernel(x, src, fixed, scene, out)
+    return Evaluation(F=out.F, penalty=out.penalty, g=out.g, und=out.und,
+                      phenotype=out.phenotype, nodes=out.nodes if store_nodes else None)

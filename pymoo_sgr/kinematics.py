@@ -1,9 +1,9 @@
 """Forward kinematics and the re-aim at joint ε (SPEC §3 and §5.2), as numba kernels.
 
 Angles are in degrees at the interface. Their sines and cosines come from
-:func:`sincos_deg`, a branch-free kernel of our own (exact reduction in degrees, then
-fdlibm's minimax polynomials): as accurate as the C library's (≤ 1.5 ulp), the same
-bits on every machine, and a loop of them compiles to SIMD code.
+:func:`sincos_deg`, a kernel of our own (exact reduction in degrees, then fdlibm's
+minimax polynomials): as accurate as the C library's (≤ 1.5 ulp), the same bits on every
+machine, and a loop of them compiles to SIMD code.
 """
 
 from __future__ import annotations
@@ -34,8 +34,9 @@ def _sincos_deg(a):
     """(sin a, cos a) for an angle a in degrees (finite, |a| < 2**50).
 
     a = 90·k + d exactly with |d| ≤ 45, so the polynomials see x = d·π/180 ∈ [−π/4, π/4]
-    and the quadrant k mod 4 swaps and negates the pair. No branches: a loop of calls
-    vectorises.
+    and the quadrant k mod 4 swaps and negates the pair. Its only conditionals choose
+    between two computed values (no early exit, no loop), which LLVM turns into select /
+    blend instructions, so a loop of calls vectorises (AVX on x86-64).
     """
     k = np.floor(a * (1.0 / 90.0) + 0.5)
     x = (a - 90.0 * k) * _DEG

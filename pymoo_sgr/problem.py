@@ -10,7 +10,7 @@ from pymoo.core.problem import Problem
 from .constraints import N_G
 from .design import Design, decode_design
 from .errors import SGRError
-from .evaluate import Evaluation, evaluate_population
+from .evaluate import Evaluation, evaluate_population, make_scene
 from .geometry import cylinder_array, orientation_segments
 from .kinematics import rotation_xy
 from .objectives import OBJECTIVES
@@ -98,13 +98,16 @@ class SGRProblem(Problem):
 
         n, T = task.n_links, task.n_targets
         self.n_links, self.n_targets = n, T
-        self._targets = np.array([t.position for t in task.targets], dtype=float)
         self._ends = orientation_segments(task)
-        self._cyls = cylinder_array(task)
-        self._home_p = np.asarray(task.home_base.position, dtype=float)
-        self._home_R = rotation_xy(*task.home_base.orientation)
-        self._bounds = np.array([*task.angle_bounds_x, *task.angle_bounds_y], dtype=float)
-        self._zlim = np.asarray(task.z_limits, dtype=float)
+        self._scene = make_scene(
+            targets=np.array([t.position for t in task.targets], dtype=float),
+            ends=self._ends, cyls=cylinder_array(task),
+            home_position=np.asarray(task.home_base.position, dtype=float),
+            home_rotation=rotation_xy(*task.home_base.orientation),
+            bounds=np.array([*task.angle_bounds_x, *task.angle_bounds_y], dtype=float),
+            lmin=task.length_bounds[0], zlim=np.asarray(task.z_limits, dtype=float),
+            penalty_weight=self.R, round_decimals=self.round_decimals,
+            full_sweep=self.full_sweep_at_eps, sweep_step=self.sweep_step)
 
         # ψ bounds, then the mask of ψ entries that are decision variables
         lo = np.empty((2 * T + 1, n))
@@ -172,12 +175,8 @@ class SGRProblem(Problem):
 
     # --- evaluation --------------------------------------------------------------------
     def _run(self, x: np.ndarray, src: np.ndarray, nodes: bool) -> Evaluation:
-        return evaluate_population(
-            x, src, self._psi_lo, self._targets, self._ends, self._cyls, self._home_p,
-            self._home_R, self._bounds, self.task.length_bounds[0], self._zlim, R=self.R,
-            round_decimals=self.round_decimals, full_sweep=self.full_sweep_at_eps,
-            sweep_step=self.sweep_step, store_nodes=nodes, threads=self.threads,
-        )
+        return evaluate_population(x, src, self._psi_lo, self._scene, store_nodes=nodes,
+                                   threads=self.threads)
 
     def evaluate_psi(self, psi: np.ndarray, nodes: bool = True) -> Evaluation:
         """Every result (see ``Evaluation``) for a stack of ψ (N, 2|t|+1, n), first-joint

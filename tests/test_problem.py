@@ -246,3 +246,46 @@ def test_evaluate_psi_checks_its_shape(problem1):
     psi = problem1.psi_from_x(_random_x(problem1, 3))
     with pytest.raises(SGRError, match="psi: expected shape"):
         problem1.evaluate_psi(psi[0])
+
+
+def test_the_kernel_lets_other_python_threads_run():
+    """The evaluation kernel releases the GIL (numba nogil): while one thread is inside it,
+    another thread keeps running Python code — what a Dask worker with several threads
+    needs. Without nogil the main thread would be frozen for the whole kernel call."""
+    import sys
+    import threading
+    import time
+
+    from pymoo_sgr.evaluate import Outputs, _evaluate_kernel
+
+    problem = SGRProblem(paper_task(3))
+    x = _random_x(problem, 8000, seed=2)
+    N, T, n = len(x), problem.n_targets, problem.n_links
+    out = Outputs(np.empty((N, 5)), np.empty(N), np.empty((N, T, 8)), np.empty((N, T)),
+                  np.empty((N, T, 9)), np.empty((1, 1, n + 1, 3)), False)
+    args = (x, problem._src_x, problem._psi_lo, problem._scene, out)
+    _evaluate_kernel(x[:2], *args[1:4], Outputs(*(a[:2] if a.ndim else a for a in out[:5]),
+                                                 out.nodes, False))  # compiled / loaded
+    window: list[float] = []
+
+    def work() -> None:
+        window.append(time.perf_counter())
+        _evaluate_kernel(*args)
+        window.append(time.perf_counter())
+
+    worker = threading.Thread(target=work)
+    stamps: list[float] = []
+    worker.start()
+    while worker.is_alive():
+        stamps.append(time.perf_counter())
+    worker.join()
+    # Python hands the GIL over every switch interval (5 ms): around the call's start and
+    # end the main thread may run even if the kernel held the GIL. A kernel holding it
+    # freezes the main thread from then until it returns, near t1 — so look at the first
+    # half of the call, after a margin.
+    margin = 2 * sys.getswitchinterval()
+    t0, t1 = window
+    assert t1 - t0 > 4 * margin  # long enough to tell
+    inside = [s for s in stamps if t0 + margin < s < (t0 + t1) / 2]
+    assert len(inside) > 100
+    np.testing.assert_array_equal(out.F, problem.evaluation(x).F)
