@@ -12,7 +12,7 @@ from pymoo_sgr import SGRProblem, paper_task
 from pymoo_sgr.algorithms import BBBC, DE, DE_VARIANTS, PSO, de_mutant, paper_settings
 from pymoo_sgr.algorithms.bbbc import rescaled_noise
 from pymoo_sgr.algorithms.de import distinct_partners
-from pymoo_sgr.survival import rank_partitioning_better, static_penalty
+from pymoo_sgr.survival import rank_partitioning, rank_partitioning_better, static_penalty
 
 SETTINGS = paper_settings()
 
@@ -162,17 +162,22 @@ def test_de_partners_are_distinct_and_not_the_target():
 
 
 def test_de_trial_is_clipped_donor_with_cr_one(task2):
+    """best/1, F = 1, CR = 1: each trial is clip(x_best + x_r1 − x_r2) for two distinct
+    partners r1, r2 other than the target — found here by trying every pair."""
     algo = DE(pop_size=12, variant="best/1", F=1.0)
     algo.setup(task2, seed=5)
     algo.next()
-    X = algo.pop.get("X")
-    state = algo.random_state.bit_generator.state
-    off = algo._infill()
-    rng = np.random.default_rng()
-    rng.bit_generator.state = state
-    R = distinct_partners(12, 2, rng)
-    want = np.clip(de_mutant(X, 0, R, "best/1", 1.0), task2.xl, task2.xu)  # pop is best-first
-    np.testing.assert_allclose(off.get("X"), want)
+    pop = algo.pop
+    X = pop.get("X")
+    best = X[rank_partitioning(pop.get("F"), pop.get("sgr_penalty"))[0]]
+    trials = algo._infill().get("X")
+    used = set()
+    for i, trial in enumerate(trials):
+        pairs = [(a, b) for a in range(12) for b in range(12) if len({a, b, i}) == 3
+                 and np.array_equal(trial, np.clip(best + (X[a] - X[b]), task2.xl, task2.xu))]
+        assert len(pairs) == 1, i
+        used.add(pairs[0])
+    assert len(used) > 6  # partners drawn afresh per target
 
 
 def test_de_binomial_crossover_mixes(task2):
@@ -218,7 +223,7 @@ def test_bbbc_mass_centre_weights_by_inverse_f1(task2):
     algo.setup(task2, seed=4)
     algo.next()
     pop = algo.pop
-    w = 1.0 / (pop.get("F")[:, 0] + static_penalty(task2, pop))
+    w = 1.0 / (pop.get("F")[:, 0] + pop.get("sgr_penalty"))  # 1 / f1', f1' = IK + penalty
     np.testing.assert_allclose(algo.big_crunch(pop), w @ pop.get("X") / w.sum())
 
 

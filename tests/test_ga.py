@@ -264,7 +264,9 @@ def test_best_so_far_is_kept_with_a_non_elitist_survival():
     res = minimize(problem, GA(pop_size=30, survival=OffspringOnly(), prob_mut=1.0),
                    ("n_gen", 25), seed=2, callback=rec)
     assert rec.lost > 5  # the population often lost the best; the optimum kept it
-    np.testing.assert_array_equal(res.F, rec.evaluated and res.opt[0].F)
+    seen = Population.create(*rec.evaluated)
+    best = seen[rank_partitioning(seen.get("F"), seen.get("sgr_penalty"))[0]]
+    np.testing.assert_array_equal(res.F, best.F)  # the best of everything ever evaluated
 
 
 @pytest.mark.parametrize("mode", ["static", "adaptive", "feasibility"])

@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
+import numba
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from numba import njit
 
-from pymoo_sgr import SGRProblem, paper_task
+from pymoo_sgr import HomeBase, SGRProblem, _jit, paper_task
 from pymoo_sgr.kinematics import rotation_xy, sincos_deg, sincos_deg_array
 
 
@@ -66,16 +70,32 @@ def test_rotation_xy_is_rx_times_ry():
         np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-15)
 
 
-def test_forward_kinematics_matches_a_numpy_chain():
-    """Nodes up to ε (the phenotype keeps the FK nodes there) against a plain numpy FK."""
-    problem = SGRProblem(paper_task(2))
+def _tilted(task):
+    """The task with its base moved and tilted, and a first joint that steers."""
+    return replace(task, home_base=HomeBase((4.0, -3.0, 2.0), (12.0, -20.0)),
+                   first_joint_fixed=False)
+
+
+@pytest.mark.parametrize("make", [lambda: paper_task(2), lambda: _tilted(paper_task(2)),
+                                  lambda: replace(paper_task(1), first_joint_angle=(7.0, -4.0))],
+                         ids=["paper", "tilted-base-free-first-joint", "fixed-angle-first-joint"])
+def test_forward_kinematics_matches_a_numpy_chain(make):
+    """Nodes up to ε (the phenotype keeps the FK nodes there) against a plain numpy FK
+    from the home base's pose through every joint, the first one included."""
+    problem = SGRProblem(make())
     X = np.random.default_rng(2).uniform(problem.xl, problem.xu, (20, problem.n_var))
     ev = problem.evaluate_psi(problem.psi_from_x(X))
     psi = problem.psi_from_x(X)
+    task = problem.task
+    if task.first_joint_fixed:
+        assert np.all(psi[:, :-1:2, 0] == task.first_joint_angle[0])
+        assert np.all(psi[:, 1:-1:2, 0] == task.first_joint_angle[1])
+    else:  # the first joint's angles are genes: they vary
+        assert np.ptp(psi[:, :-1, 0]) > 10
     for i in range(len(X)):
         for k in range(problem.n_targets):
-            R = rotation_xy(*problem.task.home_base.orientation)
-            p = np.asarray(problem.task.home_base.position, dtype=float)
+            R = rotation_xy(*task.home_base.orientation)
+            p = np.asarray(task.home_base.position, dtype=float)
             nodes = [p]
             for j in range(problem.n_links):
                 R = R @ rotation_xy(psi[i, 2 * k, j], psi[i, 2 * k + 1, j])
@@ -83,17 +103,38 @@ def test_forward_kinematics_matches_a_numpy_chain():
                 nodes.append(p)
             eps = ev.eps[i, k]
             np.testing.assert_allclose(ev.nodes[i, k, :eps], np.array(nodes)[:eps], atol=1e-9)
+            assert np.all(ev.nodes[i, k, 0] == task.home_base.position)
 
 
-def test_building_blocks_compile_without_reference_counting():
-    """The kernels' building blocks are compiled without numba's NRT (pymoo_sgr._jit):
-    with it, every array argument of their calls costs atomic reference-count updates
-    (a quarter of the evaluation time). Fails if numba stops offering the option."""
-    from pymoo_sgr import constraints, geometry, kinematics, objectives, phenotype
+def test_a_tilted_base_points_the_first_link_along_its_axis():
+    """Hand case: a base tilted by rx = 90° points a straight robot along −y (Rx(90°)·e_z)."""
+    task = replace(paper_task(1), home_base=HomeBase((0.0, 0.0, 10.0), (90.0, 0.0)))
+    problem = SGRProblem(task)
+    psi = problem.psi_from_x(problem.xl)  # every angle at its lower bound
+    psi[:-1] = 0.0
+    psi[-1] = 30.0
+    ev = problem.evaluate_psi(psi[None])
+    eps = ev.eps[0, 0]
+    want = np.array([[0.0, -30.0 * j, 10.0] for j in range(eps)])
+    np.testing.assert_allclose(ev.nodes[0, 0, :eps], want, atol=1e-12)
 
-    blocks = [kinematics.forward_kinematics, kinematics.sincos_deg_array, kinematics.reaim,
-              phenotype.phenotype, objectives.undulation, objectives.objective_row,
-              constraints.config_constraints, constraints.penalty_terms,
-              geometry.segment_hits_cylinder, geometry.segment_hits_any]
-    for f in blocks:
-        assert f.targetoptions.get("_nrt") is False, f.__name__
+
+@pytest.mark.skipif(not _jit._NO_NRT, reason="this numba cannot switch its runtime off")
+def test_the_kernel_decorator_switches_numba_reference_counting_off():
+    """Functions compiled with ``_jit.kernel`` run without numba's runtime (NRT): they
+    cannot allocate an array (numba then refuses to compile them), and in exchange no
+    array argument costs reference-count updates. Plain njit compiles the same code."""
+    def allocates(n):
+        return np.zeros(n).sum()
+
+    assert njit(allocates)(3) == 0.0
+    with pytest.raises(numba.core.errors.NumbaError):
+        _jit.kernel(allocates)(3)
+
+    def fills(a):
+        for i in range(a.shape[0]):
+            a[i] = i
+
+    a = np.empty(4)
+    _jit.kernel(fills)(a)  # writing the caller's array needs no runtime
+    np.testing.assert_array_equal(a, np.arange(4.0))
