@@ -15,6 +15,7 @@ nav:
   - Home: index.md
   - Quickstart: quickstart.md
   - Task files: task_files.md
+  - Material lost in bends: material_loss.md
   - Rank Partitioning: rank_partitioning.md
   - Algorithms: algorithms.md
   - Study: study.md

@@ -2,12 +2,15 @@
 
 Prints the median wall time of ``problem.evaluate`` on populations of random genotypes,
 on one core (numba kernels; first-call compilation excluded). Issue target: Task 3,
-N = 500 ≤ 15 ms. Run: ``python benchmarks/bench_evaluate.py [--repeat 21]``.
+N = 500 ≤ 15 ms. Last, the same evaluation with material lost in bends (body radius
+r = 2 cm) against r = 0, timed alternately, CPU and wall time (target: ratio ≤ 1.3).
+Run: ``python benchmarks/bench_evaluate.py [--repeat 21] [--material-loss-only]``.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import time
 
@@ -101,6 +104,47 @@ def numpy_partial_ms(problem: SGRProblem, n: int, repeat: int, seed: int = 0) ->
     return out
 
 
+def material_loss_ms(task: Task, n: int, rounds: int, radius: float = 2.0,
+                     seed: int = 0) -> dict[str, tuple[float, float]]:
+    """Median ms of one evaluate() without (r = 0) and with material lost in bends.
+
+    The two problems are timed alternately, one evaluate() each per round, so a change in
+    the machine's load hits both alike (the ratio is what counts). Returns
+    {"cpu": (r=0, r>0), "wall": (r=0, r>0)}: the calling thread's CPU time (what the
+    kernel costs, little disturbed by other processes on a loaded machine) and the wall
+    time."""
+    plain = SGRProblem(task)
+    lossy = SGRProblem(dataclasses.replace(task, body_radius=radius))
+    X = np.random.default_rng(seed).uniform(plain.xl, plain.xu, (n, plain.n_var))
+    for p in (plain, lossy):
+        p.evaluate(X[:2])  # compile / load the cached kernels
+    cpu: dict[int, list[float]] = {0: [], 1: []}
+    wall: dict[int, list[float]] = {0: [], 1: []}
+    for _ in range(rounds):
+        for k, p in enumerate((plain, lossy)):
+            c0, t0 = time.thread_time(), time.perf_counter()
+            p.evaluate(X)
+            wall[k].append(time.perf_counter() - t0)
+            cpu[k].append(time.thread_time() - c0)
+    med = lambda d: (1e3 * float(np.median(d[0])), 1e3 * float(np.median(d[1])))  # noqa: E731
+    return {"cpu": med(cpu), "wall": med(wall)}
+
+
+def material_loss_table(repeat: int) -> None:
+    """r = 0 against r = 2 cm on the paper tasks (N = 500), with the load average."""
+    print(f"\nmaterial lost in bends: median ms of one evaluate(), N = 500, r = 0 and "
+          f"r = 2 cm timed alternately ({3 * repeat} rounds); load average before: "
+          + ", ".join(f"{v:.2f}" for v in os.getloadavg()))
+    print(f"{'task':>6} {'cpu r=0':>8} {'cpu r=2':>8} {'ratio':>6} {'wall r=0':>9} "
+          f"{'wall r=2':>9} {'ratio':>6}")
+    for k in (1, 2, 3):
+        m = material_loss_ms(paper_task(k), 500, 3 * repeat)
+        (c0, c1), (w0, w1) = m["cpu"], m["wall"]
+        print(f"{k:>6} {c0:>8.2f} {c1:>8.2f} {c1 / c0:>6.3f} {w0:>9.2f} {w1:>9.2f} "
+              f"{w1 / w0:>6.3f}")
+    print("load average after: " + ", ".join(f"{v:.2f}" for v in os.getloadavg()))
+
+
 def scaled_task(base: Task, n_targets: int, n_links: int, n_obstacles: int) -> Task:
     """Task 3 with |t|, n and |o| changed (targets and obstacles repeated / cut)."""
     targets = (base.targets * 4)[:n_targets]
@@ -115,7 +159,12 @@ def scaled_task(base: Task, n_targets: int, n_links: int, n_obstacles: int) -> T
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=21)
+    ap.add_argument("--material-loss-only", action="store_true",
+                    help="only the r = 0 / r = 2 cm comparison")
     args = ap.parse_args()
+    if args.material_loss_only:
+        material_loss_table(args.repeat)
+        return
     print("paper tasks: median time of one evaluate() of N random genotypes (ms)")
     print(f"{'task':>6} {'|t|':>4} {'|o|':>4} {'n_var':>6} {'N=100':>8} {'N=500':>8}"
           f" {'µs/config':>10}")
@@ -143,6 +192,7 @@ def main() -> None:
         ref = ref or ms
         linear = (N / 500) * (T / 4) * (n / 20) * (o / 16)
         print(f"{N:>6} {T:>4} {n:>4} {o:>4} {ms:>8.2f} {ms / ref:>6.2f} {linear:>7.2f}")
+    material_loss_table(args.repeat)
 
 
 if __name__ == "__main__":

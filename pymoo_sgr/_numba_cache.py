@@ -15,6 +15,7 @@ _KERNEL_MODULES = (
     "_jit.py",
     "geometry.py",
     "kinematics.py",
+    "material_loss.py",
     "phenotype.py",
     "objectives.py",
     "constraints.py",

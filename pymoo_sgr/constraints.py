@@ -158,24 +158,31 @@ def _steer_hits(Q, j, d1x, d1y, d1z, sweep, lmin, step, cyls, cand):
 
 
 @kernel
-def config_constraints(P, Q, lens, ph, t, b, cyls, bounds, lmin, zlim, full_sweep, step,
+def config_constraints(P, Q, W, ph, t, b, cyls, bounds, lmin, zlim, full_sweep, step,
                        cand, g):
     """Write g1..g9 (9,) of one configuration into ``g``.
 
-    P: FK nodes (n+1, 3); Q: phenotype nodes (n+1, 3); ph: the phenotype vector from
+    P: FK nodes (n+1, 3); Q: phenotype nodes (n+1, 3); W: (n,) the effective everted
+    length of each link (the distance q_k → q_{k+1}; from ``phenotype``, = the material
+    lengths without the material-loss model); ph: the phenotype vector from
     ``phenotype`` (ε, IK_i, θx_ε, θy_ε, n̄, l_n̄, shortfall, reached); bounds:
     (θx_min, θx_max, θy_min, θy_max); zlim: (zmin, zmax); cand: int scratch (|o|,).
+
+    With the material-loss model every test reads the geometry (Q, W), so it is the
+    effective one: g5 asks for lmin of straight room between joint n̄ and the tip (the
+    effective length, never more than the material), g6–g8 use the effective nodes. The
+    steering stubs of g8 keep the length lmin: they stand for the space the steering
+    needs around a joint, not for a built link, and the longer stub is the safe side.
     """
     eps = int(ph[0])
     thx, thy = ph[2], ph[3]
     nbar = int(ph[4])
-    lcut = ph[5]
     ie = eps - 1
     g[0] = max(0.0, bounds[0] - thx)
     g[1] = max(0.0, thx - bounds[1])
     g[2] = max(0.0, bounds[2] - thy)
     g[3] = max(0.0, thy - bounds[3])
-    g[4] = max(0.0, lmin - lcut) if nbar - eps + 1 <= 1 else 0.0
+    g[4] = max(0.0, lmin - W[nbar - 1]) if nbar - eps + 1 <= 1 else 0.0
     # g6: overshoot — angle at t between p_ε − t and b − t is ≥ 90° (or undefined)
     dot = 0.0
     for c in range(3):
@@ -184,9 +191,8 @@ def config_constraints(P, Q, lens, ph, t, b, cyls, bounds, lmin, zlim, full_swee
     # g7: the original's collision walk over the phenotype's links 1..n̄
     count = 0.0
     for k in range(nbar):
-        length = lens[k] if k + 1 < nbar else lcut
         if segment_hits_any(Q[k, 0], Q[k, 1], Q[k, 2], Q[k + 1, 0], Q[k + 1, 1],
-                            Q[k + 1, 2], cyls, length):
+                            Q[k + 1, 2], cyls, W[k]):
             count += 1.0
             break
         if Q[k, 2] < zlim[0] or Q[k, 2] > zlim[1]:

@@ -12,6 +12,7 @@ import numpy as np
 
 from .constraints import N_G
 from .evaluate import Evaluation
+from .material_loss import effective_lengths
 from .objectives import OBJECTIVES
 from .task.model import Task
 
@@ -30,12 +31,14 @@ class Configuration:
         target: 0-based index of the target.
         joint_angles: (n, 2) (θx, θy) in degrees as built — the genotype's angles before
             joint ε, θε at ε and 0 after it.
-        everted_lengths: (n,) cm — links before n̄ fully everted, l_n̄ for link n̄, 0 after
-            (folded).
+        everted_lengths: (n,) cm of material — links before n̄ fully everted, l_n̄ for link
+            n̄, 0 after (folded).
         nodes: (n+1, 3) cm, q_1 = home base ... q_{n+1}; folded links collapse onto the tip.
+            With material loss (``task.body_radius`` > 0) consecutive nodes are the
+            effective lengths apart (:attr:`Design.effective_lengths`).
         eps: ε, the node closest to the orientation segment.
         n_bar: n̄, the last everted link.
-        l_cut: l_n̄ (cm), how far link n̄ is everted.
+        l_cut: l_n̄ (cm of material), how far link n̄ is everted.
         reached: whether the tip reaches the target.
         ik: distance of node ε to the orientation segment (cm).
         und: the undulation in [0, 1].
@@ -109,6 +112,15 @@ class Design:
         return self.link_lengths[: self.n_used_links].copy()
 
     @property
+    def effective_lengths(self) -> np.ndarray:
+        """(|t|, n) cm: how far each everted link of each configuration reaches as built
+        (its joint's bend takes material, see :mod:`pymoo_sgr.material_loss`); the
+        material ``everted_lengths`` themselves when the task's ``body_radius`` is 0."""
+        angles = np.stack([c.joint_angles for c in self.configurations])
+        material = np.stack([c.everted_lengths for c in self.configurations])
+        return effective_lengths(angles, material, self.task.body_radius)
+
+    @property
     def F(self) -> np.ndarray:
         """The objective vector in SGRProblem's column order."""
         return np.array([self.objectives[k] for k in OBJECTIVES])
@@ -124,6 +136,10 @@ class Design:
             f"  links to manufacture ({self.n_used_links}): "
             + ", ".join(f"{v:.2f}" for v in self.used_link_lengths) + " cm",
         ]
+        if self.task.body_radius:
+            lines.append(f"  material lost in bends: on, body radius {self.task.body_radius:g}"
+                         " cm (lengths, l_n̄ and LEN are material to cut; the geometry "
+                         "uses what the bends leave)")
         for c in self.configurations:
             ax, ay = c.joint_angles[c.eps - 1]
             lines.append(

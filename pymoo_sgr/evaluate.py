@@ -20,6 +20,7 @@ ensure_consistent_cache()
 
 from .constraints import N_G, config_constraints, penalty_terms  # noqa: E402
 from .kinematics import forward_kinematics, sincos_deg_array  # noqa: E402
+from .material_loss import effective_lengths_row  # noqa: E402
 from .objectives import objective_row, undulation  # noqa: E402
 from .phenotype import phenotype  # noqa: E402
 
@@ -30,9 +31,10 @@ class Evaluation:
 
     F (N, 5): IK, LtS, UND, LoS, LEN; G (N, 9·|t|): g1..g9 of each target in turn;
     penalty (N,): the static penalty R·Σ terms; per configuration (N, |t|): ik (cm), eps,
-    nbar, l_cut (cm), reached, und in [0, 1], theta_eps (N, |t|, 2) deg, g (N, |t|, 9);
-    nodes (N, |t|, n+1, 3) (or None) the phenotype's nodes q_1..q_{n+1} (cm), folded
-    links collapsed onto the tip. ``phenotype`` (N, |t|, 8) holds the kernel's rows (ε,
+    nbar, l_cut (cm of material), reached, und in [0, 1], theta_eps (N, |t|, 2) deg, g
+    (N, |t|, 9); nodes (N, |t|, n+1, 3) (or None) the phenotype's nodes q_1..q_{n+1} (cm),
+    folded links collapsed onto the tip (with material lost in bends consecutive nodes are
+    the links' effective lengths apart). ``phenotype`` (N, |t|, 8) holds the kernel's rows (ε,
     IK_i, θx_ε, θy_ε, n̄, l_n̄, shortfall, reached) that the properties read.
     """
 
@@ -81,7 +83,8 @@ class Scene(NamedTuple):
     lmin: the shortest link (cm); zlim: (zmin, zmax); round_scale: 10**k to round
     node–segment distances to k decimals as the original does (0: exact); full_sweep:
     check the whole steering sweep at joint ε; sweep_step: its step (deg);
-    penalty_weight: R of the static penalty R·Σ terms.
+    penalty_weight: R of the static penalty R·Σ terms; body_radius: r (cm) of the
+    material lost in bends (``material_loss``), 0 for none (the paper's model).
     """
 
     targets: np.ndarray
@@ -96,13 +99,14 @@ class Scene(NamedTuple):
     full_sweep: bool
     sweep_step: float
     penalty_weight: float
+    body_radius: float
 
 
 def make_scene(targets: np.ndarray, ends: np.ndarray, cyls: np.ndarray,
                home_position: np.ndarray, home_rotation: np.ndarray, bounds: np.ndarray,
                lmin: float, zlim: np.ndarray, penalty_weight: float = 100.0,
                round_decimals: int | None = 3, full_sweep: bool = False,
-               sweep_step: float = 3.0) -> Scene:
+               sweep_step: float = 3.0, body_radius: float = 0.0) -> Scene:
     """A :class:`Scene` with every array contiguous float64 (see its fields)."""
     def arr(a: np.ndarray) -> np.ndarray:
         return np.ascontiguousarray(a, dtype=np.float64)
@@ -111,7 +115,8 @@ def make_scene(targets: np.ndarray, ends: np.ndarray, cyls: np.ndarray,
                  arr(cyls).reshape(-1, 5), arr(home_position), arr(home_rotation),
                  arr(bounds), float(lmin), arr(zlim),
                  0.0 if round_decimals is None else float(10.0**round_decimals),
-                 bool(full_sweep), float(sweep_step), float(penalty_weight))
+                 bool(full_sweep), float(sweep_step), float(penalty_weight),
+                 float(body_radius))
 
 
 class Outputs(NamedTuple):
@@ -135,6 +140,7 @@ def _evaluate_range(lo, hi, x, src, fixed, scene, out):
     of each target in turn, then the link lengths), −1 where it is ``fixed[r, j]``.
     """
     targets, ends, cyls = scene.targets, scene.ends, scene.cyls
+    radius = scene.body_radius
     T = targets.shape[0]
     n = src.shape[1]
     P = np.empty((n + 1, 3))
@@ -144,6 +150,8 @@ def _evaluate_range(lo, hi, x, src, fixed, scene, out):
     S = np.empty((2 * T, n))
     C = np.empty((2 * T, n))
     L = np.empty(n)
+    E = np.empty(n)
+    W = np.empty(n)
     Q = np.empty((n + 1, 3))
     t = np.empty(3)
     b = np.empty(3)
@@ -169,11 +177,17 @@ def _evaluate_range(lo, hi, x, src, fixed, scene, out):
             for c in range(3):
                 t[c] = targets[k, c]
                 b[c] = ends[k, c]
-            forward_kinematics(S, C, 2 * k, 2 * k + 1, L, scene.home_position,
+            # the links' lengths as the genotype bends them (material lost in bends)
+            if radius > 0.0:
+                effective_lengths_row(S, C, 2 * k, 2 * k + 1, L, radius, E)
+                fk_lens = E
+            else:
+                fk_lens = L
+            forward_kinematics(S, C, 2 * k, 2 * k + 1, fk_lens, scene.home_position,
                                scene.home_rotation, P, frames)
-            phenotype(P, frames, L, t, b, scene.round_scale, Q, D, ph)
+            phenotype(P, frames, L, fk_lens, radius, t, b, scene.round_scale, Q, D, W, ph)
             und_out[i, k] = undulation(Q, int(ph[0]))
-            config_constraints(P, Q, L, ph, t, b, cyls, scene.bounds, scene.lmin, scene.zlim,
+            config_constraints(P, Q, W, ph, t, b, cyls, scene.bounds, scene.lmin, scene.zlim,
                                scene.full_sweep, scene.sweep_step, cand, g)
             for m in range(8):
                 ph_out[i, k, m] = ph[m]

@@ -11,6 +11,7 @@ import math
 
 from ._jit import kernel
 from .kinematics import reaim, sincos_deg
+from .material_loss import effective_length, material_length
 
 
 @kernel(inline="always")
@@ -42,16 +43,32 @@ def _segment_distances(P, t, b, round_scale, D):
 
 
 @kernel
-def phenotype(P, R, lens, t, b, round_scale, Q, D, out):
+def phenotype(P, R, lens, fk_lens, radius, t, b, round_scale, Q, D, W, out):
     """Phenotype of one configuration.
 
-    P, R: FK nodes (n+1, 3) and frames (n+1, 3, 3) (see ``forward_kinematics``);
-    lens: (n,) link lengths; t, b: target and far end of its orientation segment (3,);
-    round_scale: 10**k to round node–segment distances to k decimals as the original
-    does (≤ 0: no rounding). Writes the phenotype nodes q_1..q_{n+1} into Q (n+1, 3)
-    (folded links collapse onto the tip); D is (n+1,) scratch.
-    ``out`` (8,) receives: ε, IK_i (distance of node ε), θx_ε, θy_ε, n̄, l_n̄,
+    P, R: FK nodes (n+1, 3) and frames (n+1, 3, 3) (see ``forward_kinematics``), built
+    with the link lengths fk_lens (n,); lens: (n,) material link lengths (the genotype's);
+    radius: the body radius r (cm) of the material-loss model, 0 for none (then fk_lens
+    is lens); t, b: target and far end of its orientation segment (3,); round_scale: 10**k
+    to round node–segment distances to k decimals as the original does (≤ 0: no
+    rounding). Writes the phenotype nodes q_1..q_{n+1} into Q (n+1, 3) (folded links
+    collapse onto the tip) and the effective everted lengths into W (n,): the distance
+    each link spans as built (0 for folded links); D is (n+1,) scratch.
+    ``out`` (8,) receives: ε, IK_i (distance of node ε), θx_ε, θy_ε, n̄, l_n̄ (material),
     shortfall (> 0 only if unreachable, SPEC §5.4), reached (1.0/0.0).
+
+    With the loss model (radius > 0) every distance is effective (SPEC §12.1): fk_lens
+    holds the effective lengths of the genotype's bends (so nodes 1..ε are where the
+    robot puts them); link ε, re-aimed, loses its material to the bend θε; links after ε
+    run straight on (joint angles 0: effective = material). The growth walk subtracts
+    effective lengths from the distance to the target; the cut is solved for the material
+    whose effective length is the rest: on link ε through the inverse of the bend θε,
+    on a later link the rest itself. Every node sits at the effective length of the
+    reported material (link ε's is recomputed from its cut), so rebuilding the robot from
+    the design's angles and material lands on these nodes. A rest shorter than the bend
+    alone spans (about r·(1 − cos θε)) has no material: the least (no straight part) is
+    cut and the tip passes the target; with joint limits within ±90° such a configuration
+    always fails g5 (its reach is below lmin) or g1–g4.
     """
     n = lens.shape[0]
     # 1. closest node to the segment (first index of the minimum, never the base)
@@ -68,41 +85,59 @@ def phenotype(P, R, lens, t, b, round_scale, Q, D, out):
     ie = eps - 1  # 0-based index of node ε
     # 2. re-aim link ε at the target
     thx, thy, _ = reaim(R, ie, P[ie, 0], P[ie, 1], P[ie, 2], t[0], t[1], t[2])
+    sa, ca = sincos_deg(thx)
+    sb, cb = sincos_deg(thy)
+    # effective length of the re-aimed link ε (material for r = 0)
+    e_eps = 0.0
+    if ie < n:
+        if radius > 0.0:
+            e_eps = effective_length(sa, ca, sb, cb, lens[ie], radius)
+        else:
+            e_eps = lens[ie]
     # 3. growth: walk the links from ε until the remaining distance fits in one
     dx, dy, dz = t[0] - P[ie, 0], t[1] - P[ie, 1], t[2] - P[ie, 2]
     rem = math.sqrt(dx * dx + dy * dy + dz * dz)
     nbar = n
     lcut = lens[n - 1]
+    ecut = fk_lens[n - 1] if ie == n else (e_eps if ie == n - 1 else lens[n - 1])
     shortfall = 0.0
     reached = False
     for j in range(ie, n):
-        if rem < lens[j]:
+        ej = e_eps if j == ie else lens[j]
+        if rem < ej:
             nbar = j + 1
             lcut = rem
+            ecut = rem
+            if j == ie and radius > 0.0:
+                lcut = material_length(sa, ca, sb, cb, rem, radius)
+                ecut = effective_length(sa, ca, sb, cb, lcut, radius)
             reached = True
             break
-        rem -= lens[j]
+        rem -= ej
     if not reached:
         shortfall = rem
         reached = rem == 0.0
+    # effective everted lengths as built: the FK's before ε, then the walk's
+    for j in range(n):
+        if j < ie:
+            W[j] = fk_lens[j]
+        elif j + 1 < nbar:
+            W[j] = e_eps if j == ie else lens[j]
+        elif j + 1 == nbar:
+            W[j] = ecut
+        else:
+            W[j] = 0.0
     # phenotype nodes: FK up to ε, then straight along the re-aimed link
     for j in range(ie + 1):
         for c in range(3):
             Q[j, c] = P[j, c]
     # u = R_{ε−1}·Rx(θx)·Ry(θy)·e_z, the re-aimed link's direction
-    sa, ca = sincos_deg(thx)
-    sb, cb = sincos_deg(thy)
     m02, m12, m22 = sb, -sa * cb, ca * cb
     ux = R[ie, 0, 0] * m02 + R[ie, 0, 1] * m12 + R[ie, 0, 2] * m22
     uy = R[ie, 1, 0] * m02 + R[ie, 1, 1] * m12 + R[ie, 1, 2] * m22
     uz = R[ie, 2, 0] * m02 + R[ie, 2, 1] * m12 + R[ie, 2, 2] * m22
     for j in range(ie, n):
-        if j + 1 < nbar:
-            step = lens[j]
-        elif j + 1 == nbar:
-            step = lcut
-        else:
-            step = 0.0
+        step = W[j]
         Q[j + 1, 0] = Q[j, 0] + step * ux
         Q[j + 1, 1] = Q[j, 1] + step * uy
         Q[j + 1, 2] = Q[j, 2] + step * uz

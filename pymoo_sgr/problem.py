@@ -53,6 +53,11 @@ class SGRProblem(Problem):
     (pymoo returns every output as float64); an optimisation stores just F, G and
     ``sgr_penalty`` on each individual. :meth:`evaluation` returns all of it typed.
 
+    A task with ``body_radius`` r > 0 is evaluated with the material lost in bends
+    (:mod:`pymoo_sgr.material_loss`): x still holds material link lengths, but every
+    distance (nodes, IK, re-aim, growth, UND, collisions, steering) uses the effective
+    lengths the bends leave; ``sgr_l_cut`` and LEN stay material (what to cut).
+
     Options:
         R: static penalty weight (paper: 100).
         fixed_in_x: keep the fixed first-joint angles in x (see above).
@@ -107,7 +112,8 @@ class SGRProblem(Problem):
             bounds=np.array([*task.angle_bounds_x, *task.angle_bounds_y], dtype=float),
             lmin=task.length_bounds[0], zlim=np.asarray(task.z_limits, dtype=float),
             penalty_weight=self.R, round_decimals=self.round_decimals,
-            full_sweep=self.full_sweep_at_eps, sweep_step=self.sweep_step)
+            full_sweep=self.full_sweep_at_eps, sweep_step=self.sweep_step,
+            body_radius=task.body_radius)
 
         # ψ bounds, then the mask of ψ entries that are decision variables
         lo = np.empty((2 * T + 1, n))

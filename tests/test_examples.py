@@ -63,3 +63,21 @@ def test_small_study_example(tmp_path):
     with (report.parent / "ranks.csv").open() as fh:
         rows = list(csv.DictReader(fh))
     assert len(rows) == 2 * 4 * 2  # tasks × settings × runs
+
+
+def test_material_loss_example(tmp_path, capsys):
+    import csv
+
+    from pymoo_sgr import load_design
+
+    out = _example("material_loss").main(["--pop", "20", "--gen", "5", "--out",
+                                          str(tmp_path)])
+    printed = capsys.readouterr().out
+    assert printed.count("the tip misses by") == 2
+    assert "material lost in bends: on, body radius 2 cm" in printed
+    design = load_design(out / "design.json", verify=True)
+    assert design.task.body_radius == 2.0
+    with (out / "cutlist.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert rows and all(r["body_radius_cm"] == "2.0" for r in rows)
+    assert (out / "design.png").stat().st_size > 0

@@ -42,12 +42,15 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def describe(task: Any) -> str:
-    """One line: name, targets, obstacles, link budget and bounds (cm, degrees)."""
+    """One line: name, targets, obstacles, link budget, bounds and (when not 0) the body
+    radius (cm, degrees)."""
     lo, hi = task.length_bounds
     return (f"{task.name}: {task.n_targets} targets, {len(task.obstacles)} cylinders, "
             f"{task.n_links} links of {lo:g}–{hi:g} cm, joints θx {task.angle_bounds_x[0]:g}"
             f"..{task.angle_bounds_x[1]:g}°, θy {task.angle_bounds_y[0]:g}.."
-            f"{task.angle_bounds_y[1]:g}°")
+            f"{task.angle_bounds_y[1]:g}°"
+            + (f", body radius {task.body_radius:g} cm (material lost in bends)"
+               if task.body_radius else ""))
 
 
 def _list(args: argparse.Namespace) -> int:

@@ -20,14 +20,25 @@ def cutlist_rows(design: Design) -> list[dict[str, Any]]:
     the sum of the lengths before it), then per target k ``target<k>_everted_cm``: how
     much of the link is everted when reaching target k — its whole length for links
     before n̄, l_n̄ for link n̄ (the partially everted last link), 0 for folded links.
+
+    Every length is material (what to cut and evert). With material lost in bends
+    (``task.body_radius`` > 0) two kinds of columns follow: per target k
+    ``target<k>_reach_cm``, how far the link reaches as bent for target k (its effective
+    length), and ``body_radius_cm``, the radius the lengths were computed for.
     """
     rows = []
     joint = 0.0
+    radius = design.task.body_radius
+    reach = design.effective_lengths if radius else None
     for j, length in enumerate(design.used_link_lengths):
         row: dict[str, Any] = {"link": j + 1, "length_cm": round(float(length), 4),
                                "joint_from_base_cm": round(joint, 4)}
         for c in design.configurations:
             row[f"target{c.target + 1}_everted_cm"] = round(float(c.everted_lengths[j]), 4)
+        if reach is not None:
+            for c in design.configurations:
+                row[f"target{c.target + 1}_reach_cm"] = round(float(reach[c.target, j]), 4)
+            row["body_radius_cm"] = radius
         rows.append(row)
         joint += float(length)
     return rows

@@ -13,6 +13,11 @@ Schema 1 (units cm and degrees)::
                          "everted_lengths": [...], "nodes": [[x, y, z], ..],
                          "segment": [[x, y, z], [x, y, z]], "constraints": {g1_..: ..}}]}
 
+With material lost in bends (the task's ``body_radius`` > 0) the file also holds
+``"material_loss": {"body_radius_cm": r, "lengths": "material", ...}`` and each
+configuration its ``"effective_lengths"`` (how far each link reaches as bent); every other
+length stays material. Without it neither key is written.
+
 Targets are numbered from 1 in the file (``Configuration.target`` is 0-based).
 """
 
@@ -47,6 +52,8 @@ def design_to_dict(design: Design) -> dict[str, Any]:
     from pymoo_sgr.task.schema import task_to_dict
 
     configs = []
+    radius = design.task.body_radius
+    reach = design.effective_lengths if radius else None
     for c in design.configurations:
         configs.append({
             "target": c.target + 1, "eps": c.eps, "n_bar": c.n_bar, "l_cut": c.l_cut,
@@ -54,9 +61,13 @@ def design_to_dict(design: Design) -> dict[str, Any]:
             "joint_angles": c.joint_angles, "everted_lengths": c.everted_lengths,
             "nodes": c.nodes, "segment": c.segment,
             "constraints": dict(zip(CONSTRAINTS, c.constraints, strict=True)),
+            **({"effective_lengths": reach[c.target]} if reach is not None else {}),
         })
+    # material lost in bends: lengths are material, the note says with which radius
+    loss = {"material_loss": {"body_radius_cm": radius, "lengths": "material",
+                              "effective_lengths": "per configuration"}} if radius else {}
     return jsonable({
-        "schema": DESIGN_SCHEMA_VERSION, "kind": _KIND,
+        "schema": DESIGN_SCHEMA_VERSION, "kind": _KIND, **loss,
         "task": task_to_dict(design.task), "problem": design.problem, "meta": design.meta,
         "x": design.x, "psi": design.psi, "objectives": design.objectives,
         "penalty": design.penalty, "feasible": design.feasible, "G": design.G,

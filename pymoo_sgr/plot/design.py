@@ -11,9 +11,12 @@ from .scene import PlotError, scene_figure
 
 
 def design_caption(design: Design) -> str:
-    """Two lines: the task and feasibility, then the objectives (cm, %)."""
+    """Two lines: the task and feasibility (and the body radius when material lost in
+    bends is modelled), then the objectives (cm, %)."""
     o = design.objectives
     state = "feasible" if design.feasible else f"INFEASIBLE (penalty {design.penalty:g})"
+    if design.task.body_radius:
+        state += f", material lost in bends (body radius {design.task.body_radius:g} cm)"
     return (f"{design.task.name}: {state}\n"
             f"IK {o['IK']:.3f} cm | LtS {o['LtS']:.0f} | UND {o['UND']:.0f} % | "
             f"LoS {o['LoS']:.0f} | LEN {o['LEN']:.2f} cm")

@@ -65,7 +65,9 @@ class Task:
     angle_bounds_y: joint bounds [θmin, θmax] per bending axis in degrees.
     first_joint_fixed / first_joint_angle: the joint at the home base does not steer and
     keeps the fixed (θx, θy). z_limits: [zmin, zmax]; a robot node outside counts as a
-    collision.
+    collision. body_radius: the robot body's radius r in cm (≥ 0); r > 0 turns on the
+    model of material lost in bends (``pymoo_sgr.material_loss``): a bent link then
+    reaches less far than its material length. 0 (the default, the paper's model): none.
     """
 
     targets: tuple[Target, ...]
@@ -80,6 +82,7 @@ class Task:
     first_joint_angle: Pair = (0.0, 0.0)
     home_base: HomeBase = field(default_factory=HomeBase)
     z_limits: Pair = (-20.0, 150.0)
+    body_radius: float = 0.0
 
     @property
     def n_targets(self) -> int:

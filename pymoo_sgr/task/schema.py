@@ -16,6 +16,7 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 from ..errors import TaskError
+from ..material_loss import body_radius_problem
 from . import builders
 from .builders import _as_list
 from .model import Cylinder, HomeBase, Pair, Target, Task, Vec3
@@ -29,7 +30,7 @@ _DEFAULT = Task(targets=())
 _TOP_REQUIRED = ("version", "targets")
 _TOP_OPTIONAL = (
     "name", "description", "n_links", "length_bounds", "angle_bounds", "first_joint_fixed",
-    "first_joint_angle", "home_base", "z_limits", "obstacles",
+    "first_joint_angle", "home_base", "z_limits", "obstacles", "body_radius",
 )
 _CYLINDER_KEYS = ("x", "y", "z_base", "radius", "height")
 # compound obstacle entries: key -> (required keys, optional keys)
@@ -124,6 +125,29 @@ def _bool(p: _Problems, path: str, v: object) -> bool | None:
     return None
 
 
+def _radius(p: _Problems, path: str, v: object) -> float | None:
+    """The body radius: a finite number >= 0 (cm), -0.0 read as 0.0."""
+    if _is_real(v) and math.isfinite(v) and v >= 0:  # type: ignore[arg-type, operator]
+        return float(v) + 0.0  # type: ignore[arg-type]
+    p.add(path, f"expected a finite number >= 0 (cm), got {_show(v)}")
+    return None
+
+
+def _radius_fits(p: _Problems, f: dict[str, Any]) -> None:
+    """A body radius so large that the shortest link, bent to the joint limits, has no
+    length left is reported on ``body_radius`` (material_loss.body_radius_problem)."""
+    r, lb = f.get("body_radius"), f.get("length_bounds")
+    ax, ay = f.get("angle_bounds_x"), f.get("angle_bounds_y")
+    if not r or lb is None or ax is None or ay is None:
+        return
+    fja = f.get("first_joint_angle") if f.get("first_joint_fixed") else None
+    wx = max(abs(ax[0]), abs(ax[1]), abs(fja[0]) if fja else 0.0)
+    wy = max(abs(ay[0]), abs(ay[1]), abs(fja[1]) if fja else 0.0)
+    problem = body_radius_problem(r, lb[0], wx, wy)
+    if problem is not None:
+        p.add("body_radius", problem)
+
+
 def _keys(
     p: _Problems, path: str, d: object, required: tuple[str, ...], optional: tuple[str, ...]
 ) -> bool:
@@ -207,6 +231,7 @@ def _finish(p: _Problems, f: dict[str, Any], targets: list[Target | None] | None
     """Cross-field checks, then the Task (or one TaskError with every problem)."""
     if targets is not None and not targets:
         p.add("targets", "at least one target is required")
+    _radius_fits(p, f)
     zl = f.get("z_limits")
     checks: list[tuple[str, Vec3]] = []
     if f.get("home_base") is not None:
@@ -329,6 +354,7 @@ def _fields_from(p: _Problems, d: Mapping[str, Any]) -> dict[str, Any]:
         "first_joint_fixed": _bool(p, "first_joint_fixed",
                                    g("first_joint_fixed", _DEFAULT.first_joint_fixed)),
         "z_limits": _bounds(p, "z_limits", g("z_limits", _DEFAULT.z_limits), "z"),
+        "body_radius": _radius(p, "body_radius", g("body_radius", _DEFAULT.body_radius)),
     }
     ab = g("angle_bounds", _DEFAULT.angle_bounds_x)
     if isinstance(ab, Mapping):
@@ -425,6 +451,7 @@ def validate_task(task: Task) -> Task:
         "first_joint_fixed": _bool(p, "first_joint_fixed", t.first_joint_fixed),
         "first_joint_angle": _vec(p, "first_joint_angle", t.first_joint_angle, 2),
         "z_limits": _bounds(p, "z_limits", t.z_limits, "z"),
+        "body_radius": _radius(p, "body_radius", t.body_radius),
         "home_base": None,
     }
     if isinstance(t.home_base, HomeBase):
@@ -451,7 +478,9 @@ def _same(a: tuple[float, ...], b: tuple[float, ...]) -> bool:
 def task_to_dict(task: Task) -> dict[str, Any]:
     """The file schema's dict form of a (validated) task; obstacles as plain cylinders.
 
-    Every key is written. ``task_from_dict(task_to_dict(t)) == t`` exactly, floats included.
+    Every key is written, except ``body_radius`` when it is 0 (the default: a task without
+    material loss keeps the dict, and so the hash, it had before the key existed).
+    ``task_from_dict(task_to_dict(t)) == t`` exactly, floats included.
 
     Raises:
         TaskError: if the task is invalid.
@@ -471,6 +500,7 @@ def task_to_dict(task: Task) -> dict[str, Any]:
         "home_base": {"position": list(t.home_base.position),
                       "orientation": list(t.home_base.orientation)},
         "z_limits": list(t.z_limits),
+        **({"body_radius": t.body_radius} if t.body_radius else {}),
         "targets": [],
         "obstacles": [{k: getattr(c, k) for k in _CYLINDER_KEYS} for c in t.obstacles],
     }
