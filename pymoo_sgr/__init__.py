@@ -16,7 +16,9 @@ from .errors import SGRError, TaskError  # noqa: E402
 from .export import load_design, save_design, write_cutlist  # noqa: E402
 from .objectives import OBJECTIVES  # noqa: E402
 from .output import SGROutput  # noqa: E402
+from .plan import VisitingPlan  # noqa: E402
 from .problem import SGRProblem  # noqa: E402
+from .robustness import Tolerance, tolerance  # noqa: E402
 from .survival.rank_partitioning import (  # noqa: E402
     RankPartitioning,
     rank_partitioning,
@@ -59,6 +61,8 @@ __all__ = [
     "Target",
     "Task",
     "TaskError",
+    "Tolerance",
+    "VisitingPlan",
     "__version__",
     "box_around",
     "load_design",
@@ -70,6 +74,7 @@ __all__ = [
     "resolve_task",
     "save_design",
     "save_task",
+    "tolerance",
     "validate_task",
     "wall",
     "wall_with_hole",

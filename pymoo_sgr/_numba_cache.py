@@ -19,6 +19,7 @@ _KERNEL_MODULES = (
     "objectives.py",
     "constraints.py",
     "evaluate.py",
+    "robustness.py",
 )
 
 

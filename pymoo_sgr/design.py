@@ -13,6 +13,8 @@ import numpy as np
 from .constraints import N_G
 from .evaluate import Evaluation
 from .objectives import OBJECTIVES
+from .phenotype import as_built
+from .plan import ANGLE_TOL, VisitingPlan, plan_visits
 from .task.model import Task
 
 #: Names of the per-configuration constraints g1..g9 (SPEC §7).
@@ -113,6 +115,21 @@ class Design:
         """The objective vector in SGRProblem's column order."""
         return np.array([self.objectives[k] for k in OBJECTIVES])
 
+    def visiting_plan(self, return_home: bool = False,
+                      angle_tol: float = ANGLE_TOL) -> VisitingPlan:
+        """In which order to reach the targets and how to move between them (cm, deg).
+
+        The robot starts retracted at home; between two targets it retracts to the first
+        joint where the two configurations differ (by more than ``angle_tol`` degrees),
+        re-steers and grows again. The plan has the least total retract + grow length,
+        ending at the last target or, with ``return_home``, retracted at home. Exact up to
+        12 targets (and for any number when they all share one trunk), a heuristic beyond
+        (``plan.exact`` and ``plan.method`` say which); see :mod:`pymoo_sgr.plan`.
+        """
+        return plan_visits(np.stack([c.joint_angles for c in self.configurations]),
+                           np.stack([c.everted_lengths for c in self.configurations]),
+                           return_home=return_home, angle_tol=angle_tol)
+
     def summary(self) -> str:
         """A short human-readable description (cm, degrees)."""
         o = self.objectives
@@ -140,21 +157,15 @@ class Design:
 def decode_design(task: Task, x: np.ndarray, psi: np.ndarray, ev: Evaluation,
                   ends: np.ndarray, problem: dict[str, Any] | None = None) -> Design:
     """Assemble a Design from a one-individual Evaluation (used by SGRProblem.decode)."""
-    n, T = task.n_links, task.n_targets
+    T = task.n_targets
     F, G, penalty = ev.F[0], ev.G[0], float(ev.penalty[0])
     lens = psi[-1]
+    A, E = as_built(psi[None], ev.eps, ev.theta_eps, ev.nbar, ev.l_cut)
     configs = []
     for i in range(T):
         eps, nbar = int(ev.eps[0, i]), int(ev.nbar[0, i])
-        ang = np.stack([psi[2 * i], psi[2 * i + 1]], axis=-1).copy()
-        ang[eps - 1:] = 0.0
-        if eps <= n:
-            ang[eps - 1] = ev.theta_eps[0, i]
-        ev_len = lens.copy()
-        ev_len[nbar - 1] = ev.l_cut[0, i]
-        ev_len[nbar:] = 0.0
         configs.append(Configuration(
-            target=i, joint_angles=ang, everted_lengths=ev_len,
+            target=i, joint_angles=A[0, i].copy(), everted_lengths=E[0, i].copy(),
             nodes=ev.nodes[0, i].copy(), eps=eps, n_bar=nbar, l_cut=float(ev.l_cut[0, i]),
             reached=bool(ev.reached[0, i]), ik=float(ev.ik[0, i]), und=float(ev.und[0, i]),
             constraints=G[N_G * i:N_G * (i + 1)].copy(),

@@ -20,7 +20,7 @@ ensure_consistent_cache()
 from .constraints import N_G, config_constraints, penalty_terms  # noqa: E402
 from .kinematics import forward_kinematics, sincos_deg_array  # noqa: E402
 from .objectives import objective_row, undulation  # noqa: E402
-from .phenotype import phenotype  # noqa: E402
+from .phenotype import phenotype, round_scale  # noqa: E402
 
 
 @dataclass
@@ -190,7 +190,7 @@ def evaluate_population(
     und = np.empty((N, T))
     g = np.empty((N, T, N_G))
     q = np.empty((N, T, n + 1, 3) if store_nodes else (1, 1, n + 1, 3))
-    scale = 0.0 if round_decimals is None else float(10.0**round_decimals)
+    scale = round_scale(round_decimals)
     args = (
         x, src, np.ascontiguousarray(fixed, dtype=np.float64),
         np.ascontiguousarray(targets, dtype=np.float64),

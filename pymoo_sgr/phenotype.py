@@ -3,11 +3,15 @@
 The paper's "dynamic genotype": ε is the node closest to the target's orientation
 segment, θε the joint angles that re-aim link ε at the target, n̄ the last (partially
 everted) link and l_n̄ its everted length. Indices are 1-based as in the paper.
+:func:`as_built` turns a batch of them into the robot as built: its joint angles and
+everted lengths per configuration.
 """
 
 from __future__ import annotations
 
 import math
+
+import numpy as np
 
 from ._jit import kernel
 from .kinematics import reaim, sincos_deg
@@ -20,7 +24,7 @@ def _round_half_away(x, scale):
 
 
 @kernel
-def _segment_distances(P, t, b, round_scale, D):
+def segment_distances(P, t, b, round_scale, D):
     """D[j] = distance of node P[j] to the segment t→b (closest point clamped to the
     segment), rounded as in ``phenotype`` when round_scale > 0. The loops have no
     branches, so they vectorise."""
@@ -55,7 +59,7 @@ def phenotype(P, R, lens, t, b, round_scale, Q, D, out):
     """
     n = lens.shape[0]
     # 1. closest node to the segment (first index of the minimum, never the base)
-    _segment_distances(P, t, b, round_scale, D)
+    segment_distances(P, t, b, round_scale, D)
     best = math.inf
     eps = 1
     for j in range(n + 1):
@@ -114,3 +118,33 @@ def phenotype(P, R, lens, t, b, round_scale, Q, D, out):
     out[5] = lcut
     out[6] = shortfall
     out[7] = 1.0 if reached else 0.0
+
+
+def round_scale(round_decimals: int | None) -> float:
+    """The kernels' ``round_scale`` for rounding node–segment distances to
+    ``round_decimals`` decimals (None: no rounding, 0.0)."""
+    return 0.0 if round_decimals is None else float(10.0**round_decimals)
+
+
+def as_built(psi: np.ndarray, eps: np.ndarray, theta_eps: np.ndarray, nbar: np.ndarray,
+             l_cut: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The robot as built, for N individuals × |t| configurations: (A, E).
+
+    psi: (N, 2|t|+1, n) genotypes (degrees, cm); eps, nbar: (N, |t|) 1-based ε and n̄;
+    theta_eps: (N, |t|, 2) θε (degrees); l_cut: (N, |t|) l_n̄ (cm) — e.g. from an
+    ``Evaluation``. A (N, |t|, n, 2): the joint angles (θx, θy) as built — the genotype's
+    before joint ε, θε at ε, 0 after it. E (N, |t|, n): the everted lengths — links
+    before n̄ fully everted, l_n̄ for link n̄, 0 after (folded).
+    """
+    psi = np.asarray(psi, dtype=float)
+    N, rows, n = psi.shape
+    T = (rows - 1) // 2
+    j = np.arange(1, n + 1)                                    # 1-based joint / link
+    eps = np.asarray(eps)[..., None]
+    nbar = np.asarray(nbar)[..., None]
+    genotype = np.stack([psi[:, 0:2 * T:2], psi[:, 1:2 * T:2]], axis=-1)  # (N, T, n, 2)
+    theta = np.broadcast_to(np.asarray(theta_eps, dtype=float)[:, :, None, :], genotype.shape)
+    A = np.where((j < eps)[..., None], genotype, np.where((j == eps)[..., None], theta, 0.0))
+    lens = np.broadcast_to(psi[:, -1][:, None, :], (N, T, n))
+    E = np.where(j < nbar, lens, np.where(j == nbar, np.asarray(l_cut, float)[..., None], 0.0))
+    return A, E

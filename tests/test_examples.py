@@ -63,3 +63,15 @@ def test_small_study_example(tmp_path):
     with (report.parent / "ranks.csv").open() as fh:
         rows = list(csv.DictReader(fh))
     assert len(rows) == 2 * 4 * 2  # tasks × settings × runs
+
+
+def test_plan_and_tolerance_example(tmp_path, capsys):
+    import matplotlib.image as mpimg
+
+    out = _example("plan_and_tolerance").main(["--samples", "300", "--out", str(tmp_path)])
+    printed = capsys.readouterr().out
+    assert "Visiting plan (exact, Held-Karp" in printed
+    assert "1. target 3: grow 105.61 cm" in printed  # the shallow branches first
+    assert "Tolerance of the trunk design: 300 samples" in printed
+    for path in out.values():
+        assert mpimg.imread(path).shape[0] > 200

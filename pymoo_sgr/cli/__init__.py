@@ -1,4 +1,4 @@
-"""The ``pymoo-sgr`` command line: ``optimize``, ``tasks``, ``plot`` and ``study``.
+"""The ``pymoo-sgr`` command line: ``optimize``, ``tasks``, ``plot``, ``tolerance``, ``study``.
 
 Each sub-command lives in its own module with ``register(subparsers)``, which adds its parser
 and sets ``func`` (``func(args) -> int``). Exit codes: 0 success, 1 failure, 2 usage error.
@@ -20,7 +20,7 @@ EXIT_OK, EXIT_FAILURE, EXIT_USAGE = 0, 1, 2
 def build_parser() -> argparse.ArgumentParser:
     """The top-level parser with every sub-command registered."""
     from pymoo_sgr import __version__
-    from pymoo_sgr.cli import optimize, plot, study, tasks
+    from pymoo_sgr.cli import optimize, plot, study, tasks, tolerance
 
     parser = argparse.ArgumentParser(
         prog="pymoo-sgr",
@@ -28,7 +28,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"pymoo-sgr {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for module in (optimize, tasks, plot, study):
+    for module in (optimize, tasks, plot, tolerance, study):
         module.register(sub)
     return parser
 

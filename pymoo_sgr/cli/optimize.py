@@ -234,6 +234,7 @@ def run(args: argparse.Namespace) -> int:
         if claimed and not written:
             shutil.rmtree(out, ignore_errors=True)  # the folder this run made, still empty
     print(design.summary())
+    print(design.visiting_plan())
     print(f"({args.gen} generations of {args.pop}, {info['algorithm']}, seed {args.seed}, "
           f"{wall:.1f} s)")
     print("wrote " + ", ".join(str(p) for p in written))
@@ -248,7 +249,7 @@ def _plot(design: Any, path: Path) -> Path:
 
     from pymoo_sgr.plot import plot_design
 
-    fig = plot_design(design)
+    fig = plot_design(design, visit_order=True)
     fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
     return path

@@ -19,6 +19,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "<out>_convergence.<suffix> next to --out")
     p.add_argument("--html", action="store_true",
                    help="also write an interactive 3D view (.html next to --out; needs plotly)")
+    p.add_argument("--visit-order", action="store_true",
+                   help="number the targets in the order of the design's visiting plan")
     p.add_argument("--verify", action="store_true",
                    help="re-evaluate the design and fail if the file disagrees")
     p.set_defaults(func=run, _parser=p)
@@ -37,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
 
     out = image_path(args._parser, args.out or args.design.with_suffix(".png"), "--out")
     design = load_design(args.design, verify=args.verify)
-    fig = plot_design(design)
+    fig = plot_design(design, visit_order=args.visit_order)
     fig.savefig(out, dpi=120, bbox_inches="tight")
     plt.close(fig)
     written = [out]

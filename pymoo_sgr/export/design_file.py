@@ -11,9 +11,15 @@ Schema 1 (units cm and degrees)::
      "configurations": [{"target": 1, "eps": .., "n_bar": .., "l_cut": .., "reached": ..,
                          "ik": .., "und": .., "feasible": .., "joint_angles": [[θx, θy], ..],
                          "everted_lengths": [...], "nodes": [[x, y, z], ..],
-                         "segment": [[x, y, z], [x, y, z]], "constraints": {g1_..: ..}}]}
+                         "segment": [[x, y, z], [x, y, z]], "constraints": {g1_..: ..}}],
+     "visiting_plan": {method, exact, return_home, angle_tol, total, order: [..],
+                       steps: [{target, retract, grow, joints: [{joint, angles}]}],
+                       retract_home}}
 
 Targets are numbered from 1 in the file (``Configuration.target`` is 0-based).
+``visiting_plan`` (the open plan of :meth:`Design.visiting_plan`) is written for the
+builder and not read back: it follows from the configurations, and files without it
+load as well.
 """
 
 from __future__ import annotations
@@ -62,6 +68,7 @@ def design_to_dict(design: Design) -> dict[str, Any]:
         "penalty": design.penalty, "feasible": design.feasible, "G": design.G,
         "link_lengths": design.link_lengths, "used_link_lengths": design.used_link_lengths,
         "configurations": configs,
+        "visiting_plan": design.visiting_plan().to_dict(),
     })
 
 

@@ -9,6 +9,7 @@ from .design import design_caption, plot_design
 from .html import design_html, scene_plotly
 from .scene import VIEWS, PlotError, drawn_nodes, target_segments
 from .task import plot_task
+from .tolerance import plot_tolerance
 
 __all__ = [
     "VIEWS",
@@ -19,6 +20,7 @@ __all__ = [
     "plot_convergence",
     "plot_design",
     "plot_task",
+    "plot_tolerance",
     "read_log",
     "scene_plotly",
     "target_segments",

@@ -21,7 +21,7 @@ def design_caption(design: Design) -> str:
 
 def plot_design(design: Design, *, views: Sequence[str] | str = ("iso", "top"),
                 title: str | None = None, figsize: tuple[float, float] | None = None,
-                fig: Figure | None = None) -> Figure:
+                fig: Figure | None = None, visit_order: bool = False) -> Figure:
     """The design in its task: one 3D view per name in ``views`` (see ``scene.VIEWS``).
 
     Obstacles, targets (approach arrow, orientation segment), the home base and every
@@ -29,11 +29,21 @@ def plot_design(design: Design, *, views: Sequence[str] | str = ("iso", "top"),
     everted length l_n̄) in the target's colour; equal scaling, z down. The title is
     ``title`` above the caption (objectives and feasibility). Returns the Figure (not
     registered with pyplot unless ``fig`` is a pyplot figure): save it with
-    ``fig.savefig("design.png")`` (or .svg, .pdf).
+    ``fig.savefig("design.png")`` (or .svg, .pdf). With ``visit_order`` the targets are
+    numbered in the order of the design's visiting plan (``design.visiting_plan()``),
+    which the caption spells out with its total retract + grow length.
     """
     if not isinstance(design, Design):
         raise PlotError(f"design: expected a pymoo_sgr Design, got {type(design).__name__}")
+    if not isinstance(visit_order, bool):
+        raise PlotError(f"visit_order: expected True or False, got {visit_order!r}")
     caption = design_caption(design)
+    order = None
+    if visit_order:
+        plan = design.visiting_plan()
+        order = plan.order
+        caption += ("\nvisiting order " + " → ".join(f"T{i + 1}" for i in order)
+                    + f" ({plan.total:.2f} cm of retract + grow)")
     return scene_figure(design.task, design.configurations, views=views,
                         title=f"{title}\n{caption}" if title else caption,
-                        figsize=figsize, fig=fig)
+                        figsize=figsize, fig=fig, order=order)

@@ -152,9 +152,12 @@ def draw_obstacles(ax: Axes, task: Task) -> list:
 
 
 def draw_targets(ax: Axes, task: Task, segments: np.ndarray, arrow: float, *,
-                 numbered: bool = True) -> None:
+                 numbered: bool = True, order: Sequence[int] | None = None) -> None:
     """Targets as stars with their approach direction u (an arrow ending at the target)
-    and orientation segment (dashed, target to far end b); each in its target's colour."""
+    and orientation segment (dashed, target to far end b); each in its target's colour.
+    ``order`` (0-based target indices in visiting order) adds each target's place in it
+    to its label ("T3 · visit 1")."""
+    visit = {int(i): k for k, i in enumerate(order, start=1)} if order is not None else {}
     for i, target in enumerate(task.targets):
         col = _style.config_color(i)
         t, b = segments[i]
@@ -165,7 +168,8 @@ def draw_targets(ax: Axes, task: Task, segments: np.ndarray, arrow: float, *,
         ax.scatter(*t, marker="*", s=160, color=col, edgecolors="black", linewidths=0.6,
                    depthshade=False, gid=f"target-{i}")
         if numbered:
-            ax.text(*t, f"  T{i + 1}", color=col, fontsize="small", fontweight="bold",
+            text = f"  T{i + 1}" + (f" · visit {visit[i]}" if i in visit else "")
+            ax.text(*t, text, color=col, fontsize="small", fontweight="bold",
                     gid=f"label-{i}")
 
 
@@ -205,8 +209,9 @@ def draw_configuration(ax: Axes, config: Configuration, *, color: str,
 
 def draw_scene(ax: Axes, task: Task, configurations: Sequence[Configuration] = (), *,
                view: str = "iso", bounds: np.ndarray | None = None,
-               numbered: bool = True) -> list:
-    """The whole scene in one 3D axes; returns the configurations' Line3D artists."""
+               numbered: bool = True, order: Sequence[int] | None = None) -> list:
+    """The whole scene in one 3D axes; returns the configurations' Line3D artists.
+    ``order``: the visiting order to number the targets by (see ``draw_targets``)."""
     configurations = tuple(configurations)
     if bounds is None:
         bounds = scene_bounds(task, configurations)
@@ -214,7 +219,8 @@ def draw_scene(ax: Axes, task: Task, configurations: Sequence[Configuration] = (
     draw_floor(ax, task, bounds)
     draw_obstacles(ax, task)
     draw_home(ax, task.home_base, arrow)
-    draw_targets(ax, task, target_segments(task, configurations), arrow, numbered=numbered)
+    draw_targets(ax, task, target_segments(task, configurations), arrow, numbered=numbered,
+                 order=order)
     lines = [draw_configuration(ax, c, color=_style.config_color(c.target),
                                 label=configuration_label(c)) for c in configurations]
     setup_axes(ax, bounds, view)
@@ -235,11 +241,12 @@ def configuration_label(config: Configuration) -> str:
 def scene_figure(task: Task, configurations: Sequence[Configuration] = (), *,
                  views: Sequence[str] | str = ("iso", "top"), title: str | None = None,
                  figsize: tuple[float, float] | None = None, fig: Figure | None = None,
-                 numbered: bool = True) -> Figure:
+                 numbered: bool = True, order: Sequence[int] | None = None) -> Figure:
     """One 3D axes per view, side by side, sharing the bounds; a legend below them.
 
     ``fig``: draw into this (empty) figure, e.g. ``plt.figure()`` for an interactive
     window; by default a new :class:`matplotlib.figure.Figure` not managed by pyplot.
+    ``order``: number the targets in this visiting order (0-based indices).
     """
     views = check_views(views)
     configurations = tuple(configurations)
@@ -254,7 +261,8 @@ def scene_figure(task: Task, configurations: Sequence[Configuration] = (), *,
     bounds = scene_bounds(task, configurations)
     for k, view in enumerate(views):
         ax = fig.add_subplot(1, len(views), k + 1, projection="3d")
-        draw_scene(ax, task, configurations, view=view, bounds=bounds, numbered=numbered)
+        draw_scene(ax, task, configurations, view=view, bounds=bounds, numbered=numbered,
+                   order=order)
     fig.legend(handles=legend_handles(task, configurations), loc="outside lower center",
                ncols=min(3, len(task.targets) + 2), fontsize="small", frameon=False)
     if title:

@@ -1,0 +1,264 @@
+"""Tolerance of a built design: how far it misses when it is cut and steered imprecisely.
+
+Manufacturing and actuation are not exact. :func:`tolerance` draws ``samples`` robots,
+each built from the design with random errors, and measures every configuration of
+each again:
+
+* **link material**: every link's length L_m + N(0, σ_L), one draw per link and sample,
+  shared by all configurations (the robot is cut once). Lengths below 0 count as 0.
+* **everted lengths**: the robot does not re-plan. A link the configuration everts fully
+  is fully everted at its perturbed length; the partially everted last link n̄ keeps its
+  everted length l_n̄ — the eversion is controlled, not the cut — unless the perturbed link
+  is shorter, when it is everted to its end; folded links stay folded.
+* **joint angles**: every as-built joint angle + N(0, σ_θ), per configuration, joint and
+  axis (the actuators err each time). A fixed first joint is the rigid mount at the home
+  base, which does not steer and is left as built.
+
+The nodes follow by forward kinematics. Per sample and target: the IK, the distance of
+node ε (the design's ε: the robot does not re-plan) to the target's orientation segment,
+rounded as the design's own evaluation rounds it (its ``round_decimals``), and whether
+the configuration collides — a link touching an obstacle or a node outside the z-limits
+(g7), or a steering stub touching one (g8), checked exactly as the evaluation checks
+them. With σ_L = σ_θ = 0 every sample is the design itself: its own IK values and
+collisions.
+
+Random numbers: the seed's ``numpy.random.SeedSequence`` spawns two streams, each read
+by ``numpy.random.default_rng``: the first draws the length errors (samples × n), the
+second the angle errors (samples × |t| × n × 2), as standard normals scaled by σ. So the
+same seed gives the same samples, and a longer run starts with the samples of a shorter.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+from .constraints import N_G, config_constraints
+from .design import Design
+from .errors import SGRError
+from .geometry import cylinder_array
+from .kinematics import forward_kinematics, rotation_xy, sincos_deg_array
+from .phenotype import round_scale, segment_distances
+from .problem import SGRProblem
+
+#: The defaults of :func:`tolerance` (cm, degrees), shared with the command line.
+DEFAULT_SAMPLES = 10_000
+DEFAULT_SIGMA_LENGTH = 0.5
+DEFAULT_SIGMA_ANGLE = 1.0
+DEFAULT_TAU = 0.5
+DEFAULT_SEED = 0
+#: Samples per block of angle errors (bounds the memory; results do not depend on it).
+_BLOCK = 4096
+
+
+class ToleranceError(SGRError, ValueError):
+    """A bad argument to the tolerance analysis."""
+
+
+@dataclass(frozen=True, eq=False)
+class Tolerance:
+    """The result of :func:`tolerance` (cm, degrees).
+
+    Attributes:
+        ik: (samples, |t|) IK of every sample and target (cm).
+        collides: (samples, |t|) whether that sample's configuration collides (g7 or g8).
+        nominal_ik: (|t|,) the design's own IK per target (cm).
+        samples, sigma_length, sigma_angle, tau, seed: the analysis' settings
+            (``tau`` is the default of :meth:`p_within`).
+        task_name: the design's task.
+    """
+
+    ik: np.ndarray
+    collides: np.ndarray
+    nominal_ik: np.ndarray
+    samples: int
+    sigma_length: float
+    sigma_angle: float
+    tau: float
+    seed: int
+    task_name: str = "task"
+
+    @property
+    def collision_free(self) -> np.ndarray:
+        """(samples,) True where no configuration of the sample collides."""
+        return ~self.collides.any(axis=1)
+
+    @property
+    def p_collision_free(self) -> float:
+        """The share of samples in which no configuration collides."""
+        return float(np.mean(self.collision_free))
+
+    def p_within(self, tau: float | None = None) -> float:
+        """The share of samples in which every target's IK is at most ``tau`` cm
+        (default: the analysis' ``tau``)."""
+        tau = self.tau if tau is None else _non_negative(tau, "tau")
+        return float(np.mean(np.all(self.ik <= tau, axis=1)))
+
+    def quantile(self, q: float) -> np.ndarray:
+        """(|t|,) the q-quantile (0 ≤ q ≤ 1) of each target's IK (cm)."""
+        q = _non_negative(q, "q")
+        if q > 1:
+            raise ToleranceError(f"q: expected a quantile in [0, 1], got {q!r}")
+        return np.quantile(self.ik, q, axis=0)
+
+    def summary(self) -> str:
+        """A table per target (IK as designed, median and 95th percentile over the
+        samples) and the probabilities."""
+        med, p95 = self.quantile(0.5), self.quantile(0.95)
+        hit = self.collides.mean(axis=0)
+        lines = [
+            f"Tolerance of the {self.task_name} design: {self.samples} samples, link "
+            f"lengths ± {self.sigma_length:g} cm, joint angles ± {self.sigma_angle:g} deg "
+            f"(1 σ), seed {self.seed}",
+            "  target   IK designed   IK median   IK 95 %   collides",
+        ]
+        for i in range(self.ik.shape[1]):
+            lines.append(f"  {i + 1:>6}   {self.nominal_ik[i]:8.3f} cm {med[i]:8.3f} cm "
+                         f"{p95[i]:7.3f} cm   {100 * hit[i]:6.2f} %")
+        both = float(np.mean(np.all(self.ik <= self.tau, axis=1) & self.collision_free))
+        lines += [f"  P(every target within {self.tau:g} cm) = {self.p_within():.4f}",
+                  f"  P(no collision)                = {self.p_collision_free:.4f}",
+                  f"  P(both)                        = {both:.4f}"]
+        return "\n".join(lines)
+
+    __str__ = summary
+
+
+def _non_negative(v: Any, name: str) -> float:
+    if isinstance(v, bool) or not isinstance(v, int | float | np.integer | np.floating):
+        raise ToleranceError(f"{name}: expected a number, got {type(v).__name__} {v!r}")
+    if not math.isfinite(v) or v < 0:
+        raise ToleranceError(f"{name}: expected a finite number >= 0, got {v!r}")
+    return float(v)
+
+
+def _integer(v: Any, name: str, minimum: int) -> int:
+    if isinstance(v, bool) or not isinstance(v, int | np.integer):
+        raise ToleranceError(f"{name}: expected an integer, got {type(v).__name__} {v!r}")
+    if v < minimum:
+        raise ToleranceError(f"{name}: expected an integer >= {minimum}, got {v!r}")
+    return int(v)
+
+
+@njit(cache=True)
+def _sample_kernel(A, E, full, L, dL, dA, first, eps, nbar, targets, ends, cyls, p0, R0,
+                   bounds, lmin, zlim, scale, full_sweep, step, ik, hit):
+    """Samples first..first+len(dA)−1: ik and hit (samples, |t|) for the perturbed robots.
+
+    A (|t|, n, 2), E (|t|, n): the design as built; full (|t|, n): link fully everted;
+    L (n,) material lengths; dL (samples, n) and dA (block, |t|, n, 2) the errors.
+    """
+    T, n = A.shape[0], A.shape[1]
+    ang = np.empty((2 * T, n))
+    S = np.empty((2 * T, n))
+    C = np.empty((2 * T, n))
+    Lp = np.empty(n)
+    Ek = np.empty(n)
+    P = np.empty((n + 1, 3))
+    R = np.empty((n + 1, 3, 3))
+    D = np.empty(n + 1)
+    t = np.empty(3)
+    b = np.empty(3)
+    ph = np.empty(8)
+    g = np.empty(N_G)
+    cand = np.empty(max(cyls.shape[0], 1), dtype=np.int64)
+    for r in range(dA.shape[0]):
+        s = first + r
+        for m in range(n):
+            Lp[m] = max(L[m] + dL[s, m], 0.0)
+        for k in range(T):
+            for m in range(n):
+                ang[2 * k, m] = A[k, m, 0] + dA[r, k, m, 0]
+                ang[2 * k + 1, m] = A[k, m, 1] + dA[r, k, m, 1]
+        sincos_deg_array(ang, S, C)
+        for k in range(T):
+            for c in range(3):
+                t[c] = targets[k, c]
+                b[c] = ends[k, c]
+            for m in range(n):
+                if full[k, m]:
+                    Ek[m] = Lp[m]
+                elif E[k, m] > 0.0:
+                    Ek[m] = min(E[k, m], Lp[m])
+                else:
+                    Ek[m] = 0.0
+            forward_kinematics(S, C, 2 * k, 2 * k + 1, Ek, p0, R0, P, R)
+            segment_distances(P, t, b, scale, D)
+            e = eps[k]
+            ik[s, k] = D[e - 1]
+            # the constraint kernel's phenotype row: ε, IK, θε, n̄, l_n̄, shortfall, reached
+            ph[0] = e
+            ph[1] = D[e - 1]
+            ph[2] = ang[2 * k, min(e, n) - 1]
+            ph[3] = ang[2 * k + 1, min(e, n) - 1]
+            ph[4] = nbar[k]
+            ph[5] = Ek[nbar[k] - 1]
+            ph[6] = 0.0
+            ph[7] = 1.0
+            config_constraints(P, P, Ek, ph, t, b, cyls, bounds, lmin, zlim, full_sweep,
+                               step, cand, g)
+            hit[s, k] = g[6] > 0.0 or g[7] > 0.0
+
+
+def tolerance(design: Design, samples: int = DEFAULT_SAMPLES,
+              sigma_length: float = DEFAULT_SIGMA_LENGTH,
+              sigma_angle: float = DEFAULT_SIGMA_ANGLE, tau: float = DEFAULT_TAU,
+              seed: int = DEFAULT_SEED) -> Tolerance:
+    """How the design fares when built with random errors (see the module docstring).
+
+    Args:
+        design: the design (e.g. ``SGRProblem.decode(x)`` or ``load_design(path)``).
+        samples: robots to draw (>= 1).
+        sigma_length: standard deviation of each link's material length (cm, >= 0).
+        sigma_angle: standard deviation of each joint angle, per axis (degrees, >= 0).
+        tau: the IK (cm) a target must be within for :meth:`Tolerance.p_within`.
+        seed: seed of ``numpy.random.default_rng`` (an integer >= 0).
+
+    Returns:
+        A :class:`Tolerance` with the IK and collisions of every sample.
+    """
+    if not isinstance(design, Design):
+        raise ToleranceError(f"design: expected a pymoo_sgr Design, got "
+                             f"{type(design).__name__}")
+    samples = _integer(samples, "samples", 1)
+    sigma_length = _non_negative(sigma_length, "sigma_length")
+    sigma_angle = _non_negative(sigma_angle, "sigma_angle")
+    tau = _non_negative(tau, "tau")
+    seed = _integer(seed, "seed", 0)
+    task = design.task
+    options = SGRProblem(task, **design.problem)  # the design's own evaluation options
+    configs = design.configurations
+    T, n = task.n_targets, task.n_links
+    A = np.ascontiguousarray(np.stack([c.joint_angles for c in configs]), dtype=float)
+    E = np.ascontiguousarray(np.stack([c.everted_lengths for c in configs]), dtype=float)
+    L = np.ascontiguousarray(design.link_lengths, dtype=float)
+    full = E >= L
+    eps = np.array([c.eps for c in configs], dtype=np.int64)
+    nbar = np.array([c.n_bar for c in configs], dtype=np.int64)
+    targets = np.ascontiguousarray([c.segment[0] for c in configs], dtype=float)
+    ends = np.ascontiguousarray([c.segment[1] for c in configs], dtype=float)
+    rng_length, rng_angle = (np.random.default_rng(s)
+                             for s in np.random.SeedSequence(seed).spawn(2))
+    dL = sigma_length * rng_length.standard_normal((samples, n))
+    ik = np.empty((samples, T))
+    hit = np.empty((samples, T), dtype=np.bool_)
+    statics = (eps, nbar, targets, ends, cylinder_array(task),
+               np.asarray(task.home_base.position, dtype=float),
+               rotation_xy(*task.home_base.orientation),
+               np.array([*task.angle_bounds_x, *task.angle_bounds_y], dtype=float),
+               float(task.length_bounds[0]), np.asarray(task.z_limits, dtype=float),
+               round_scale(options.round_decimals), options.full_sweep_at_eps,
+               options.sweep_step, ik, hit)
+    for first in range(0, samples, _BLOCK):
+        size = min(_BLOCK, samples - first)
+        dA = sigma_angle * rng_angle.standard_normal((size, T, n, 2))
+        if task.first_joint_fixed:
+            dA[:, :, 0, :] = 0.0  # the mount at the home base does not steer
+        _sample_kernel(A, E, full, L, dL, dA, first, *statics)
+    return Tolerance(ik=ik, collides=hit, nominal_ik=np.array([c.ik for c in configs]),
+                     samples=samples, sigma_length=sigma_length, sigma_angle=sigma_angle,
+                     tau=tau, seed=seed, task_name=task.name)
