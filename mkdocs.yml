@@ -18,6 +18,7 @@ nav:
   - Material lost in bends: material_loss.md
   - Rank Partitioning: rank_partitioning.md
   - Algorithms: algorithms.md
+  - From a design to a robot: building.md
   - Study: study.md
   - Command line: cli.md
   - API reference: api.md

@@ -20,6 +20,8 @@ _KERNEL_MODULES = (
     "objectives.py",
     "constraints.py",
     "evaluate.py",
+    "robustness.py",
+    "ordering.py",
 )
 
 

@@ -22,7 +22,7 @@ from .constraints import N_G, config_constraints, penalty_terms  # noqa: E402
 from .kinematics import forward_kinematics, sincos_deg_array  # noqa: E402
 from .material_loss import effective_lengths_row  # noqa: E402
 from .objectives import objective_row, undulation  # noqa: E402
-from .phenotype import phenotype  # noqa: E402
+from .phenotype import phenotype, round_scale  # noqa: E402
 
 
 @dataclass
@@ -114,7 +114,7 @@ def make_scene(targets: np.ndarray, ends: np.ndarray, cyls: np.ndarray,
     return Scene(arr(targets).reshape(-1, 3), arr(ends).reshape(-1, 3),
                  arr(cyls).reshape(-1, 5), arr(home_position), arr(home_rotation),
                  arr(bounds), float(lmin), arr(zlim),
-                 0.0 if round_decimals is None else float(10.0**round_decimals),
+                 round_scale(round_decimals),
                  bool(full_sweep), float(sweep_step), float(penalty_weight),
                  float(body_radius))
 

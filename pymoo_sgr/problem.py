@@ -10,7 +10,7 @@ from pymoo.core.problem import Problem
 from .constraints import N_G
 from .design import Design, decode_design
 from .errors import SGRError
-from .evaluate import Evaluation, evaluate_population, make_scene
+from .evaluate import Evaluation, Scene, evaluate_population, make_scene
 from .geometry import cylinder_array, orientation_segments
 from .kinematics import rotation_xy
 from .objectives import OBJECTIVES
@@ -218,6 +218,11 @@ class SGRProblem(Problem):
             i, j = np.argwhere(lens <= 0)[0]
             raise SGRError(f"x[{i}]: link length l_{j + 1} = {lens[i, j]!r} cm is not "
                            "positive")
+
+    @property
+    def scene(self) -> Scene:
+        """The task and the options as the evaluation kernel sees them (``evaluate.Scene``)."""
+        return self._scene
 
     @property
     def options(self) -> dict[str, Any]:

@@ -81,3 +81,16 @@ def test_material_loss_example(tmp_path, capsys):
         rows = list(csv.DictReader(fh))
     assert rows and all(r["body_radius_cm"] == "2.0" for r in rows)
     assert (out / "design.png").stat().st_size > 0
+
+
+
+def test_plan_and_tolerance_example(tmp_path, capsys):
+    import matplotlib.image as mpimg
+
+    out = _example("plan_and_tolerance").main(["--samples", "300", "--out", str(tmp_path)])
+    printed = capsys.readouterr().out
+    assert "Visiting plan (exact, Held-Karp" in printed
+    assert "1. target 3: grow 105.61 cm" in printed  # the shallow branches first
+    assert "Tolerance of the trunk design: 300 samples" in printed
+    for path in out.values():
+        assert mpimg.imread(path).shape[0] > 200
