@@ -15,8 +15,10 @@ nav:
   - Home: index.md
   - Quickstart: quickstart.md
   - Task files: task_files.md
+  - Material lost in bends: material_loss.md
   - Rank Partitioning: rank_partitioning.md
   - Algorithms: algorithms.md
+  - From a design to a robot: building.md
   - Study: study.md
   - Command line: cli.md
   - API reference: api.md

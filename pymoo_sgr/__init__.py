@@ -29,9 +29,11 @@ _EXPORTS: dict[str, str] = {
     **dict.fromkeys(("load_design", "save_design", "write_cutlist"), "export"),
     "OBJECTIVES": "objectives",
     "SGROutput": "output",
+    "VisitingPlan": "plan",
     "SGRProblem": "problem",
-    **dict.fromkeys(("RankPartitioning", "rank_partitioning", "rank_partitioning_better"),
-                    "survival.rank_partitioning"),
+    **dict.fromkeys(("Tolerance", "tolerance"), "robustness"),
+    **dict.fromkeys(("Ranking", "RankPartitioning", "rank_partitioning",
+                     "rank_partitioning_better"), "survival.rank_partitioning"),
     **dict.fromkeys(("Cylinder", "HomeBase", "Target", "Task", "box_around", "load_task",
                      "paper_task", "resolve_task", "save_task", "validate_task", "wall",
                      "wall_with_hole"), "task"),
@@ -51,12 +53,15 @@ __all__ = [
     "Design",
     "HomeBase",
     "RankPartitioning",
+    "Ranking",
     "SGROutput",
     "SGRError",
     "SGRProblem",
     "Target",
     "Task",
     "TaskError",
+    "Tolerance",
+    "VisitingPlan",
     "__version__",
     "box_around",
     "load_design",
@@ -68,6 +73,7 @@ __all__ = [
     "resolve_task",
     "save_design",
     "save_task",
+    "tolerance",
     "validate_task",
     "wall",
     "wall_with_hole",
@@ -103,8 +109,11 @@ if TYPE_CHECKING:  # the names as static tools see them
     from .export import load_design, save_design, write_cutlist
     from .objectives import OBJECTIVES
     from .output import SGROutput
+    from .plan import VisitingPlan
     from .problem import SGRProblem
+    from .robustness import Tolerance, tolerance
     from .survival.rank_partitioning import (
+        Ranking,
         RankPartitioning,
         rank_partitioning,
         rank_partitioning_better,

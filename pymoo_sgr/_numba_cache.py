@@ -15,10 +15,13 @@ _KERNEL_MODULES = (
     "_jit.py",
     "geometry.py",
     "kinematics.py",
+    "material_loss.py",
     "phenotype.py",
     "objectives.py",
     "constraints.py",
     "evaluate.py",
+    "robustness.py",
+    "ordering.py",
 )
 
 

@@ -10,13 +10,17 @@ from pymoo.core.problem import Problem
 from .constraints import N_G
 from .design import Design, decode_design
 from .errors import SGRError
-from .evaluate import Evaluation, evaluate_population
+from .evaluate import Evaluation, Scene, evaluate_population, make_scene
 from .geometry import cylinder_array, orientation_segments
 from .kinematics import rotation_xy
 from .objectives import OBJECTIVES
 from .options import RANGES
+from .survival.rank_partitioning.penalty import PENALTY_KEY
 from .task import Task, resolve_task, validate_task
 from .validation import MAX_ANGLE, Problems, is_integer, limit, limit_hint, show
+
+#: The phenotype outputs SGRProblem gives on request (per individual and target).
+PHENOTYPE_KEYS = ("sgr_eps", "sgr_n_bar", "sgr_theta_eps", "sgr_l_cut", "sgr_reached")
 
 
 def _threads(threads: int | str) -> int:
@@ -68,12 +72,18 @@ class SGRProblem(Problem):
     LoS, LEN (cm) — raw, without penalty. Constraints G (≤ 0 feasible): g1..g9 of every
     target, target-major: ``G[:, 9*i + k - 1]`` is g_k of target i (SPEC §7).
     Extra outputs: the static penalty ``sgr_penalty`` (N,) = R·Σ terms (SPEC §8), always
-    (the ranking reads it from each individual), and the phenotype ``sgr_eps`` and
-    ``sgr_n_bar`` (N, |t|) 1-based node/link numbers, ``sgr_theta_eps`` (N, |t|, 2) deg,
-    ``sgr_l_cut`` (N, |t|) cm, ``sgr_reached`` (N, |t|) bool — returned by
-    ``evaluate(X, return_as_dictionary=True)``, and stored on a population only when
-    asked for (``Evaluator(evaluate_values_of=["F", "G", "sgr_eps", ...])``; see
-    :meth:`evaluate`).
+    (the ranking reads it from each individual), and, only when asked for, the phenotype
+    (:data:`PHENOTYPE_KEYS`): ``sgr_eps`` and ``sgr_n_bar`` (N, |t|) 1-based node/link
+    numbers, ``sgr_theta_eps`` (N, |t|, 2) deg, ``sgr_l_cut`` (N, |t|) cm, ``sgr_reached``
+    (N, |t|) — e.g. ``evaluate(X, return_values_of=["F", *SGRProblem.PHENOTYPE_KEYS],
+    return_as_dictionary=True)`` or ``Evaluator(evaluate_values_of=["F", "G", "sgr_eps"])``
+    (pymoo returns every output as float64); an optimisation stores just F, G and
+    ``sgr_penalty`` on each individual. :meth:`evaluation` returns all of it typed.
+
+    A task with ``body_radius`` r > 0 is evaluated with the material lost in bends
+    (:mod:`pymoo_sgr.material_loss`): x still holds material link lengths, but every
+    distance (nodes, IK, re-aim, growth, UND, collisions, steering) uses the effective
+    lengths the bends leave; ``sgr_l_cut`` and LEN stay material (what to cut).
 
     Options:
         R: static penalty weight (paper: 100).
@@ -113,13 +123,17 @@ class SGRProblem(Problem):
 
         n, T = task.n_links, task.n_targets
         self.n_links, self.n_targets = n, T
-        self._targets = np.array([t.position for t in task.targets], dtype=float)
         self._ends = orientation_segments(task)
-        self._cyls = cylinder_array(task)
-        self._home_p = np.asarray(task.home_base.position, dtype=float)
-        self._home_R = rotation_xy(*task.home_base.orientation)
-        self._bounds = np.array([*task.angle_bounds_x, *task.angle_bounds_y], dtype=float)
-        self._zlim = np.asarray(task.z_limits, dtype=float)
+        self._scene = make_scene(
+            targets=np.array([t.position for t in task.targets], dtype=float),
+            ends=self._ends, cyls=cylinder_array(task),
+            home_position=np.asarray(task.home_base.position, dtype=float),
+            home_rotation=rotation_xy(*task.home_base.orientation),
+            bounds=np.array([*task.angle_bounds_x, *task.angle_bounds_y], dtype=float),
+            lmin=task.length_bounds[0], zlim=np.asarray(task.z_limits, dtype=float),
+            penalty_weight=self.R, round_decimals=self.round_decimals,
+            full_sweep=self.full_sweep_at_eps, sweep_step=self.sweep_step,
+            body_radius=task.body_radius)
 
         # ψ bounds, then the mask of ψ entries that are decision variables
         lo = np.empty((2 * T + 1, n))
@@ -186,12 +200,8 @@ class SGRProblem(Problem):
 
     # --- evaluation --------------------------------------------------------------------
     def _run(self, x: np.ndarray, src: np.ndarray, nodes: bool) -> Evaluation:
-        return evaluate_population(
-            x, src, self._psi_lo, self._targets, self._ends, self._cyls, self._home_p,
-            self._home_R, self._bounds, self.task.length_bounds[0], self._zlim, R=self.R,
-            round_decimals=self.round_decimals, full_sweep=self.full_sweep_at_eps,
-            sweep_step=self.sweep_step, store_nodes=nodes, threads=self.threads,
-        )
+        return evaluate_population(x, src, self._psi_lo, self._scene, store_nodes=nodes,
+                                   threads=self.threads)
 
     def evaluate_psi(self, psi: np.ndarray, nodes: bool = True) -> Evaluation:
         """Every result (see ``Evaluation``) for a stack of ψ (N, 2|t|+1, n), first-joint
@@ -199,31 +209,16 @@ class SGRProblem(Problem):
         as x is (see :meth:`_check_x`)."""
         return self._run(self._check_x(psi, "psi"), self._src_psi, nodes)
 
-    #: dtypes of the extra outputs; pymoo's ``evaluate`` casts every output to float64
-    _OUT_DTYPES = {"sgr_eps": np.int64, "sgr_n_bar": np.int64, "sgr_reached": bool}
     #: The phenotype outputs (see the class docstring).
-    PHENOTYPE_KEYS = ("sgr_eps", "sgr_n_bar", "sgr_theta_eps", "sgr_l_cut", "sgr_reached")
+    PHENOTYPE_KEYS = PHENOTYPE_KEYS
 
-    def evaluate(self, X: Any, *args: Any, return_values_of: Any = None,
-                 **kwargs: Any) -> Any:
-        """pymoo's ``Problem.evaluate``, with the integer and boolean outputs restored.
-
-        With ``return_values_of`` given (pymoo's Evaluator asks for F, G and H), the
-        phenotype outputs are returned only when asked for, so an optimisation stores
-        just F, G and ``sgr_penalty`` (the ranking's input) on each individual — use
-        ``Evaluator(evaluate_values_of=["F", "G", "sgr_eps", ...])`` to keep more.
+    def evaluation(self, X: np.ndarray) -> Evaluation:
+        """Every result of the evaluation kernel (see ``Evaluation``: F, G, penalty and the
+        phenotype with its integer and boolean fields typed) for X (n_var,) or (N, n_var).
         """
-        self._phenotype_out = return_values_of is None or any(
-            k in self.PHENOTYPE_KEYS for k in return_values_of)
-        try:
-            res = super().evaluate(X, *args, return_values_of=return_values_of, **kwargs)
-        finally:
-            self._phenotype_out = True
-        if isinstance(res, dict):
-            for key, dtype in self._OUT_DTYPES.items():
-                if key in res:
-                    res[key] = res[key].astype(dtype)
-        return res
+        x = _floats(X, "x")
+        return self._run(self._check_x(x[None] if x.ndim == 1 else x), self._src_x,
+                         nodes=False)
 
     def _check_x(self, x: Any, kind: str = "x") -> np.ndarray:
         """x (N, n_var) — or with ``kind="psi"`` a stack of ψ (N, 2|t|+1, n) — as a float
@@ -266,9 +261,14 @@ class SGRProblem(Problem):
         far = np.abs(a[:, cols]) > MAX_ANGLE
         if far.any():
             i, k = np.argwhere(far)[0]
-            raise SGRError(f"{where(i, int(cols[k]))}: joint angle {float(a[i, cols[k]])!r} deg is "
-                           f"larger in magnitude than {MAX_ANGLE:g} deg")
+            raise SGRError(f"{where(i, int(cols[k]))}: joint angle {float(a[i, cols[k]])!r} "
+                           f"deg is larger in magnitude than {MAX_ANGLE:g} deg")
         return a
+
+    @property
+    def scene(self) -> Scene:
+        """The task and the options as the evaluation kernel sees them (``evaluate.Scene``)."""
+        return self._scene
 
     @property
     def options(self) -> dict[str, Any]:
@@ -279,16 +279,14 @@ class SGRProblem(Problem):
                 "full_sweep_at_eps": self.full_sweep_at_eps, "sweep_step": self.sweep_step}
 
     def _evaluate(self, x: np.ndarray, out: dict, *args: Any, **kwargs: Any) -> None:
-        x = self._check_x(x)
-        ev = self._run(x, self._src_x, nodes=False)
-        out["F"], out["G"], out["sgr_penalty"] = ev.F, ev.G, ev.penalty
-        if not getattr(self, "_phenotype_out", True):
-            return
-        out["sgr_eps"] = ev.eps
-        out["sgr_n_bar"] = ev.nbar
-        out["sgr_theta_eps"] = ev.theta_eps
-        out["sgr_l_cut"] = ev.l_cut
-        out["sgr_reached"] = ev.reached
+        """F, G and the static penalty always; the phenotype outputs only when asked for
+        (pymoo hands ``_evaluate`` an ``out`` keyed by what was requested)."""
+        ev = self.evaluation(x)
+        out["F"], out["G"], out[PENALTY_KEY] = ev.F, ev.G, ev.penalty
+        for key, value in zip(PHENOTYPE_KEYS, (ev.eps, ev.nbar, ev.theta_eps, ev.l_cut,
+                                               ev.reached), strict=True):
+            if key in out:
+                out[key] = value
 
     def decode(self, x: np.ndarray) -> Design:
         """The Design of one decision vector: everything a person needs to build it."""

@@ -88,6 +88,8 @@ LIMITS: dict[str, Limit] = {lim.name: lim for lim in (
     Limit("pop_genes", 2 * 10**7, "genes", "population size × genes of the task (the size of "
                                        "one population's decision matrix)"),
     Limit("runs", 10_000, "runs", "the runs per task and setting of a study"),
+    Limit("samples", 1_000_000, "samples", "the robots drawn by a tolerance analysis "
+                                           "(--samples)"),
     Limit("attempts", 100, "attempts", "the attempts per run of a study (--max-attempts)"),
     Limit("workers", 256, "workers", "the workers of a local study cluster (--workers)"),
     Limit("file_size", 64 * 2**20, "bytes", "a file read as input (task, design, "

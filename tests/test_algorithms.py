@@ -12,7 +12,7 @@ from pymoo_sgr import SGRProblem, paper_task
 from pymoo_sgr.algorithms import BBBC, DE, DE_VARIANTS, PSO, de_mutant, paper_settings
 from pymoo_sgr.algorithms.bbbc import rescaled_noise
 from pymoo_sgr.algorithms.de import distinct_partners
-from pymoo_sgr.survival import rank_partitioning_better, static_penalty
+from pymoo_sgr.survival import rank_partitioning, rank_partitioning_better, static_penalty
 
 SETTINGS = paper_settings()
 
@@ -42,8 +42,8 @@ class BestTracker(Callback):
 
     def notify(self, algorithm):
         self.opt.append(algorithm.opt[0])
-        if getattr(algorithm, "pbest", None) is not None:
-            self.pbest.append(list(algorithm.pbest))
+        if isinstance(algorithm, PSO):  # pymoo's PSO state: pop = the personal bests
+            self.pbest.append(list(algorithm.pop))
 
 
 # ------------------------------------------------------------------ settings
@@ -113,7 +113,7 @@ def test_pso_velocity_update_and_clipping(task2):
     algo.setup(task2, seed=7)
     algo.next()  # initial swarm, v0 = 0
     np.testing.assert_array_equal(algo.particles.get("V"), 0.0)
-    X, P, G = algo.particles.get("X"), algo.pbest.get("X"), algo.opt[0].X
+    X, P, G = algo.particles.get("X"), algo.pop.get("X"), algo.opt[0].X
     state = algo.random_state.bit_generator.state
     off = algo._infill()
     rng = np.random.default_rng()
@@ -162,17 +162,22 @@ def test_de_partners_are_distinct_and_not_the_target():
 
 
 def test_de_trial_is_clipped_donor_with_cr_one(task2):
+    """best/1, F = 1, CR = 1: each trial is clip(x_best + x_r1 − x_r2) for two distinct
+    partners r1, r2 other than the target — found here by trying every pair."""
     algo = DE(pop_size=12, variant="best/1", F=1.0)
     algo.setup(task2, seed=5)
     algo.next()
-    X = algo.pop.get("X")
-    state = algo.random_state.bit_generator.state
-    off = algo._infill()
-    rng = np.random.default_rng()
-    rng.bit_generator.state = state
-    R = distinct_partners(12, 2, rng)
-    want = np.clip(de_mutant(X, 0, R, "best/1", 1.0), task2.xl, task2.xu)  # pop is best-first
-    np.testing.assert_allclose(off.get("X"), want)
+    pop = algo.pop
+    X = pop.get("X")
+    best = X[rank_partitioning(pop.get("F"), pop.get("sgr_penalty"))[0]]
+    trials = algo._infill().get("X")
+    used = set()
+    for i, trial in enumerate(trials):
+        pairs = [(a, b) for a in range(12) for b in range(12) if len({a, b, i}) == 3
+                 and np.array_equal(trial, np.clip(best + (X[a] - X[b]), task2.xl, task2.xu))]
+        assert len(pairs) == 1, i
+        used.add(pairs[0])
+    assert len(used) > 6  # partners drawn afresh per target
 
 
 def test_de_binomial_crossover_mixes(task2):
@@ -218,19 +223,19 @@ def test_bbbc_mass_centre_weights_by_inverse_f1(task2):
     algo.setup(task2, seed=4)
     algo.next()
     pop = algo.pop
-    w = 1.0 / (pop.get("F")[:, 0] + static_penalty(task2, pop))
+    w = 1.0 / (pop.get("F")[:, 0] + pop.get("sgr_penalty"))  # 1 / f1', f1' = IK + penalty
     np.testing.assert_allclose(algo.big_crunch(pop), w @ pop.get("X") / w.sum())
 
 
 @pytest.mark.parametrize("cls", [PSO, DE, BBBC])
 @pytest.mark.parametrize("mode", ["adaptive", "feasibility"])
 def test_penalty_modes_with_every_algorithm(cls, mode):
-    """The survival's penalty mode reaches the comparisons of PSO, DE and BBBC too."""
-    from pymoo_sgr import ConvergenceCallback, RankPartitioning
+    """The ranking's penalty mode reaches the comparisons of PSO, DE and BBBC too."""
+    from pymoo_sgr import ConvergenceCallback, Ranking
 
     problem = SGRProblem(paper_task(1))
     cb = ConvergenceCallback()
-    algo = cls(pop_size=20, survival=RankPartitioning(penalty=mode))
+    algo = cls(pop_size=20, ranking=Ranking(penalty=mode))
     res = run(problem, algo, n_gen=14, seed=2, callback=cb)
     assert res.X is not None and res.F.shape == (5,)
     mult = cb.data["penalty_multiplier"]
@@ -239,8 +244,8 @@ def test_penalty_modes_with_every_algorithm(cls, mode):
         for prev, cur in zip(mult, mult[1:], strict=False):  # only the rule's three moves
             assert cur in (prev, pytest.approx(max(1.0, prev / 1.75)),
                            pytest.approx(1.05 * prev)), (prev, cur)
-        alg = res.algorithm  # the logged factor is the one the survival ranks with
-        assert alg.survival.penalty_multiplier(alg) == pytest.approx(mult[-1])
+        alg = res.algorithm  # the logged factor is the one the ranking ranks with
+        assert alg.ranking.multiplier == pytest.approx(mult[-1])
     else:
         assert set(mult) == {1.0}
         # feasibility first: once a feasible design is the optimum it stays feasible

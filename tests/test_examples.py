@@ -63,3 +63,34 @@ def test_small_study_example(tmp_path):
     with (report.parent / "ranks.csv").open() as fh:
         rows = list(csv.DictReader(fh))
     assert len(rows) == 2 * 4 * 2  # tasks × settings × runs
+
+
+def test_material_loss_example(tmp_path, capsys):
+    import csv
+
+    from pymoo_sgr import load_design
+
+    out = _example("material_loss").main(["--pop", "20", "--gen", "5", "--out",
+                                          str(tmp_path)])
+    printed = capsys.readouterr().out
+    assert printed.count("the tip misses by") == 2
+    assert "material lost in bends: on, body radius 2 cm" in printed
+    design = load_design(out / "design.json", verify=True)
+    assert design.task.body_radius == 2.0
+    with (out / "cutlist.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert rows and all(r["body_radius_cm"] == "2.0" for r in rows)
+    assert (out / "design.png").stat().st_size > 0
+
+
+
+def test_plan_and_tolerance_example(tmp_path, capsys):
+    import matplotlib.image as mpimg
+
+    out = _example("plan_and_tolerance").main(["--samples", "300", "--out", str(tmp_path)])
+    printed = capsys.readouterr().out
+    assert "Visiting plan (exact, Held-Karp" in printed
+    assert "1. target 3: grow 105.61 cm" in printed  # the shallow branches first
+    assert "Tolerance of the trunk design: 300 samples" in printed
+    for path in out.values():
+        assert mpimg.imread(path).shape[0] > 200

@@ -6,6 +6,7 @@ import json
 
 import numpy as np
 import pytest
+from conftest import all_outputs
 from pymoo.algorithms.soo.nonconvex.ga import GA as PymooGA
 from pymoo.core.callback import Callback
 from pymoo.core.population import Population
@@ -263,7 +264,9 @@ def test_best_so_far_is_kept_with_a_non_elitist_survival():
     res = minimize(problem, GA(pop_size=30, survival=OffspringOnly(), prob_mut=1.0),
                    ("n_gen", 25), seed=2, callback=rec)
     assert rec.lost > 5  # the population often lost the best; the optimum kept it
-    np.testing.assert_array_equal(res.F, rec.evaluated and res.opt[0].F)
+    seen = Population.create(*rec.evaluated)
+    best = seen[rank_partitioning(seen.get("F"), seen.get("sgr_penalty"))[0]]
+    np.testing.assert_array_equal(res.F, best.F)  # the best of everything ever evaluated
 
 
 @pytest.mark.parametrize("mode", ["static", "adaptive", "feasibility"])
@@ -344,8 +347,7 @@ def test_headline_usage_on_task1():
     problem = sgr_problem(1)
     res = minimize(problem, GA(survival=RankPartitioning()), ("n_gen", 20), seed=1)
     assert res.X.shape == (problem.n_var,) and res.F.shape == (5,)
-    assert res.opt[0].get("sgr_penalty") == problem.evaluate(res.X[None],
-                                                             return_as_dictionary=True)[
+    assert res.opt[0].get("sgr_penalty") == all_outputs(problem, res.X[None])[
         "sgr_penalty"][0]
 
 

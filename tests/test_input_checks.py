@@ -51,6 +51,7 @@ def test_every_view_of_a_design_handles_the_tip_and_unreachable_targets(pd):
             assert "UNREACHABLE" in text
     rows = cutlist_rows(design)
     assert len(rows) == design.n_used_links
+    assert len(design.visiting_plan().steps) == len(design.configurations)
     back = design_from_dict(json.loads(json.dumps(design_to_dict(design))), verify=True)
     assert back.summary() == text
 
@@ -71,6 +72,9 @@ def test_a_tip_design_through_the_design_file_plot_and_record(tmp_path):
     save_design(design, tmp_path / "d.json")
     assert load_design(tmp_path / "d.json", verify=True).configurations[0].eps == 4
     plot_design(design)
+    from pymoo_sgr import tolerance
+
+    assert tolerance(design, samples=8).ik.shape == (8, 1)
 
 
 def test_optimize_overwrite_with_a_tip_design(tmp_path, capsys):
@@ -267,3 +271,15 @@ def test_algorithm_options_are_strict(cls, kwargs, message):
     with pytest.raises(AlgorithmSettingsError) as info:
         getattr(pymoo_sgr, cls)(**kwargs)
     assert str(info.value).startswith(message), str(info.value)
+
+
+def test_tolerance_samples_are_bounded_before_any_allocation(problem):
+    from pymoo_sgr import tolerance
+    from pymoo_sgr.robustness import ToleranceError
+
+    design = problem.decode((problem.xl + problem.xu) / 2)
+    with pytest.raises(ToleranceError, match=r"samples: expected an integer <= 1000000 "
+                                             r"\(the limit; raise it with PYMOO_SGR_LIMITS"):
+        tolerance(design, samples=10**12)
+    with pytest.raises(ToleranceError, match="sigma_angle: expected a number, got str '1'"):
+        tolerance(design, sigma_angle="1")

@@ -16,6 +16,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import IO, Any
 
+from pymoo_sgr.algorithms import ALGORITHMS
 from pymoo_sgr.cli._types import (
     bounded_int,
     non_negative_int,
@@ -56,7 +57,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("task", metavar="TASK", help="task file (.yaml/.json) or paper:1|2|3")
     p.add_argument("--algorithm", "-a", type=str.upper, default="GA",
-                   choices=("GA", "PSO", "DE", "BBBC"), metavar="{ga,pso,de,bbbc}",
+                   choices=tuple(ALGORITHMS), metavar="{" + ",".join(ALGORITHMS).lower() + "}",
                    help="algorithm (default ga)")
     p.add_argument("--setting", type=int, metavar="ID",
                    help="use setting ID (1-58) of the paper's study (see `pymoo-sgr study`); "
@@ -109,7 +110,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
     """(pymoo algorithm, provenance dict); usage errors exit with code 2."""
-    from pymoo_sgr.algorithms import BBBC, DE, GA, PSO, paper_settings
+    from pymoo_sgr.algorithms import paper_settings
 
     parser: argparse.ArgumentParser = args._parser
     given = {k: getattr(args, k) for k in _ALGO_OPTIONS if getattr(args, k) is not None}
@@ -132,7 +133,7 @@ def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
     if wrong:
         parser.error(", ".join(f"--{k.replace('_', '-')}" for k in wrong)
                      + f" does not apply to {args.algorithm}")
-    cls = {"GA": GA, "PSO": PSO, "DE": DE, "BBBC": BBBC}[args.algorithm]
+    cls = ALGORITHMS[args.algorithm]
     try:
         algorithm = cls(pop_size=args.pop, **given)
     except ValueError as exc:
@@ -298,7 +299,7 @@ def run(args: argparse.Namespace) -> int:
                 "wall_time_s": round(wall, 3), "versions": versions(),
                 "command": "pymoo-sgr " + shlex.join(argv) if argv else None,
             })
-            summary = design.summary()  # before anything is published
+            summary, plan = design.summary(), design.visiting_plan()  # before publishing
             save_design(design, stage / "design.json")
             write_cutlist(design, stage / "cutlist.csv")
             if not args.no_plot:
@@ -312,6 +313,7 @@ def run(args: argparse.Namespace) -> int:
         if claimed and not written:
             shutil.rmtree(out, ignore_errors=True)  # the folder this run made, still empty
     print(summary)
+    print(plan)
     print(f"({args.gen} generations of {args.pop}, {info['algorithm']}, seed {args.seed}, "
           f"{wall:.1f} s)")
     print(escape("wrote " + ", ".join(str(p) for p in written)))
@@ -326,7 +328,7 @@ def _plot(design: Any, path: Path) -> Path:
 
     from pymoo_sgr.plot import plot_design
 
-    fig = plot_design(design)
+    fig = plot_design(design, visit_order=True)
     fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
     return path

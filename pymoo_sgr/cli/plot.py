@@ -21,6 +21,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "<out>_convergence.<suffix> next to --out")
     p.add_argument("--html", action="store_true",
                    help="also write an interactive 3D view (.html next to --out; needs plotly)")
+    p.add_argument("--visit-order", action="store_true",
+                   help="number the targets in the order of the design's visiting plan")
     p.add_argument("--verify", action="store_true",
                    help="re-evaluate the design and fail if the file disagrees")
     p.set_defaults(func=run, _parser=p)
@@ -40,7 +42,7 @@ def run(args: argparse.Namespace) -> int:
     out = image_path(args._parser, args.out or args.design.with_suffix(".png"), "--out")
     log = None if args.log is None else read_log(args.log)  # every input read before drawing
     design = load_design(args.design, verify=args.verify)
-    written = [save_figure(plot_design(design), out)]
+    written = [save_figure(plot_design(design, visit_order=args.visit_order), out)]
     if log is not None:
         conv = out.with_name(f"{out.stem}_convergence{out.suffix}")
         written.append(save_figure(plot_convergence(log), conv))

@@ -11,9 +11,20 @@ Schema 1 (units cm and degrees)::
      "configurations": [{"target": 1, "eps": .., "n_bar": .., "l_cut": .., "reached": ..,
                          "ik": .., "und": .., "feasible": .., "joint_angles": [[θx, θy], ..],
                          "everted_lengths": [...], "nodes": [[x, y, z], ..],
-                         "segment": [[x, y, z], [x, y, z]], "constraints": {g1_..: ..}}]}
+                         "segment": [[x, y, z], [x, y, z]], "constraints": {g1_..: ..}}],
+     "visiting_plan": {method, exact, return_home, angle_tol, total, order: [..],
+                       steps: [{target, retract, grow, joints: [{joint, angles}]}],
+                       retract_home}}
+
+With material lost in bends (the task's ``body_radius`` > 0) the file also holds
+``"material_loss": {"body_radius_cm": r, "lengths": "material", ...}`` and each
+configuration its ``"effective_lengths"`` (how far each link reaches as bent); every other
+length stays material. Without it neither key is written.
 
 Targets are numbered from 1 in the file (``Configuration.target`` is 0-based).
+``visiting_plan`` (the open plan of :meth:`Design.visiting_plan`) is written for the
+builder and not read back: it follows from the configurations, and files without it
+load as well.
 """
 
 from __future__ import annotations
@@ -48,6 +59,8 @@ def design_to_dict(design: Design) -> dict[str, Any]:
     from pymoo_sgr.task.schema import task_to_dict
 
     configs = []
+    radius = design.task.body_radius
+    reach = design.effective_lengths if radius else None
     for c in design.configurations:
         configs.append({
             "target": c.target + 1, "eps": c.eps, "n_bar": c.n_bar, "l_cut": c.l_cut,
@@ -55,14 +68,19 @@ def design_to_dict(design: Design) -> dict[str, Any]:
             "joint_angles": c.joint_angles, "everted_lengths": c.everted_lengths,
             "nodes": c.nodes, "segment": c.segment,
             "constraints": dict(zip(CONSTRAINTS, c.constraints, strict=True)),
+            **({"effective_lengths": reach[c.target]} if reach is not None else {}),
         })
+    # material lost in bends: lengths are material, the note says with which radius
+    loss = {"material_loss": {"body_radius_cm": radius, "lengths": "material",
+                              "effective_lengths": "per configuration"}} if radius else {}
     return jsonable({
-        "schema": DESIGN_SCHEMA_VERSION, "kind": _KIND,
+        "schema": DESIGN_SCHEMA_VERSION, "kind": _KIND, **loss,
         "task": task_to_dict(design.task), "problem": design.problem, "meta": design.meta,
         "x": design.x, "psi": design.psi, "objectives": design.objectives,
         "penalty": design.penalty, "feasible": design.feasible, "G": design.G,
         "link_lengths": design.link_lengths, "used_link_lengths": design.used_link_lengths,
         "configurations": configs,
+        "visiting_plan": design.visiting_plan().to_dict(),
     })
 
 

@@ -12,7 +12,7 @@ from collections.abc import Callable
 from typing import Any
 
 from ..errors import TaskError
-from ..validation import Problems, join, show
+from ..validation import Problems, is_real, join, show
 from .model import Cylinder, HomeBase, Pair, Target, Task, Vec3
 
 __all__ = ["bounds", "cylinder", "finish", "home", "scalar_fields", "target", "validate_task"]
@@ -77,9 +77,40 @@ def home(p: Problems, path: str, position: object, orientation: object) -> HomeB
     return None if pos is None or ori is None else HomeBase(pos, ori)  # type: ignore
 
 
+def body_radius(p: Problems, path: str, v: object) -> float | None:
+    """The body radius: a finite number >= 0 (cm), -0.0 read as 0.0."""
+    if not (is_real(v) and p.number(path, v, what="a finite number >= 0 (cm)",
+                                   magnitude="length") is not None):
+        if not is_real(v):
+            p.add(path, f"expected a finite number >= 0 (cm), got {show(v)}")
+        return None
+    if v < 0:  # type: ignore[operator]
+        p.add(path, f"expected a finite number >= 0 (cm), got {show(v)}")
+        return None
+    return float(v) + 0.0  # type: ignore[arg-type]
+
+
+def _radius_fits(p: Problems, f: dict[str, Any]) -> None:
+    """A body radius so large that the shortest link, bent to the joint limits, has no
+    length left is reported on ``body_radius`` (material_loss.body_radius_problem)."""
+    from ..material_loss import body_radius_problem
+
+    r, lb = f.get("body_radius"), f.get("length_bounds")
+    ax, ay = f.get("angle_bounds_x"), f.get("angle_bounds_y")
+    if not r or lb is None or ax is None or ay is None:
+        return
+    fja = f.get("first_joint_angle") if f.get("first_joint_fixed") else None
+    wx = max(abs(ax[0]), abs(ax[1]), abs(fja[0]) if fja else 0.0)
+    wy = max(abs(ay[0]), abs(ay[1]), abs(fja[1]) if fja else 0.0)
+    problem = body_radius_problem(r, lb[0], wx, wy)
+    if problem is not None:
+        p.add("body_radius", problem)
+
+
 def scalar_fields(p: Problems, get: Callable[[str], Any], *,
                   integral_n_links: bool) -> dict[str, Any]:
-    """name, description, n_links, length_bounds, first_joint_fixed, z_limits."""
+    """name, description, n_links, length_bounds, first_joint_fixed, z_limits,
+    body_radius."""
     return {
         "name": p.string("name", get("name")),
         "description": p.string("description", get("description")),
@@ -88,6 +119,7 @@ def scalar_fields(p: Problems, get: Callable[[str], Any], *,
         "length_bounds": bounds(p, "length_bounds", get("length_bounds"), "length"),
         "first_joint_fixed": p.boolean("first_joint_fixed", get("first_joint_fixed")),
         "z_limits": bounds(p, "z_limits", get("z_limits"), "z"),
+        "body_radius": body_radius(p, "body_radius", get("body_radius")),
     }
 
 
@@ -102,6 +134,7 @@ def finish(p: Problems, f: dict[str, Any], targets: list[Target | None] | None,
     with every problem)."""
     if targets is not None and not targets:
         p.add("targets", "at least one target is required")
+    _radius_fits(p, f)
     scan = p.count("obstacles", len(obstacles), "cylinders",
                    "cylinders (walls and boxes expanded)")
     n = f.get("n_links")

@@ -29,7 +29,7 @@ _DEFAULT = Task(targets=())
 _TOP_REQUIRED = ("version", "targets")
 _TOP_OPTIONAL = (
     "name", "description", "n_links", "length_bounds", "angle_bounds", "first_joint_fixed",
-    "first_joint_angle", "home_base", "z_limits", "obstacles",
+    "first_joint_angle", "home_base", "z_limits", "obstacles", "body_radius",
 )
 _CYLINDER_KEYS = ("x", "y", "z_base", "radius", "height")
 # compound obstacle entries: key -> (required keys, optional keys)
@@ -202,7 +202,9 @@ def _same(a: tuple[float, ...], b: tuple[float, ...]) -> bool:
 def task_to_dict(task: Task) -> dict[str, Any]:
     """The file schema's dict form of a (validated) task; obstacles as plain cylinders.
 
-    Every key is written. ``task_from_dict(task_to_dict(t)) == t`` exactly, floats included.
+    Every key is written, except ``body_radius`` when it is 0 (the default: a task without
+    material loss keeps the dict, and so the hash, it had before the key existed).
+    ``task_from_dict(task_to_dict(t)) == t`` exactly, floats included.
 
     Raises:
         TaskError: if the task is invalid.
@@ -222,6 +224,7 @@ def task_to_dict(task: Task) -> dict[str, Any]:
         "home_base": {"position": list(t.home_base.position),
                       "orientation": list(t.home_base.orientation)},
         "z_limits": list(t.z_limits),
+        **({"body_radius": t.body_radius} if t.body_radius else {}),
         "targets": [],
         "obstacles": [{k: getattr(c, k) for k in _CYLINDER_KEYS} for c in t.obstacles],
     }
