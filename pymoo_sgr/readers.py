@@ -183,7 +183,8 @@ class YamlLoader(yaml.SafeLoader):
                 raise yaml.composer.ComposerError(
                     None, None, f"more than {limit('yaml_aliases')} aliases (the limit; "
                     f"raise it with {LIMITS_ENV}=yaml_aliases=...)", event.start_mark)
-        self._depth += 1
+        nests = self.check_event(yaml.SequenceStartEvent, yaml.MappingStartEvent)
+        self._depth += nests  # lists and mappings count, as in JSON
         try:
             if self._depth > limit("depth"):
                 event = self.peek_event()
@@ -192,7 +193,7 @@ class YamlLoader(yaml.SafeLoader):
                     f"raise it with {LIMITS_ENV}=depth=...)", event.start_mark)
             return super().compose_node(parent, index)
         finally:
-            self._depth -= 1
+            self._depth -= nests
 
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
         seen: set[Any] = set()
@@ -250,7 +251,8 @@ def _check_expanded(root: Any) -> None:
             active.discard(key)
             kids = _children(node)
             size[key] = 1 + sum(size[id(k)] for k in kids)
-            depth[key] = 1 + max((depth[id(k)] for k in kids), default=0)
+            depth[key] = (not isinstance(node, yaml.ScalarNode)) + max(
+                (depth[id(k)] for k in kids), default=0)  # lists and mappings count
             if size[key] > max_nodes:
                 raise yaml.composer.ComposerError(
                     None, None, f"expands to more than {max_nodes} values through its "

@@ -462,7 +462,9 @@ def run_study(directory: str | os.PathLike[str], spec: StudySpec | None = None, 
         index = store.scan(directory)
         for tmp in index.temp:  # a previous driver died while writing; the lock is ours
             tmp.unlink(missing_ok=True)
-        _note_corrupt(index, stream)
+        note = store.corrupt_note(index)
+        if note:
+            print(note, file=sys.stderr if stream is None else stream, flush=True)
         jobs = [job for job in spec.jobs() if job.key not in index.done]
         summary = StudySummary(directory, spec.n_total, spec.n_total - len(jobs))
         bar = Progress(spec.n_total, summary.already_done, stream=stream, enabled=progress)
@@ -479,20 +481,6 @@ def run_study(directory: str | os.PathLike[str], spec: StudySpec | None = None, 
     return summary
 
 
-def _note_corrupt(index: store.RunIndex, stream: TextIO | None) -> None:
-    """Say which runs are run again because their files are corrupt (or do not fit the
-    manifest), with the first reasons."""
-    paths = [p for ps in index.corrupt.values() for p in ps]
-    if not paths:
-        return
-    shown = "; ".join(f"{p.parent.parent.name}/{p.parent.name}/{p.name}: {index.reasons[p]}"
-                      for p in paths[:3])
-    more = f" (+{len(paths) - 3} more)" if len(paths) > 3 else ""
-    print(f"study: note: {len(index.corrupt)} run(s) have a corrupt record or one that does "
-          f"not fit the manifest; they are run again: {shown}{more}",
-          file=sys.stderr if stream is None else stream, flush=True)
-
-
 def _write_or_check_manifest(directory: Path, spec: StudySpec, stream: TextIO | None
                              ) -> StudySpec:
     """Write the manifest or check ``spec`` against it; returns the spec to run (the
@@ -500,13 +488,7 @@ def _write_or_check_manifest(directory: Path, spec: StudySpec, stream: TextIO | 
     new = spec.manifest()
     path = directory / store.MANIFEST
     if not path.exists():
-        orphans = store.scan(directory, load=False)
-        if orphans.done or orphans.failed:
-            raise store.StoreError(
-                f"{directory}: holds {len(orphans.done) + len(orphans.failed)} run file(s) "
-                f"under {store.RUNS}/ but no {store.MANIFEST} (deleted?), so they cannot be "
-                "checked against a study: restore the manifest, or move "
-                f"{directory / store.RUNS} away, or use a new folder")
+        store.refuse_orphans(directory)
         store.write_json_atomic(path, new)
         return spec
     old = store.read_manifest(directory)

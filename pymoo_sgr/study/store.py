@@ -192,6 +192,31 @@ def scan(directory: str | os.PathLike[str], load: bool = True,
     return index
 
 
+def refuse_orphans(directory: str | os.PathLike[str]) -> None:
+    """Raise StoreError if ``DIR/runs`` holds run files but ``DIR`` has no manifest (a
+    deleted manifest): they cannot be checked against a study, so none is adopted."""
+    orphans = scan(directory, load=False)
+    if orphans.done or orphans.failed:
+        raise StoreError(
+            f"{directory}: holds {len(orphans.done) + len(orphans.failed)} run file(s) under "
+            f"{RUNS}/ but no {MANIFEST} (deleted?), so they cannot be checked against a "
+            f"study: restore the manifest, or move {Path(directory) / RUNS} away, or use a "
+            "new folder")
+
+
+def corrupt_note(index: RunIndex) -> str | None:
+    """One line naming the runs whose files are corrupt (or do not fit the manifest), with
+    the first reasons: they are run again. None if there are none."""
+    paths = [p for ps in index.corrupt.values() for p in ps]
+    if not paths:
+        return None
+    shown = "; ".join(f"{p.parent.parent.name}/{p.parent.name}/{p.name}: {index.reasons[p]}"
+                      for p in paths[:3])
+    more = f" (+{len(paths) - 3} more)" if len(paths) > 3 else ""
+    return (f"study: note: {len(index.corrupt)} run(s) have a corrupt record or one that "
+            f"does not fit the manifest; they are run again: {shown}{more}")
+
+
 def iter_records(directory: str | os.PathLike[str], include_failed: bool = False,
                  invalid: Callable[[str], Exception] | None = None
                  ) -> Iterator[dict[str, Any]]:
