@@ -15,6 +15,7 @@ from .geometry import cylinder_array, orientation_segments
 from .kinematics import rotation_xy
 from .objectives import OBJECTIVES
 from .survival.rank_partitioning.penalty import PENALTY_KEY
+from .survival.rank_partitioning.survival import check_mating
 from .task import Task, resolve_task, validate_task
 
 #: The phenotype outputs SGRProblem gives on request (per individual and target).
@@ -129,6 +130,7 @@ class SGRProblem(Problem):
         self._src_x[self._in_x] = np.arange(int(self._in_x.sum()))
         self._src_psi = np.arange(lo.size, dtype=np.int64).reshape(lo.shape)
         self._length_cols = self._src_x[-1]
+        kwargs.setdefault("requires_kwargs", True)  # pymoo then hands _evaluate the algorithm
         super().__init__(
             n_var=int(self._in_x.sum()),
             n_obj=len(OBJECTIVES),
@@ -221,9 +223,13 @@ class SGRProblem(Problem):
                 "round_decimals": self.round_decimals,
                 "full_sweep_at_eps": self.full_sweep_at_eps, "sweep_step": self.sweep_step}
 
-    def _evaluate(self, x: np.ndarray, out: dict, *args: Any, **kwargs: Any) -> None:
+    def _evaluate(self, x: np.ndarray, out: dict, *args: Any, algorithm: Any = None,
+                  **kwargs: Any) -> None:
         """F, G and the static penalty always; the phenotype outputs only when asked for
-        (pymoo hands ``_evaluate`` an ``out`` keyed by what was requested)."""
+        (pymoo hands ``_evaluate`` an ``out`` keyed by what was requested). An algorithm
+        whose mating cannot compare five objectives is stopped here, before any work
+        (see :func:`~pymoo_sgr.survival.rank_partitioning.check_mating`)."""
+        check_mating(algorithm)
         ev = self.evaluation(x)
         out["F"], out["G"], out[PENALTY_KEY] = ev.F, ev.G, ev.penalty
         for key, value in zip(PHENOTYPE_KEYS, (ev.eps, ev.nbar, ev.theta_eps, ev.l_cut,

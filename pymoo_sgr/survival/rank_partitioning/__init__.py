@@ -23,7 +23,7 @@ from pymoo_sgr.survival.rank_partitioning.ranking import (
     rank_partitioning_better,
     ranking_spec,
 )
-from pymoo_sgr.survival.rank_partitioning.survival import RankPartitioning
+from pymoo_sgr.survival.rank_partitioning.survival import RankPartitioning, check_mating
 
 __all__ = [
     "DEFAULT_BINS",
@@ -36,6 +36,7 @@ __all__ = [
     "RankPartitioningError",
     "Ranking",
     "RankingSpec",
+    "check_mating",
     "current_best",
     "first_partition_size",
     "rank_partitioning",
