@@ -13,7 +13,14 @@ from .algorithms import BBBC, DE, GA, PSO, Setting, paper_settings  # noqa: E402
 from .callbacks import ConvergenceCallback  # noqa: E402
 from .design import CONSTRAINTS, Configuration, Design  # noqa: E402
 from .errors import SGRError, TaskError  # noqa: E402
-from .export import load_design, save_design, write_cutlist  # noqa: E402
+from .export import (  # noqa: E402
+    load_design,
+    save_design,
+    write_build_sheet,
+    write_cutlist,
+    write_drawing,
+)
+from .geometry import approach_direction, orientation_from_direction  # noqa: E402
 from .objectives import OBJECTIVES  # noqa: E402
 from .output import SGROutput  # noqa: E402
 from .problem import SGRProblem  # noqa: E402
@@ -40,6 +47,10 @@ from .task import (  # noqa: E402
 
 __version__ = "0.1.0"
 
+from ._notebook import register_notebook_display  # noqa: E402
+
+register_notebook_display()
+
 __all__ = [
     "CONSTRAINTS",
     "OBJECTIVES",
@@ -62,9 +73,11 @@ __all__ = [
     "Task",
     "TaskError",
     "__version__",
+    "approach_direction",
     "box_around",
     "load_design",
     "load_task",
+    "orientation_from_direction",
     "paper_settings",
     "paper_task",
     "rank_partitioning",
@@ -75,5 +88,7 @@ __all__ = [
     "validate_task",
     "wall",
     "wall_with_hole",
+    "write_build_sheet",
     "write_cutlist",
+    "write_drawing",
 ]

@@ -42,3 +42,19 @@ def ensure_consistent_cache() -> None:
         marker.write_text(stamp)
     except OSError:
         pass
+
+
+def kernels_cached(*dispatchers: object) -> bool:
+    """True unless calling one of these numba dispatchers will compile it: each is
+    compiled in this process already or has an index file in numba's on-disk cache
+    (the index exists once a compilation was cached). Unknown → True (say nothing)."""
+    for d in dispatchers:
+        if getattr(d, "signatures", None):
+            continue
+        try:
+            index = Path(d._cache._cache_file._index_path)  # type: ignore[attr-defined]
+        except AttributeError:
+            continue
+        if not index.exists():
+            return False
+    return True

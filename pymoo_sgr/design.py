@@ -15,16 +15,28 @@ from .evaluate import Evaluation
 from .objectives import OBJECTIVES
 from .task.model import Task
 
-#: Names of the per-configuration constraints g1..g9 (SPEC §7).
+#: Names of the per-configuration constraints g1..g9 (see the docs' concepts page).
 CONSTRAINTS: tuple[str, ...] = (
     "g1_theta_x_min", "g2_theta_x_max", "g3_theta_y_min", "g4_theta_y_max",
     "g5_gripper_room", "g6_overshoot", "g7_collisions", "g8_steering", "g9_shortfall",
 )
+#: What a violated constraint means, in a few words (summaries, files, warnings).
+CONSTRAINT_MEANINGS: dict[str, str] = {
+    "g1_theta_x_min": "θx at joint ε below its bound",
+    "g2_theta_x_max": "θx at joint ε above its bound",
+    "g3_theta_y_min": "θy at joint ε below its bound",
+    "g4_theta_y_max": "θy at joint ε above its bound",
+    "g5_gripper_room": "a lone last link too short for the gripper",
+    "g6_overshoot": "overshoots the target",
+    "g7_collisions": "collides",
+    "g8_steering": "collides while steering",
+    "g9_shortfall": "cannot reach the target",
+}
 
 
 @dataclass(frozen=True)
 class Configuration:
-    """The robot as it reaches one target (the phenotype, SPEC §5). 1-based indices.
+    """The robot as it reaches one target (its shape as grown). 1-based indices.
 
     Attributes:
         target: 0-based index of the target.
@@ -60,6 +72,17 @@ class Configuration:
     def feasible(self) -> bool:
         """True if every constraint of this configuration holds."""
         return bool(np.all(self.constraints <= 0))
+
+    @property
+    def violated(self) -> tuple[str, ...]:
+        """Names (:data:`CONSTRAINTS`) of the constraints this configuration violates."""
+        return tuple(CONSTRAINTS[k] for k in np.flatnonzero(self.constraints > 0))
+
+    def __repr__(self) -> str:
+        state = "feasible" if self.feasible else "violates " + ",".join(
+            v.split("_")[0] for v in self.violated)
+        return (f"<Configuration target {self.target + 1}: ε={self.eps} n̄={self.n_bar} "
+                f"l_n̄={self.l_cut:.2f} cm ik={self.ik:.3f} cm, {state}>")
 
 
 @dataclass(frozen=True)
@@ -113,6 +136,46 @@ class Design:
         """The objective vector in SGRProblem's column order."""
         return np.array([self.objectives[k] for k in OBJECTIVES])
 
+    @property
+    def joint_distances(self) -> np.ndarray:
+        """(n,) cm: distance along the robot from the home base to joint j (joint 1 at the
+        base, joint j at the start of link j: l_1 + … + l_{j−1})."""
+        return np.concatenate([[0.0], np.cumsum(self.link_lengths[:-1])])
+
+    @property
+    def violations(self) -> tuple[str, ...]:
+        """One line per configuration that violates a constraint, e.g. ``"target 2: g7
+        collides"``; empty when the design is feasible."""
+        return tuple(
+            f"target {c.target + 1}: " + ", ".join(
+                f"{v.split('_')[0]} {CONSTRAINT_MEANINGS[v]}" for v in c.violated)
+            for c in self.configurations if not c.feasible)
+
+    def __repr__(self) -> str:
+        o = self.objectives
+        state = "feasible" if self.feasible else "INFEASIBLE"
+        return (f"<Design for {self.task.name}: {state}, {self.n_used_links} links "
+                f"({self.used_link_lengths.sum():.2f} cm), IK {o['IK']:.3f} cm | "
+                f"LtS {o['LtS']:.0f} | UND {o['UND']:.0f} % | LoS {o['LoS']:.0f} | "
+                f"LEN {o['LEN']:.2f} cm>")
+
+    def angle_lines(self, width: int = 88) -> list[str]:
+        """The joint angles (θx, θy) in degrees of every configuration, compactly: joints
+        1..ε of each target (the joints after ε stay straight), wrapped at ``width``."""
+        lines = ["  joint angles (θx, θy) deg, joints 1..ε; straight after ε:"]
+        for c in self.configurations:
+            head = f"    target {c.target + 1}:"
+            line = head
+            for j in range(min(c.eps, len(c.joint_angles))):
+                ax, ay = c.joint_angles[j]
+                item = f" {j + 1}({ax:.1f}, {ay:.1f})"
+                if len(line) + len(item) > width and line != head:
+                    lines.append(line)
+                    line = " " * len(head)
+                line += item
+            lines.append(line)
+        return lines
+
     def summary(self) -> str:
         """A short human-readable description (cm, degrees)."""
         o = self.objectives
@@ -134,6 +197,7 @@ class Design:
                    + ",".join(CONSTRAINTS[k].split("_")[0] for k in np.flatnonzero(
                        c.constraints > 0)))
             )
+        lines += self.angle_lines()
         return "\n".join(lines)
 
 

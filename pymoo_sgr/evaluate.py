@@ -14,7 +14,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
-from ._numba_cache import ensure_consistent_cache
+from ._numba_cache import ensure_consistent_cache, kernels_cached
 
 ensure_consistent_cache()
 
@@ -231,3 +231,10 @@ def evaluate_population(x: np.ndarray, src: np.ndarray, fixed: np.ndarray, scene
         _evaluate_kernel(x, src, fixed, scene, out)
     return Evaluation(F=out.F, penalty=out.penalty, g=out.g, und=out.und,
                       phenotype=out.phenotype, nodes=out.nodes if store_nodes else None)
+
+
+def kernels_ready(threads: int = 1) -> bool:
+    """False when the first evaluation with ``threads`` will compile the kernels (nothing
+    in numba's cache yet: the first run after installing, about 10–30 s); True otherwise."""
+    used = (_evaluate_kernel, _evaluate_kernel_parallel) if threads > 1 else (_evaluate_kernel,)
+    return kernels_cached(*used)

@@ -3,16 +3,18 @@
 The scalar primitives are numba kernels used by the batched evaluation; they are plain
 functions of floats so that objectives, constraints, plots and export share one source.
 Cylinders are rows ``(x, y, z_top, z_bottom, r)`` of an (|o|, 5) array, with
-z_top = z_base − height (z points down, SPEC §1).
+z_top = z_base − height (z points down).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
 from ._jit import kernel
+from .errors import SGRError
 from .task.model import Task
 
 #: Column layout of the obstacle array used by the kernels.
@@ -112,9 +114,35 @@ def segment_hits_any(ax, ay, az, bx, by, bz, cyls, reach):
 
 
 def approach_direction(orientation: tuple[float, float]) -> np.ndarray:
-    """Unit approach direction u = Rx(rx)·Ry(ry)·e_z for (rx, ry) in degrees (SPEC §1)."""
+    """Unit approach direction u = Rx(rx)·Ry(ry)·e_z for (rx, ry) in degrees: the
+    direction the robot's last link points when it arrives (z down; (0, 0) is straight
+    down)."""
     rx, ry = np.radians(orientation)
     return np.array([np.sin(ry), -np.sin(rx) * np.cos(ry), np.cos(rx) * np.cos(ry)])
+
+
+def orientation_from_direction(direction: Sequence[float]) -> tuple[float, float]:
+    """The orientation (rx, ry) in degrees whose approach direction
+    (:func:`approach_direction`) is ``direction``, any non-zero 3-vector (cm or unitless).
+
+    ry = asin(u_x) in [−90, 90], rx = atan2(−u_y, u_z) in (−180, 180]; straight along ±x
+    (ry = ±90) any rx gives the same direction and rx = 0 is returned. Examples, z down:
+    (0, 0, 1) straight down → (0, 0); (1, 0, 0) along +x → (0, 90); (0, 1, 0) along +y →
+    (−90, 0); (0, 0, −1) straight up → (180, 0).
+    """
+    d = np.asarray(direction, dtype=float)
+    if d.shape != (3,) or not np.all(np.isfinite(d)):
+        raise SGRError(f"direction: expected 3 finite numbers, got {direction!r}")
+    norm = float(np.linalg.norm(d))
+    if norm == 0.0:
+        raise SGRError("direction: the zero vector has no direction")
+    u = d / norm
+    ry = math.degrees(math.asin(min(1.0, max(-1.0, u[0]))))
+    horizontal = math.hypot(u[1], u[2])
+    rx = 0.0 if horizontal < 1e-12 else math.degrees(math.atan2(-u[1], u[2]))
+    if rx <= -180.0:
+        rx += 360.0  # (−180, 180]
+    return (0.0 if rx == 0.0 else rx, ry)  # no −0.0
 
 
 def point_in_cylinder(p: np.ndarray, cyl: np.ndarray) -> bool:

@@ -37,7 +37,8 @@ def optimized(tmp_path_factory):
 
 
 def test_optimize_writes_design_cutlist_log_and_picture(optimized):
-    for name in ("design.json", "cutlist.csv", "log.csv", "design.png"):
+    for name in ("design.json", "cutlist.csv", "build_sheet.csv", "drawing.svg", "log.csv",
+                 "design.png"):
         assert (optimized / name).stat().st_size > 0, name
     design = load_design(optimized / "design.json", verify=True)
     assert design.task == paper_task(1)
@@ -92,13 +93,13 @@ def test_optimize_other_algorithms(algorithm, tmp_path, capsys):
 
 
 def test_optimize_paper_setting_and_progress(tmp_path, capsys):
-    code, _, err = run(capsys, "optimize", "paper:1", "--setting", "47", "--pop", "10",
+    code, out, _ = run(capsys, "optimize", "paper:1", "--setting", "47", "--pop", "10",
                        "--gen", "4", "--out", str(tmp_path), "--display", "progress",
                        "--no-plot")
     assert code == 0
     meta = load_design(tmp_path / "design.json").meta
     assert (meta["setting_id"], meta["algorithm"]) == (47, "DE")
-    assert "gen 4/4" in err
+    assert "100%" in out  # pymoo's progress bar ran to the end
 
 
 def test_optimize_task_file_and_default_out_dir(tmp_path, capsys, monkeypatch):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -15,7 +16,7 @@ def test_quickstart_prints_a_design():
          "--quiet", "--task", "2"],
         capture_output=True, text=True, timeout=300, check=True)
     assert "Design for paper-task-2" in run.stdout
-    assert run.stdout.count("target ") == 4
+    assert len(re.findall(r"^  target \d+: ε=", run.stdout, re.MULTILINE)) == 4
     assert "links to manufacture" in run.stdout
 
 

@@ -146,7 +146,10 @@ def test_cutlist_matches_the_phenotype(which, request, tmp_path):
         np.testing.assert_allclose(col, seg, atol=1e-3)
     path = write_cutlist(d, tmp_path / "cut.csv")
     with path.open() as fh:
-        back = list(csv.DictReader(fh))
+        lines = fh.read().splitlines()
+    # an infeasible design's cut list opens with one comment line that says so
+    assert [ln.startswith("# INFEASIBLE") for ln in lines[:2]] == [not d.feasible, False]
+    back = list(csv.DictReader(ln for ln in lines if not ln.startswith("#")))
     assert len(back) == len(rows)
     assert float(back[-1]["length_cm"]) == rows[-1]["length_cm"]
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import importlib.util
 import json
+import re
 import sys
 from pathlib import Path
 
@@ -102,7 +103,7 @@ def test_design_draws_only_the_everted_links(which, run, random_design):
     n = design.task.n_links
     assert any(c.n_bar < n for c in design.configurations)  # there are folded links to hide
     fig = plot_design(design)
-    assert len(fig.axes) == 2
+    assert len(fig.axes) == 3  # isometric, top (x–y), side (x–z)
     for ax in fig.axes:
         for c in design.configurations:
             pts = _config_line(ax, c.target)
@@ -120,7 +121,8 @@ def test_design_axes_are_equal_scaled_with_z_down(run):
     assert len(fig.axes) == len(VIEWS)
     for ax, (view, (elev, azim)) in zip(fig.axes, VIEWS.items(), strict=True):
         (name,) = [t.get_text() for t in ax.texts if t.get_gid() == "view-name"]
-        assert name == view
+        plane = {"top": " (x–y)", "front": " (x–z)", "side": " (y–z)"}.get(view, "")
+        assert name == view + plane
         assert ax.zaxis_inverted() and ax.yaxis_inverted() and not ax.xaxis_inverted()
         lo, hi = np.array([ax.get_xlim(), ax.get_ylim(), ax.get_zlim()]).T
         assert hi[2] < lo[2]  # z limits run from the floor (bottom) up
@@ -157,6 +159,22 @@ def test_design_caption_and_legend(run, random_design):
     assert not random_design.feasible and "INFEASIBLE" in bad
 
 
+def test_design_numbers_every_everted_joint_at_its_node(run):
+    d = run["design"]
+    for ax in plot_design(d).axes:
+        for c in d.configurations:
+            labels = {t.get_gid(): t for t in ax.texts
+                      if str(t.get_gid()).startswith(f"joint-{c.target}-")}
+            assert sorted(labels) == sorted(f"joint-{c.target}-{j}"
+                                            for j in range(1, c.n_bar + 1))
+            for j in range(1, c.n_bar + 1):
+                t = labels[f"joint-{c.target}-{j}"]
+                assert t.get_text().strip() == str(j)
+                np.testing.assert_allclose(t.get_position_3d(), c.nodes[j - 1])
+    bare = plot_design(d, joint_numbers=False).axes[0]
+    assert not [t for t in bare.texts if str(t.get_gid()).startswith("joint-")]
+
+
 def test_design_scene_has_obstacles_targets_and_home(run):
     d = run["design"]
     ax = plot_design(d, views="iso").axes[0]
@@ -172,7 +190,7 @@ def test_design_scene_has_obstacles_targets_and_home(run):
 
 def test_design_into_a_given_figure(run):
     fig = Figure()
-    assert plot_design(run["design"], fig=fig) is fig and len(fig.axes) == 2
+    assert plot_design(run["design"], fig=fig) is fig and len(fig.axes) == 3
     with pytest.raises(PlotError, match="fig: expected an empty figure"):
         plot_design(run["design"], fig=fig)
 
@@ -205,7 +223,7 @@ def test_task_figure(k):
     for ax in fig.axes:
         assert ax.zaxis_inverted()
         texts = {t.get_gid(): t.get_text().strip() for t in ax.texts}
-        assert texts.pop("view-name") in VIEWS
+        assert texts.pop("view-name").split(" ")[0] in VIEWS
         assert texts == {f"label-{i}": f"T{i + 1}" for i in range(task.n_targets)}
         for i, t in enumerate(task.targets):
             (seg,) = _gid(ax, f"segment-{i}")
@@ -348,7 +366,10 @@ def test_html_view(run, tmp_path):
     path = tmp_path / "sub" / "design.html"
     html = design_html(d, path)
     assert path.read_text(encoding="utf-8") == html
-    assert "<html>" in html[:100] and "cdn.plot.ly" in html
+    assert "<html>" in html[:100]
+    # offline by default: plotly.js is in the file, nothing is loaded from the internet
+    assert not re.search(r"<script[^>]*\bsrc=", html) and len(html) > 1_000_000
+    assert "cdn.plot.ly" in design_html(d, include_plotlyjs="cdn")
     for c in d.configurations:
         assert html.count(f'"name":"configuration {c.target + 1}"') == 1
     task_only = scene_plotly(paper_task(3))

@@ -1,5 +1,6 @@
-"""``pymoo-sgr optimize TASK``: one optimisation run → design.json, cutlist.csv, design.png,
-log.csv in an output folder, and the design summary on stdout."""
+"""``pymoo-sgr optimize TASK``: one optimisation run → design.json, cutlist.csv,
+build_sheet.csv, drawing.svg, design.png, log.csv in an output folder, and the design
+summary on stdout."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import argparse
 import os
 import shlex
 import shutil
+import sys
 import tempfile
 import time
 from dataclasses import replace
@@ -14,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from pymoo_sgr.algorithms import ALGORITHMS
+from pymoo_sgr.cli._display import DISPLAYS, minimize_options
 from pymoo_sgr.cli._types import (
     non_negative_int,
     positive_int,
@@ -30,14 +33,15 @@ _ALGO_OPTIONS: dict[str, tuple[str, ...]] = {
     "centre": ("BBBC",),
     "elitist": ("PSO", "DE", "BBBC"),
 }
-_OUTPUTS = ("design.json", "cutlist.csv", "design.png", "log.csv", "design.html")
+_OUTPUTS = ("design.json", "cutlist.csv", "build_sheet.csv", "drawing.svg", "design.png",
+            "log.csv", "design.html")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``optimize`` sub-command."""
     p = sub.add_parser(
         "optimize", help="design a robot for a task (writes design.json, cutlist.csv, "
-        "design.png, log.csv)",
+        "build_sheet.csv, drawing.svg, design.png, log.csv)",
         description="Optimise a robot design for TASK (a task file or paper:1|2|3). With no "
         "options: the paper's GA (α = 0.5, dynamic mutation, μ+λ Rank Partitioning) at the "
         "paper's budget N = 500, G = 500 (about 10–20 s). Lengths in cm, angles in degrees.",
@@ -62,11 +66,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--threads", type=positive_int_or_auto, default="auto", metavar="K",
                    help="numba threads for the evaluation: an integer or 'auto' (one per "
                    "core, the default); results do not depend on it")
-    p.add_argument("--display", choices=("table", "progress", "none"), default="table",
-                   help="per-generation table (pymoo's verbose output), a progress bar, or "
-                   "nothing (default table)")
+    p.add_argument("--display", choices=DISPLAYS, default="auto",
+                   help="what to show while running: 'progress' (pymoo's progress bar), "
+                   "'lines' (the best design every G/10 generations), 'table' (pymoo's "
+                   "table, every generation) or 'none'; 'auto' (the default) is progress "
+                   "on a terminal, else lines")
     p.add_argument("--html", action="store_true",
-                   help="also write design.html, an interactive 3D view (needs plotly)")
+                   help="also write design.html, an interactive 3D view (needs plotly; "
+                   "plotly.js is embedded, so the file, about 5 MB, works offline)")
     p.add_argument("--no-plot", action="store_true", help="do not draw design.png")
     g = p.add_argument_group("GA")
     g.add_argument("--alpha", type=float, help="BLX-α (default 0.5)")
@@ -194,7 +201,8 @@ def run(args: argparse.Namespace) -> int:
     """
     from pymoo.optimize import minimize
 
-    from pymoo_sgr.export import save_design, write_cutlist
+    from pymoo_sgr.callbacks import ConvergenceCallback
+    from pymoo_sgr.export import save_design, write_build_sheet, write_cutlist, write_drawing
     from pymoo_sgr.problem import SGRProblem
     from pymoo_sgr.task import resolve_task
     from pymoo_sgr.versions import versions
@@ -203,16 +211,17 @@ def run(args: argparse.Namespace) -> int:
     task = resolve_task(args.task)
     algorithm, info = _algorithm(args)
     problem = SGRProblem(task, threads=args.threads)
+    _say_if_compiling(problem.threads)
     claimed = args.out is None
     out = args.out or _claim_default_dir(task.name, info["algorithm"], args.seed)
     out.parent.mkdir(parents=True, exist_ok=True)
     stage = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".partial", dir=out.parent))
     written: list[Path] = []
     try:
-        log = _log_callback(stage / "log.csv", args.gen, args.display == "progress")
+        log = ConvergenceCallback(stage / "log.csv", fmt="csv")
         t0 = time.perf_counter()
-        res = minimize(problem, algorithm, ("n_gen", args.gen), seed=args.seed,
-                       verbose=args.display == "table", callback=log)
+        res = minimize(problem, algorithm, ("n_gen", args.gen), seed=args.seed, callback=log,
+                       **minimize_options(args.display, algorithm, args.gen))
         wall = time.perf_counter() - t0
         argv = getattr(args, "argv", None)
         design = replace(problem.decode(res.X), meta={
@@ -223,6 +232,8 @@ def run(args: argparse.Namespace) -> int:
         })
         save_design(design, stage / "design.json")
         write_cutlist(design, stage / "cutlist.csv")
+        write_build_sheet(design, stage / "build_sheet.csv")
+        write_drawing(design, stage / "drawing.svg")
         if not args.no_plot:
             _plot(design, stage / "design.png")
         if args.html:
@@ -238,7 +249,19 @@ def run(args: argparse.Namespace) -> int:
     print(f"({args.gen} generations of {args.pop}, {info['algorithm']}, seed {args.seed}, "
           f"{wall:.1f} s)")
     print("wrote " + ", ".join(str(p) for p in written))
+    if not design.feasible:
+        print("pymoo-sgr optimize: warning: the design is INFEASIBLE (do not build it as is): "
+              + "; ".join(design.violations), file=sys.stderr)
     return 0
+
+
+def _say_if_compiling(threads: int) -> None:
+    """Tell the user what a long silence is: numba compiling the kernels (first run)."""
+    from pymoo_sgr.evaluate import kernels_ready
+
+    if not kernels_ready(threads):
+        print("pymoo-sgr optimize: compiling the kernels (first run only, about 10-30 s) ...",
+              file=sys.stderr, flush=True)
 
 
 def _plot(design: Any, path: Path) -> Path:
@@ -253,13 +276,3 @@ def _plot(design: Any, path: Path) -> Path:
     fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
     return path
-
-
-def _log_callback(path: Path, n_gen: int, progress: bool) -> Any:
-    from pymoo_sgr.callbacks import ConvergenceCallback
-
-    if not progress:
-        return ConvergenceCallback(path, fmt="csv")
-    from pymoo_sgr.cli._progress import ProgressLog
-
-    return ProgressLog(path, n_gen)

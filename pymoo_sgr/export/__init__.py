@@ -1,5 +1,12 @@
-"""Export of a Design: the design file (JSON, loads back) and the cut list (CSV)."""
+"""Export of a Design: the design file (JSON, loads back), the cut list and the build
+sheet (CSV), and the drawing of the body to cut (SVG)."""
 
+from .build_sheet import (
+    ANGLE_CONVENTION,
+    BUILD_SHEET_COLUMNS,
+    build_sheet_rows,
+    write_build_sheet,
+)
 from .cutlist import cutlist_rows, write_cutlist
 from .design_file import (
     DESIGN_SCHEMA_VERSION,
@@ -9,14 +16,22 @@ from .design_file import (
     load_design,
     save_design,
 )
+from .drawing import DrawingError, drawing_svg, write_drawing
 
 __all__ = [
+    "ANGLE_CONVENTION",
+    "BUILD_SHEET_COLUMNS",
     "DESIGN_SCHEMA_VERSION",
     "DesignFileError",
+    "DrawingError",
+    "build_sheet_rows",
     "cutlist_rows",
     "design_from_dict",
     "design_to_dict",
+    "drawing_svg",
     "load_design",
     "save_design",
+    "write_build_sheet",
     "write_cutlist",
+    "write_drawing",
 ]

@@ -22,21 +22,27 @@ def cutlist_rows(design: Design) -> list[dict[str, Any]]:
     before n̄, l_n̄ for link n̄ (the partially everted last link), 0 for folded links.
     """
     rows = []
-    joint = 0.0
+    joints = design.joint_distances
     for j, length in enumerate(design.used_link_lengths):
         row: dict[str, Any] = {"link": j + 1, "length_cm": round(float(length), 4),
-                               "joint_from_base_cm": round(joint, 4)}
+                               "joint_from_base_cm": round(float(joints[j]), 4)}
         for c in design.configurations:
             row[f"target{c.target + 1}_everted_cm"] = round(float(c.everted_lengths[j]), 4)
         rows.append(row)
-        joint += float(length)
     return rows
 
 
 def write_cutlist(design: Design, path: str | os.PathLike[str]) -> Path:
-    """Write :func:`cutlist_rows` as CSV (atomically) and return the path."""
+    """Write :func:`cutlist_rows` as CSV (atomically) and return the path.
+
+    An infeasible design's cut list starts with one comment line (``# INFEASIBLE ...``)
+    naming what it violates.
+    """
     rows = cutlist_rows(design)
     buf = io.StringIO()
+    if not design.feasible:
+        buf.write("# INFEASIBLE design - do not build it as is: "
+                  + "; ".join(design.violations) + "\n")
     writer = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
     writer.writeheader()
     writer.writerows(rows)

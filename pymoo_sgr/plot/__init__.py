@@ -5,7 +5,7 @@ save it as PNG, SVG or PDF with ``fig.savefig(path)``. Units: cm; z points down.
 """
 
 from .convergence import plot_convergence, read_log
-from .design import design_caption, plot_design
+from .design import design_caption, design_png, plot_design
 from .html import design_html, scene_plotly
 from .scene import VIEWS, PlotError, drawn_nodes, target_segments
 from .task import plot_task
@@ -15,6 +15,7 @@ __all__ = [
     "PlotError",
     "design_caption",
     "design_html",
+    "design_png",
     "drawn_nodes",
     "plot_convergence",
     "plot_design",

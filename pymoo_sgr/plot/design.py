@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 from collections.abc import Sequence
 
 from matplotlib.figure import Figure
@@ -19,14 +20,16 @@ def design_caption(design: Design) -> str:
             f"LoS {o['LoS']:.0f} | LEN {o['LEN']:.2f} cm")
 
 
-def plot_design(design: Design, *, views: Sequence[str] | str = ("iso", "top"),
+def plot_design(design: Design, *, views: Sequence[str] | str = ("iso", "top", "front"),
                 title: str | None = None, figsize: tuple[float, float] | None = None,
-                fig: Figure | None = None) -> Figure:
-    """The design in its task: one 3D view per name in ``views`` (see ``scene.VIEWS``).
+                fig: Figure | None = None, joint_numbers: bool = True) -> Figure:
+    """The design in its task: one 3D view per name in ``views`` (see ``scene.VIEWS``;
+    by default isometric, top (x–y) and side (x–z, ``"front"``)).
 
     Obstacles, targets (approach arrow, orientation segment), the home base and every
     configuration's everted links (nodes marked, folded links hidden, link n̄ at its
-    everted length l_n̄) in the target's colour; equal scaling, z down. The title is
+    everted length l_n̄) in the target's colour, each joint numbered (1 at the home base;
+    ``joint_numbers=False`` leaves the numbers out); equal scaling, z down. The title is
     ``title`` above the caption (objectives and feasibility). Returns the Figure (not
     registered with pyplot unless ``fig`` is a pyplot figure): save it with
     ``fig.savefig("design.png")`` (or .svg, .pdf).
@@ -36,4 +39,11 @@ def plot_design(design: Design, *, views: Sequence[str] | str = ("iso", "top"),
     caption = design_caption(design)
     return scene_figure(design.task, design.configurations, views=views,
                         title=f"{title}\n{caption}" if title else caption,
-                        figsize=figsize, fig=fig)
+                        figsize=figsize, fig=fig, joint_numbers=joint_numbers)
+
+
+def design_png(design: Design, dpi: int = 80) -> bytes:
+    """:func:`plot_design` as PNG bytes (the picture a notebook shows for a Design)."""
+    buf = io.BytesIO()
+    plot_design(design).savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
+    return buf.getvalue()

@@ -114,12 +114,12 @@ def scene_plotly(design_or_task: Design | Task) -> Any:
 
 
 def design_html(design_or_task: Design | Task, path: str | Path | None = None, *,
-                include_plotlyjs: str | bool = "cdn") -> str:
+                include_plotlyjs: str | bool = True) -> str:
     """A standalone HTML page with the interactive 3D scene; written to ``path`` if given.
 
-    ``include_plotlyjs="cdn"`` (default) loads plotly.js from its CDN when the page is
-    opened: the file stays small (tens of kB instead of about 4 MB per design) but needs a
-    network connection to display; pass ``True`` to embed plotly.js for offline viewing.
+    By default plotly.js is embedded (``include_plotlyjs=True``): the file, about 5 MB,
+    opens in any browser without a network connection. ``include_plotlyjs="cdn"`` keeps
+    it small (tens of kB) but loads plotly.js from the internet when the page is opened.
     Requires plotly (``pip install "pymoo-sgr[html]"``). Returns the HTML text.
     """
     fig = scene_plotly(design_or_task)

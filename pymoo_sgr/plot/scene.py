@@ -33,6 +33,8 @@ VIEWS: dict[str, tuple[float, float]] = {
 }
 #: The axis each flat view looks along (its ticks are hidden).
 _LINE_OF_SIGHT = {"top": "z", "front": "y", "side": "x"}
+#: The plane a flat view shows, written after its name in the picture.
+_PLANE = {"top": "x–y", "front": "x–z", "side": "y–z"}
 
 
 class PlotError(SGRError, ValueError):
@@ -119,7 +121,8 @@ def setup_axes(ax: Axes, bounds: np.ndarray, view: str = "iso") -> None:
             axis.set_label_text("")
         else:
             axis.set_label_text(f"{name} (cm{', down' if name == 'z' else ''})")
-    ax.text2D(0.0, 0.0, view, transform=ax.transAxes, fontsize="medium", va="bottom",
+    name = f"{view} ({_PLANE[view]})" if view in _PLANE else view
+    ax.text2D(0.0, 0.0, name, transform=ax.transAxes, fontsize="medium", va="bottom",
               gid="view-name")
 
 
@@ -190,22 +193,29 @@ def draw_floor(ax: Axes, task: Task, bounds: np.ndarray) -> None:
 
 
 def draw_configuration(ax: Axes, config: Configuration, *, color: str,
-                       label: str | None = None):
+                       label: str | None = None, joint_numbers: bool = False):
     """One configuration: its everted links as a polyline with the nodes marked.
 
     Folded links (after n̄) are not drawn; link n̄ ends at its everted length l_n̄.
-    Returns the Line3D (gid ``configuration-I``, I = the target index).
+    ``joint_numbers``: write each everted joint's number (1 at the home base) beside its
+    node (gid ``joint-I-J``, J 1-based). Returns the Line3D (gid ``configuration-I``,
+    I = the target index).
     """
-    xs, ys, zs = drawn_nodes(config).T
+    nodes = drawn_nodes(config)
+    xs, ys, zs = nodes.T
     (line,) = ax.plot(xs, ys, zs, "-o", color=color, linewidth=2.2, markersize=4,
                       markeredgecolor="black", markeredgewidth=0.4, label=label,
                       gid=f"configuration-{config.target}")
+    if joint_numbers:
+        for j, p in enumerate(nodes[:-1]):  # joints 1..n̄; the last node is the tip
+            ax.text(*p, f" {j + 1}", color=color, fontsize="x-small", va="bottom",
+                    gid=f"joint-{config.target}-{j + 1}")
     return line
 
 
 def draw_scene(ax: Axes, task: Task, configurations: Sequence[Configuration] = (), *,
                view: str = "iso", bounds: np.ndarray | None = None,
-               numbered: bool = True) -> list:
+               numbered: bool = True, joint_numbers: bool = False) -> list:
     """The whole scene in one 3D axes; returns the configurations' Line3D artists."""
     configurations = tuple(configurations)
     if bounds is None:
@@ -216,7 +226,8 @@ def draw_scene(ax: Axes, task: Task, configurations: Sequence[Configuration] = (
     draw_home(ax, task.home_base, arrow)
     draw_targets(ax, task, target_segments(task, configurations), arrow, numbered=numbered)
     lines = [draw_configuration(ax, c, color=_style.config_color(c.target),
-                                label=configuration_label(c)) for c in configurations]
+                                label=configuration_label(c), joint_numbers=joint_numbers)
+             for c in configurations]
     setup_axes(ax, bounds, view)
     return lines
 
@@ -235,7 +246,7 @@ def configuration_label(config: Configuration) -> str:
 def scene_figure(task: Task, configurations: Sequence[Configuration] = (), *,
                  views: Sequence[str] | str = ("iso", "top"), title: str | None = None,
                  figsize: tuple[float, float] | None = None, fig: Figure | None = None,
-                 numbered: bool = True) -> Figure:
+                 numbered: bool = True, joint_numbers: bool = False) -> Figure:
     """One 3D axes per view, side by side, sharing the bounds; a legend below them.
 
     ``fig``: draw into this (empty) figure, e.g. ``plt.figure()`` for an interactive
@@ -254,7 +265,8 @@ def scene_figure(task: Task, configurations: Sequence[Configuration] = (), *,
     bounds = scene_bounds(task, configurations)
     for k, view in enumerate(views):
         ax = fig.add_subplot(1, len(views), k + 1, projection="3d")
-        draw_scene(ax, task, configurations, view=view, bounds=bounds, numbered=numbered)
+        draw_scene(ax, task, configurations, view=view, bounds=bounds, numbered=numbered,
+                   joint_numbers=joint_numbers)
     fig.legend(handles=legend_handles(task, configurations), loc="outside lower center",
                ncols=min(3, len(task.targets) + 2), fontsize="small", frameon=False)
     if title:
