@@ -13,13 +13,24 @@ validation:
   anchors: warn
 nav:
   - Home: index.md
+  - Concepts: concepts.md
   - Quickstart: quickstart.md
+  - Tutorials (notebooks):
+      - Quickstart: notebooks/quickstart.ipynb
+      - Your own task: notebooks/custom_task.ipynb
+      - A small study: notebooks/small_study.ipynb
   - Task files: task_files.md
   - Rank Partitioning: rank_partitioning.md
   - Algorithms: algorithms.md
+  - For pymoo users: pymoo.md
   - Study: study.md
   - Command line: cli.md
   - API reference: api.md
+# the pictures are drawn by the package when the site builds (tools/docs_figures.py)
+hooks:
+  - tools/docs_figures.py
+exclude_docs: |
+  data/
 markdown_extensions:
   - toc:
       permalink: true
@@ -28,6 +39,13 @@ markdown_extensions:
   - fenced_code
 plugins:
   - search
+  # the tutorials are notebooks, executed when the site builds (a failing cell fails it)
+  - mkdocs-jupyter:
+      include: ["*.ipynb"]
+      execute: true
+      allow_errors: false
+      cache: false
+      include_source: true
   - mkdocstrings:
       default_handler: python
       handlers:

@@ -1,4 +1,4 @@
-"""Constraints g1..g9 per configuration (SPEC §7) and the static penalty (SPEC §8).
+"""Constraints g1..g9 per configuration and the static penalty.
 
 g1..g4: θε within the joint bounds (deg); g5: room for the gripper on a lone final link
 (cm); g6: no overshoot (flag); g7: collisions and z-limit violations (count, the
@@ -213,7 +213,7 @@ def penalty_terms(g):
     """Σ of the paper's static-penalty terms over the configurations of one individual.
 
     g: (|t|, 9) g1..g9 per target; term = ceil(g) for g1..g5 and g for g6..g9 (negative
-    values count as 0). The static penalty is R times this sum (SPEC §8).
+    values count as 0). The static penalty is R times this sum.
     """
     total = 0.0
     for k in range(g.shape[0]):

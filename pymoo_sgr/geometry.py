@@ -48,7 +48,7 @@ def _xy_clear(ax, ay, bx, by, r):
 
 @kernel
 def segment_hits_cylinder(ax, ay, az, bx, by, bz, cyls, k):
-    """True if segment a→b touches the vertical cylinder ``cyls[k]`` (SPEC §7).
+    """True if segment a→b touches the vertical cylinder ``cyls[k]``.
 
     The cylinder is given by the array and its row number, not as a row view (a view
     costs numba reference counting wherever that is on).
@@ -125,8 +125,9 @@ def orientation_from_direction(direction: Sequence[float]) -> tuple[float, float
     """The orientation (rx, ry) in degrees whose approach direction
     (:func:`approach_direction`) is ``direction``, any non-zero 3-vector (cm or unitless).
 
-    ry = asin(u_x) in [−90, 90], rx = atan2(−u_y, u_z) in (−180, 180]; straight along ±x
-    (ry = ±90) any rx gives the same direction and rx = 0 is returned. Examples, z down:
+    ry = asin(u_x) in [−90, 90], rx = atan2(−u_y, u_z) in (−180, 180], both rounded to
+    10 decimals; straight along ±x (ry = ±90) any rx gives the same direction and rx = 0
+    is returned. Examples, z down:
     (0, 0, 1) straight down → (0, 0); (1, 0, 0) along +x → (0, 90); (0, 1, 0) along +y →
     (−90, 0); (0, 0, −1) straight up → (180, 0).
     """
@@ -140,9 +141,10 @@ def orientation_from_direction(direction: Sequence[float]) -> tuple[float, float
     ry = math.degrees(math.asin(min(1.0, max(-1.0, u[0]))))
     horizontal = math.hypot(u[1], u[2])
     rx = 0.0 if horizontal < 1e-12 else math.degrees(math.atan2(-u[1], u[2]))
+    rx, ry = round(rx, 10), round(ry, 10)  # 45.0, not 44.99999999999999, in a task file
     if rx <= -180.0:
         rx += 360.0  # (−180, 180]
-    return (0.0 if rx == 0.0 else rx, ry)  # no −0.0
+    return (0.0 if rx == 0.0 else rx, 0.0 if ry == 0.0 else ry)  # no −0.0
 
 
 def point_in_cylinder(p: np.ndarray, cyl: np.ndarray) -> bool:
@@ -184,7 +186,7 @@ def first_contact(a: np.ndarray, b: np.ndarray, cyl: np.ndarray) -> float:
 
 
 def orientation_segments(task: Task) -> np.ndarray:
-    """Far ends b_i of the targets' orientation segments, shape (|t|, 3) (SPEC §4).
+    """Far ends b_i of the targets' orientation segments, shape (|t|, 3).
 
     An explicit ``segment_end`` is used as given. Otherwise b_i = t_i − L·u_i with
     L = (2/3)·max_k ‖t_k − p_h‖, moved to the first obstacle contact walking from t_i

@@ -1,4 +1,4 @@
-"""Forward kinematics and the re-aim at joint ε (SPEC §3 and §5.2), as numba kernels.
+"""Forward kinematics and the re-aim at joint ε, as numba kernels.
 
 Angles are in degrees at the interface. Their sines and cosines come from
 :func:`sincos_deg`, a kernel of our own (exact reduction in degrees, then fdlibm's
@@ -75,7 +75,7 @@ def sincos_deg_array(a, s, c):
 
 
 def rotation_xy(rx_deg: float, ry_deg: float) -> np.ndarray:
-    """Rx(rx)·Ry(ry) for angles in degrees (the frame of a joint, SPEC §1)."""
+    """Rx(rx)·Ry(ry) for angles in degrees (the frame of a joint)."""
     out = np.empty((3, 3))
     sa, ca = sincos_deg(float(rx_deg))
     sb, cb = sincos_deg(float(ry_deg))
@@ -99,7 +99,7 @@ def _rot_xy(sa, ca, sb, cb, out):
 
 @kernel
 def forward_kinematics(S, C, rx, ry, lens, p0, R0, P, R):
-    """Nodes and link frames of one configuration (SPEC §3).
+    """Nodes and link frames of one configuration.
 
     S, C: sines and cosines of joint angles (see :func:`sincos_deg`), whose rows rx and
     ry (n,) hold this configuration's θx and θy; lens: (n,) link lengths (cm); p0, R0:
@@ -128,7 +128,7 @@ def forward_kinematics(S, C, rx, ry, lens, p0, R0, P, R):
 
 @kernel
 def reaim(R, j, px, py, pz, tx, ty, tz):
-    """Joint angles (θx, θy) in degrees that point link ε from p_ε at the target (SPEC §5.2).
+    """Joint angles (θx, θy) in degrees that point link ε from p_ε at the target.
 
     R[j] = R_{ε−1} (frames as from ``forward_kinematics``); v = R_{ε−1}ᵀ·(t − p_ε);
     θx = −atan2(v_y, v_z), θy = atan2(v_x, √(v_y² + v_z²)); when |θx| + |θy| > 180 the

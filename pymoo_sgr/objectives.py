@@ -1,4 +1,4 @@
-"""The five objectives (SPEC §6), in Rank Partitioning priority order.
+"""The five objectives, in Rank Partitioning priority order.
 
 f1 IK: mean node–segment distance of node ε (cm); f2 LtS ("links to segment"):
 Σ (ε_i − 1); f3 UND: undulation as an integer percentage; f4 LoS ("links on segment"):
@@ -16,7 +16,7 @@ OBJECTIVES: tuple[str, ...] = ("IK", "LtS", "UND", "LoS", "LEN")
 #: The objectives whose values are whole numbers (link counts, the rounded percentage).
 COUNT_OBJECTIVES: tuple[str, ...] = ("LtS", "UND", "LoS")
 
-_SIGN_TOL = 1e-9  # rad: angle differences below this count as zero (SPEC §6)
+_SIGN_TOL = 1e-9  # rad: angle differences below this count as zero
 
 
 @kernel(inline="always")
@@ -30,13 +30,13 @@ def _sign_tol(x):
 
 @kernel
 def _turn_sign(px, py, qx, qy):
-    """sign, with the ±1e-9 rad dead band, of atan2(py, px) − atan2(qy, qx): the SPEC's
+    """sign, with the ±1e-9 rad dead band, of atan2(py, px) − atan2(qy, qx): the
     bending direction between the 2-D projections p and q of two consecutive links.
 
     Where the two directions are clearly apart (at least 1e-6 rad, or 90° and more) the
     sign of the difference follows from half-planes and the cross product, which is exact
     there; otherwise (nearly parallel, a zero component, tiny vectors) the two atan2 are
-    computed as the SPEC says. Same result either way, without most atan2 calls.
+    computed as written above. Same result either way, without most atan2 calls.
     """
     pp = px * px + py * py
     qq = qx * qx + qy * qy

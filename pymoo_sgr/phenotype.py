@@ -1,4 +1,4 @@
-"""Genotype → phenotype for one configuration (SPEC §5): ε, θε, n̄, l_n̄ and the nodes.
+"""Genotype → phenotype for one configuration: ε, θε, n̄, l_n̄ and the nodes.
 
 The paper's "dynamic genotype": ε is the node closest to the target's orientation
 segment, θε the joint angles that re-aim link ε at the target, n̄ the last (partially
@@ -51,7 +51,7 @@ def phenotype(P, R, lens, t, b, round_scale, Q, D, out):
     does (≤ 0: no rounding). Writes the phenotype nodes q_1..q_{n+1} into Q (n+1, 3)
     (folded links collapse onto the tip); D is (n+1,) scratch.
     ``out`` (8,) receives: ε, IK_i (distance of node ε), θx_ε, θy_ε, n̄, l_n̄,
-    shortfall (> 0 only if unreachable, SPEC §5.4), reached (1.0/0.0).
+    shortfall (> 0 only if unreachable), reached (1.0/0.0).
     """
     n = lens.shape[0]
     # 1. closest node to the segment (first index of the minimum, never the base)

@@ -33,9 +33,9 @@ def _threads(threads: int | str) -> int:
 
 
 class SGRProblem(Problem):
-    """The paper's 5-objective design problem (SPEC §2–8), evaluated a population at a time.
+    """The paper's 5-objective design problem, evaluated a population at a time.
 
-    Decision vector x (SPEC §2): for each target i in turn, the θx of its joints then
+    Decision vector x: for each target i in turn, the θx of its joints then
     their θy (degrees), then the n link lengths l_1..l_n shared by all configurations
     (cm). The fixed first-joint angles are left out of x by default
     (``fixed_in_x=False``: n_var = (2|t|+1)·n − 2|t|), because several pymoo operators
@@ -44,8 +44,8 @@ class SGRProblem(Problem):
 
     Objectives F (minimised, in Rank Partitioning priority order): IK (cm), LtS, UND (%),
     LoS, LEN (cm) — raw, without penalty. Constraints G (≤ 0 feasible): g1..g9 of every
-    target, target-major: ``G[:, 9*i + k - 1]`` is g_k of target i (SPEC §7).
-    Extra outputs: the static penalty ``sgr_penalty`` (N,) = R·Σ terms (SPEC §8), always
+    target, target-major: ``G[:, 9*i + k - 1]`` is g_k of target i.
+    Extra outputs: the static penalty ``sgr_penalty`` (N,) = R·Σ terms, always
     (the ranking reads it from each individual), and, only when asked for, the phenotype
     (:data:`PHENOTYPE_KEYS`): ``sgr_eps`` and ``sgr_n_bar`` (N, |t|) 1-based node/link
     numbers, ``sgr_theta_eps`` (N, |t|, 2) deg, ``sgr_l_cut`` (N, |t|) cm, ``sgr_reached``

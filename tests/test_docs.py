@@ -1,26 +1,19 @@
-"""The documentation cannot rot: its Python examples run, its printed outputs and the
-Rank Partitioning worked example match the code, every CLI option is documented, and the
-site builds without warnings.
+"""The documentation cannot rot: the Rank Partitioning worked example matches the code,
+every CLI option is documented, the site builds without warnings (the notebooks executed),
+and the pages' Python examples are collected.
 
-Conventions in ``docs/*.md`` (HTML comments, invisible on the site):
-
-* every ```` ```python ```` block runs, the blocks of one page in order in one namespace,
-  in a fresh temporary working directory; ``<!-- skip -->`` on the line before a block
-  leaves it out (for cluster or long examples only);
-* ``<!-- output -->`` before a fenced block: that block is exactly what the preceding
-  Python block prints (use it only for deterministic output);
-* ``<!-- worked-example -->`` before a table: the Rank Partitioning worked example, whose
-  ``rank`` column must be what ``rank_partitioning`` computes.
+The examples themselves run as tests through Sybil (``conftest.py`` at the repository
+root: every ```` ```python ```` block of ``docs/*.md``, one namespace per page, doctest
+blocks checked for their exact output). ``<!-- worked-example -->`` before a table marks
+the Rank Partitioning worked example, whose ``rank`` column must be what
+``rank_partitioning`` computes.
 """
 
 from __future__ import annotations
 
-import contextlib
-import io
 import re
 import subprocess
 import sys
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -28,86 +21,19 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
-PAGES = sorted(DOCS.glob("*.md"))
-_FENCE = re.compile(r"^(`{3,})\s*([\w+-]*)")
-_MARK = re.compile(r"^<!--\s*([\w-]+)\s*-->$")
-#: Files a page's examples read, written into its working directory first:
-#: page -> {file name: (language, index among the page's blocks of that language)}.
-PAGE_FILES = {"task_files.md": {"my_task.yaml": ("yaml", 0)}}
 
 
-@dataclass
-class Block:
-    lang: str
-    code: str
-    line: int  # 1-based line of the opening fence
-    mark: str | None  # the HTML-comment marker on the line before the fence, if any
+def test_sybil_collects_the_docs_examples():
+    # guards the collection in conftest.py: a broken parser would silently run nothing
+    from sybil import Sybil
+    from sybil.parsers.markdown import PythonCodeBlockParser
 
-
-def blocks(path: Path) -> list[Block]:
-    """The fenced code blocks of a Markdown page, in order."""
-    lines = path.read_text(encoding="utf-8").splitlines()
-    out: list[Block] = []
-    i = 0
-    while i < len(lines):
-        m = _FENCE.match(lines[i])
-        if not m:
-            i += 1
-            continue
-        fence, lang, start = m.group(1), m.group(2).lower(), i
-        prev = next((lines[k].strip() for k in range(i - 1, -1, -1) if lines[k].strip()), "")
-        mark = _MARK.match(prev)
-        i += 1
-        body: list[str] = []
-        while i < len(lines) and not lines[i].startswith(fence):
-            body.append(lines[i])
-            i += 1
-        if i == len(lines):
-            raise AssertionError(f"{path.name}:{start + 1}: unclosed code fence")
-        out.append(Block(lang, "\n".join(body) + "\n", start + 1, mark and mark.group(1)))
-        i += 1
-    return out
-
-
-#: The pages with Python examples.
-PY_PAGES = [p for p in PAGES if any(b.lang == "python" for b in blocks(p))]
-
-
-def test_docs_have_python_examples():
-    # guards the collection below: a broken parser would silently run nothing
-    counts = {p.name: sum(b.lang == "python" for b in blocks(p)) for p in PAGES}
-    for name in ("quickstart.md", "rank_partitioning.md", "algorithms.md"):
+    sybil = Sybil(parsers=[PythonCodeBlockParser()], patterns=["*.md"])
+    counts = {p.name: len(list(sybil.parse(p).examples())) for p in DOCS.glob("*.md")}
+    for name in ("quickstart.md", "rank_partitioning.md", "algorithms.md", "pymoo.md"):
         assert counts.get(name, 0) >= 2, counts
-
-
-@pytest.mark.parametrize("page", PY_PAGES, ids=lambda p: p.name)
-def test_python_examples_run(page, tmp_path, monkeypatch):
-    page_blocks = blocks(page)
-    code_blocks = [b for b in page_blocks if b.lang == "python" and b.mark != "skip"]
-    monkeypatch.setenv("MPLBACKEND", "Agg")
-    monkeypatch.chdir(tmp_path)
-    for name, (lang, k) in PAGE_FILES.get(page.name, {}).items():
-        (tmp_path / name).write_text([b for b in page_blocks if b.lang == lang][k].code)
-    ns: dict = {"__name__": f"docs_{page.stem}"}
-    printed: dict[int, str] = {}
-    for b in code_blocks:
-        buf = io.StringIO()
-        with contextlib.redirect_stdout(buf):
-            exec(compile(b.code, f"{page.name}:{b.line}", "exec"), ns)  # noqa: S102
-        printed[b.line] = buf.getvalue()
-    # every <!-- output --> block is what the Python block before it printed
-    last_python: Block | None = None
-    for b in page_blocks:
-        if b.mark == "output":
-            assert last_python is not None and last_python.line in printed, (
-                f"{page.name}:{b.line}: an output block needs a Python block that runs "
-                "before it")
-            got = printed[last_python.line].rstrip()
-            assert got == b.code.rstrip(), (
-                f"{page.name}:{b.line}: the documented output differs from what the code "
-                f"at line {last_python.line} prints:\n{got}")
-        elif b.lang == "python":
-            last_python = b
+    assert "Sybil(" in (ROOT / "conftest.py").read_text()
+    assert 'testpaths = ["tests", "docs"]' in (ROOT / "pyproject.toml").read_text()
 
 
 def _worked_example_table() -> list[dict[str, str]]:
@@ -178,5 +104,15 @@ def test_mkdocs_build_is_clean(tmp_path):
          "-d", str(tmp_path / "site")],
         cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr[-3000:]
-    assert "WARNING" not in run.stderr, run.stderr[-3000:]
-    assert (tmp_path / "site" / "index.html").exists()
+    # MkDocs' own warnings (a notebook kernel may log its own, which are not the site's)
+    assert not re.search(r"^WARNING\s+-", run.stderr, re.MULTILINE), run.stderr[-3000:]
+    site = tmp_path / "site"
+    assert (site / "index.html").exists()
+    # the notebooks were executed: their pictures are in the pages
+    for name, pictures in (("quickstart", 3), ("custom_task", 2), ("small_study", 2)):
+        page = (site / "notebooks" / name / "index.html").read_text(encoding="utf-8")
+        assert page.count("data:image/png") >= pictures, name
+    # and the package drew the other pages' pictures
+    for fig in ("task1_design.png", "task1_convergence.png", "paper_tasks.png",
+                "concepts.png", "task1_drawing.svg"):
+        assert (site / "figures" / fig).stat().st_size > 1000, fig

@@ -1,4 +1,4 @@
-"""Big Bang–Big Crunch under Rank Partitioning (SPEC §10)."""
+"""Big Bang–Big Crunch under Rank Partitioning."""
 
 from __future__ import annotations
 

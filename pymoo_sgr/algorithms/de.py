@@ -1,4 +1,4 @@
-"""Differential evolution with Rank Partitioning (SPEC §10): six variants, clipped mutants,
+"""Differential evolution with Rank Partitioning: six variants, clipped mutants,
 binomial crossover, no polynomial mutation."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The paper's genetic algorithm (SPEC §10) on pymoo's GA class."""
+"""The paper's genetic algorithm on pymoo's GA class."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Particle swarm optimisation with Rank Partitioning personal / global bests (SPEC §10)."""
+"""Particle swarm optimisation with Rank Partitioning personal / global bests."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The paper's 58 algorithm settings (SPEC §10) as buildable :class:`Setting` objects."""
+"""The paper's 58 algorithm settings as buildable :class:`Setting` objects."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The paper's genetic operators as pymoo operators (SPEC §10)."""
+"""The paper's genetic operators as pymoo operators."""
 
 from pymoo_sgr.operators.crossover import BLXAlphaCrossover
 from pymoo_sgr.operators.mutation import RandomResetMutation

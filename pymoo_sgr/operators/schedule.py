@@ -51,7 +51,7 @@ def max_generations(algorithm: Any) -> int | None:
 class LinearDecay:
     """A value that falls linearly from ``start`` to ``stop`` over the offspring generations.
 
-    The paper's dynamic mutation probability (SPEC §10): 1.0 for the first offspring
+    The paper's dynamic mutation probability: 1.0 for the first offspring
     generation, then lower by (start − stop)/G each generation, never below ``stop``,
     where G is the number of offspring generations (pymoo's ``n_max_gen − 1``: pymoo's
     generation 1 is the initial population). With G generations the last one gets

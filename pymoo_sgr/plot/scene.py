@@ -64,7 +64,7 @@ def drawn_nodes(config: Configuration) -> np.ndarray:
 
 def target_segments(task: Task,
                     configurations: Sequence[Configuration] | None = None) -> np.ndarray:
-    """Orientation segments (|t|, 2, 3) cm: rows (target, far end b_i) (SPEC §4).
+    """Orientation segments (|t|, 2, 3) cm: rows (target, far end b_i).
 
     Taken from the configurations of a design when given, else computed from the task with
     :func:`pymoo_sgr.geometry.orientation_segments` (the same function SGRProblem uses).

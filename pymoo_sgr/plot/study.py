@@ -1,4 +1,4 @@
-"""Study figures (SPEC §11): global-rank box plots and the critical-difference diagram.
+"""Study figures: global-rank box plots and the critical-difference diagram.
 
 matplotlib only, no pyplot state: every function builds and returns a
 :class:`matplotlib.figure.Figure` (save it with ``fig.savefig("x.png")``; works headless).

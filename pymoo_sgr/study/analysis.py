@@ -1,4 +1,4 @@
-"""Analyse a study directory (SPEC §11): global ranks, best designs, Friedman, shares.
+"""Analyse a study directory: global ranks, best designs, Friedman, shares.
 
 Every run's best design is ranked against all runs of the same task by Rank Partitioning
 (1 = best of the task). Designs whose Rank Partitioning sort keys are identical (the binned

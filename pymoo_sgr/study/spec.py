@@ -26,7 +26,7 @@ from .seeds import seed_from_hash, task_digest
 
 __all__ = [
     "PAPER_TASKS",
-    "SPEC_FIELDS",
+    "STUDY_FIELDS",
     "StudySpec",
     "StudySpecError",
     "StudyTask",
@@ -37,10 +37,10 @@ __all__ = [
 #: The paper's tasks, the default of a study.
 PAPER_TASKS = ("paper:1", "paper:2", "paper:3")
 #: Manifest fields that define a study (a resume needs all of them identical).
-SPEC_FIELDS = ("schema", "kind", "tasks", "settings", "runs", "pop_size", "n_gen", "root_seed")
+STUDY_FIELDS = ("schema", "kind", "tasks", "settings", "runs", "pop_size", "n_gen", "root_seed")
 MANIFEST_SCHEMA = 1
 MANIFEST_KIND = "pymoo_sgr.study"
-_PAPER_SPEC = re.compile(r"^\s*paper(?:\s*:\s*|-task-)(\S+?)\s*$", re.IGNORECASE)
+_PAPER_KEY = re.compile(r"^\s*paper(?:\s*:\s*|-task-)(\S+?)\s*$", re.IGNORECASE)
 _ALGORITHMS = ("GA", "PSO", "DE", "BBBC")
 
 
@@ -83,7 +83,7 @@ class StudyTask:
         """
         if isinstance(spec, StudyTask):
             return spec
-        m = _PAPER_SPEC.match(spec) if isinstance(spec, str) else None
+        m = _PAPER_KEY.match(spec) if isinstance(spec, str) else None
         if m:
             task = paper_task(spec)  # raises TaskError for an unknown number
             k = int(m.group(1))
@@ -340,10 +340,10 @@ def manifest_differences(existing: Mapping[str, Any], new: Mapping[str, Any]) ->
     compared. Returns one line per differing field, e.g. ``"runs: 50 in the manifest, 3
     now"``; empty if the studies are the same.
     """
-    a = json.loads(json.dumps({k: existing.get(k) for k in SPEC_FIELDS}))
-    b = json.loads(json.dumps({k: new.get(k) for k in SPEC_FIELDS}))
+    a = json.loads(json.dumps({k: existing.get(k) for k in STUDY_FIELDS}))
+    b = json.loads(json.dumps({k: new.get(k) for k in STUDY_FIELDS}))
     out: list[str] = []
-    for k in SPEC_FIELDS:
+    for k in STUDY_FIELDS:
         if k == "tasks" and isinstance(a[k], list) and isinstance(b[k], list):
             out += _task_differences(a[k], b[k])
         elif k == "settings" and isinstance(a[k], list) and isinstance(b[k], list):

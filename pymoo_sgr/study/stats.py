@@ -1,4 +1,4 @@
-"""Friedman's test and the Bonferroni–Dunn all-pairs procedure (SPEC §11, Demšar 2006).
+"""Friedman's test and the Bonferroni–Dunn all-pairs procedure (Demšar 2006).
 
 Pure numpy/scipy. Treatments (the study's settings) are the columns of a values matrix,
 blocks (the run indices) its rows. Within each block the treatments are ranked 1..k

@@ -1,5 +1,5 @@
 """Tasks: the model (targets, cylinder obstacles, home base, budget), the file schema,
-builders for walls / holes / boxes, and the paper's three tasks (SPEC §1, §4).
+builders for walls / holes / boxes, and the paper's three tasks.
 
 Units: cm and degrees everywhere; z points down (the paper's floor is z = 150).
 """

@@ -1,4 +1,4 @@
-"""Builders for compound obstacles: walls, walls with an opening, boxes (SPEC §1).
+"""Builders for compound obstacles: walls, walls with an opening, boxes.
 
 Every builder returns a tuple of vertical :class:`Cylinder` obstacles (cm; z points down,
 ``z_base`` is the floor-side end of each cylinder). Invalid arguments raise

@@ -1,4 +1,4 @@
-"""The task model (SPEC §1): targets, vertical cylinder obstacles, home base, link budget.
+"""The task model: targets, vertical cylinder obstacles, home base, link budget.
 
 All lengths are in cm and all angles in degrees. The world frame has its origin at the
 home base and **z pointing down** (the floor of the paper's tasks is the plane z = 150).
@@ -19,7 +19,7 @@ class Target:
     position: (x, y, z) in cm.
     orientation: approach orientation (rx, ry) in degrees; the final link should point
         along u = Rx(rx)·Ry(ry)·e_z when it arrives.
-    segment_end: optional far end b of the orientation segment (SPEC §4). The paper's
+    segment_end: optional far end b of the orientation segment. The paper's
         tasks carry the original implementation's own values; without it the segment is
         computed from the task (length 2/3 of the farthest target, cut at obstacles).
     """
@@ -59,7 +59,7 @@ class HomeBase:
 
 @dataclass(frozen=True)
 class Task:
-    """A design task (SPEC §1).
+    """A design task.
 
     n_links: the link budget n. length_bounds: [lmin, lmax] in cm. angle_bounds_x /
     angle_bounds_y: joint bounds [θmin, θmax] per bending axis in degrees.

@@ -1,7 +1,7 @@
 """The three tasks of the paper (arXiv 2501.00368), shipped as package data.
 
 The files ``data/paper_task_{1,2,3}.yaml`` hold exactly the geometry of the authors'
-implementation, including each target's ``segment_end`` (SPEC §4), bit-exact.
+implementation, including each target's ``segment_end``, bit-exact.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ __all__ = ["PAPER_TASK_IDS", "paper_task", "paper_tasks", "resolve_task"]
 
 #: The paper's task numbers.
 PAPER_TASK_IDS: tuple[int, ...] = (1, 2, 3)
-_SPEC = re.compile(r"^\s*(?:paper\s*:\s*|paper-task-)?(\d+)\s*$", re.IGNORECASE)
+_PAPER_KEY = re.compile(r"^\s*(?:paper\s*:\s*|paper-task-)?(\d+)\s*$", re.IGNORECASE)
 
 
 @functools.cache
@@ -37,7 +37,7 @@ def paper_task(k: int | str) -> Task:
     Task 1: two targets on pillars, three more pillars. Task 2: four targets on a desk,
     four pillars. Task 3: eight targets on eight pillars behind a wall of eight pillars.
     """
-    m = _SPEC.match(k) if isinstance(k, str) else None
+    m = _PAPER_KEY.match(k) if isinstance(k, str) else None
     num = int(m.group(1)) if m else k
     if isinstance(num, bool) or num not in PAPER_TASK_IDS:
         raise TaskError([f"paper task: expected one of {list(PAPER_TASK_IDS)} "

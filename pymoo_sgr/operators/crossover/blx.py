@@ -1,4 +1,4 @@
-"""BLX-α (blend) crossover (SPEC §10)."""
+"""BLX-α (blend) crossover."""
 
 from __future__ import annotations
 

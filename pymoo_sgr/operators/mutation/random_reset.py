@@ -1,4 +1,4 @@
-"""Whole-individual random mutation (the paper's "random" mutation, SPEC §10)."""
+"""Whole-individual random mutation (the paper's "random" mutation)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Tournament selection on Rank Partitioning rank (SPEC §10)."""
+"""Tournament selection on Rank Partitioning rank."""
 
 from __future__ import annotations
 

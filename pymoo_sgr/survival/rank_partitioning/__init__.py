@@ -1,4 +1,4 @@
-"""Rank Partitioning (SPEC §8–9): the pure ranking function, the :class:`Ranking` that
+"""Rank Partitioning: the pure ranking function, the :class:`Ranking` that
 algorithms ask which individual is better, its penalty modes, and a pymoo Survival."""
 
 from pymoo_sgr.survival.rank_partitioning.penalty import (

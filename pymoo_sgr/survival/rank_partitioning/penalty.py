@@ -1,4 +1,4 @@
-"""Constraint handling for the ranking (SPEC §8): the static penalty of a population and
+"""Constraint handling for the ranking: the static penalty of a population and
 the adaptive factor λ that the original multiplies it with."""
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ PENALTY_KEY = "sgr_penalty"
 
 
 def static_penalty(problem: Any, pop: Population, R: float | None = None) -> NDArray[np.float64]:
-    """The static penalty of each individual (SPEC §8).
+    """The static penalty of each individual.
 
     SGRProblem stores R·Σ terms as ``sgr_penalty`` (with the problem's own R); ``R`` given
     here rescales it to ``R / problem.R``. A third-party problem without ``sgr_penalty``
@@ -53,7 +53,7 @@ def _positive(name: str, v: Any, above: float = 0.0) -> float:
 
 @dataclass
 class AdaptivePenalty:
-    """The original's adaptive penalty factor λ (SPEC §8) and its state over a run.
+    """The original's adaptive penalty factor λ and its state over a run.
 
     f1' = IK + max(1, λ)·static penalty. λ starts at ``lambda0``; each generation the
     feasibility of its best individual joins a window of the last ``window`` bests (the

@@ -1,4 +1,4 @@
-"""The ranking: the one object that decides which individual is better (SPEC §8–9).
+"""The ranking: the one object that decides which individual is better.
 
 A :class:`Ranking` holds Rank Partitioning's settings (priority, bins), its penalty mode
 and, for the adaptive penalty, the factor λ it carries from one generation to the next.
@@ -120,7 +120,7 @@ class Ranking:
         return np.lexsort(K.T[::-1]) if len(K) else np.empty(0, dtype=np.intp)
 
     def ranks(self, problem: Any, pop: Population) -> NDArray[np.int_]:
-        """Each individual's 0-based rank (0 = best; the SPEC's rank is this + 1)."""
+        """Each individual's 0-based rank (0 = best; the paper's rank is this + 1)."""
         order = self.order(problem, pop)
         out = np.empty(len(pop), dtype=int)
         out[order] = np.arange(len(pop))

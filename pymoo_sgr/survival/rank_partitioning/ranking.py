@@ -1,4 +1,4 @@
-"""Rank Partitioning (SPEC §9): the pure ranking function and the pairwise comparison.
+"""Rank Partitioning: the pure ranking function and the pairwise comparison.
 
 The objective matrix ``F`` is in :class:`~pymoo_sgr.problem.SGRProblem`'s column order
 ``[IK, LtS, UND, LoS, LEN]``. A penalty, when given, is added to the IK column (f1' = f1 +
@@ -163,7 +163,7 @@ def rank_partitioning(
     F: (N, n_obj) objectives in SGRProblem's order; penalty: (N,) or scalar added to IK;
     cv: optional (N,) constraint violation used as the most significant key (pymoo's
     feasibility-first order; Rank Partitioning then orders rows with equal CV).
-    The SPEC's 1-based rank of row ``order[k]`` is ``k + 1``.
+    The paper's 1-based rank of row ``order[k]`` is ``k + 1``.
     """
     K = ranking_spec(priority, bins).keys(F, penalty, cv)
     if K.shape[0] == 0:

@@ -1,7 +1,7 @@
 # Task 2 of arXiv 2501.00368, transcribed from the authors' implementation
 # (github.com/ahmadalashtar/soft-robots-studio-3d, commit 3f16270).
 # Units: cm, degrees; z points down. Schema: docs/task_files.md.
-# segment_end: the original's own orientation-segment ends (SPEC §4), bit-exact.
+# segment_end: the original's own orientation-segment ends, bit-exact.
 version: 1
 name: paper-task-2
 description: four targets on a desk, four pillars in their way
