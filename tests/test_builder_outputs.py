@@ -225,3 +225,11 @@ def test_kernels_cached_sees_numbas_cache(tmp_path, monkeypatch):
     del __import__("sys").modules["fresh_kernel"]
     again = importlib.import_module("fresh_kernel")
     assert not again.f.signatures and kernels_cached(again.f) is True  # found on disk
+
+
+def test_html_from_the_command_line_works_offline(cli_run, tmp_path, capsys):
+    out, _, _ = cli_run
+    png = tmp_path / "d.png"
+    code, _, _ = run(capsys, "plot", str(out / "design.json"), "--out", str(png), "--html")
+    html = (tmp_path / "d.html").read_text(encoding="utf-8")
+    assert code == 0 and not re.search(r"<script[^>]*\bsrc=", html) and "plotly" in html

@@ -10,7 +10,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``plot`` sub-command."""
     p = sub.add_parser("plot", help="re-draw a saved design",
                        description="Draw DESIGN (a design.json written by `pymoo-sgr "
-                       "optimize`): isometric and top views. The image format follows the "
+                       "optimize`): isometric, top and side views. The image format follows the "
                        "suffix of --out (PNG, SVG, PDF).")
     p.add_argument("design", metavar="DESIGN", type=Path, help="design.json")
     p.add_argument("--out", "-o", type=Path,
@@ -18,7 +18,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--log", type=Path, help="also draw this convergence log (log.csv) to "
                    "<out>_convergence.<suffix> next to --out")
     p.add_argument("--html", action="store_true",
-                   help="also write an interactive 3D view (.html next to --out; needs plotly)")
+                   help="also write an interactive 3D view (.html next to --out; needs plotly; "
+                   "self-contained, works offline)")
     p.add_argument("--verify", action="store_true",
                    help="re-evaluate the design and fail if the file disagrees")
     p.set_defaults(func=run, _parser=p)
