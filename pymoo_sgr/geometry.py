@@ -138,8 +138,8 @@ def orientation_from_direction(direction: Sequence[float]) -> tuple[float, float
     if norm == 0.0:
         raise SGRError("direction: the zero vector has no direction")
     u = d / norm
-    ry = math.degrees(math.asin(min(1.0, max(-1.0, u[0]))))
-    horizontal = math.hypot(u[1], u[2])
+    horizontal = math.hypot(u[1], u[2])  # = cos ry
+    ry = math.degrees(math.atan2(u[0], horizontal))  # asin(u_x), well-conditioned near ±90°
     rx = 0.0 if horizontal < 1e-12 else math.degrees(math.atan2(-u[1], u[2]))
     rx, ry = round(rx, 10), round(ry, 10)  # 45.0, not 44.99999999999999, in a task file
     if rx <= -180.0:

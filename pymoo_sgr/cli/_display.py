@@ -8,6 +8,7 @@ import sys
 from typing import Any, TextIO
 
 from pymoo.util.display.display import Display
+from pymoo.util.display.progress import ProgressBar
 
 #: ``--display`` choices; ``auto``: ``progress`` on a terminal, else ``lines``.
 DISPLAYS = ("auto", "progress", "lines", "table", "none")
@@ -29,6 +30,20 @@ class EveryKDisplay(Display):
             super().update(algorithm, **kwargs)
 
 
+class BarDisplay(Display):
+    """pymoo's Display with pymoo's progress bar (what ``progress=True`` gives), started at
+    the first generation and drawn on ``stream`` (alive_progress would otherwise draw on
+    the stdout it found when it was imported)."""
+
+    def __init__(self, output: Any, stream: TextIO) -> None:
+        super().__init__(output)
+        self.progress = ProgressBar(start=False, file=stream)
+
+    def update(self, algorithm: Any, **kwargs: Any) -> None:
+        self.progress.start()
+        super().update(algorithm, **kwargs)
+
+
 def minimize_options(display: str, algorithm: Any, n_gen: int,
                      stream: TextIO | None = None) -> dict[str, Any]:
     """Keywords for :func:`pymoo.optimize.minimize` that show the run as ``display`` says
@@ -37,7 +52,8 @@ def minimize_options(display: str, algorithm: Any, n_gen: int,
         stream = sys.stdout if stream is None else stream
         display = "progress" if stream.isatty() else "lines"
     if display == "progress":
-        return {"progress": True}
+        return {"display": BarDisplay(algorithm.output, sys.stdout if stream is None
+                                      else stream)}
     if display == "table":
         return {"verbose": True}
     if display == "lines":
