@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -15,7 +16,7 @@ def test_quickstart_prints_a_design():
          "--quiet", "--task", "2"],
         capture_output=True, text=True, timeout=300, check=True)
     assert "Design for paper-task-2" in run.stdout
-    assert run.stdout.count("target ") == 4
+    assert len(re.findall(r"^  target \d+: ε=", run.stdout, re.MULTILINE)) == 4
     assert "links to manufacture" in run.stdout
 
 
@@ -77,11 +78,10 @@ def test_material_loss_example(tmp_path, capsys):
     assert "material lost in bends: on, body radius 2 cm" in printed
     design = load_design(out / "design.json", verify=True)
     assert design.task.body_radius == 2.0
-    with (out / "cutlist.csv").open() as fh:
-        rows = list(csv.DictReader(fh))
+    with (out / "cutlist.csv").open() as fh:  # an infeasible design's has a # line first
+        rows = list(csv.DictReader(ln for ln in fh if not ln.startswith("#")))
     assert rows and all(r["body_radius_cm"] == "2.0" for r in rows)
     assert (out / "design.png").stat().st_size > 0
-
 
 
 def test_plan_and_tolerance_example(tmp_path, capsys):

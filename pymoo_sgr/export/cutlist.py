@@ -27,12 +27,12 @@ def cutlist_rows(design: Design) -> list[dict[str, Any]]:
     length), and ``body_radius_cm``, the radius the lengths were computed for.
     """
     rows = []
-    joint = 0.0
+    joints = design.joint_distances
     radius = design.task.body_radius
     reach = design.effective_lengths if radius else None
     for j, length in enumerate(design.used_link_lengths):
         row: dict[str, Any] = {"link": j + 1, "length_cm": round(float(length), 4),
-                               "joint_from_base_cm": round(joint, 4)}
+                               "joint_from_base_cm": round(float(joints[j]), 4)}
         for c in design.configurations:
             row[f"target{c.target + 1}_everted_cm"] = round(float(c.everted_lengths[j]), 4)
         if reach is not None:
@@ -40,14 +40,20 @@ def cutlist_rows(design: Design) -> list[dict[str, Any]]:
                 row[f"target{c.target + 1}_reach_cm"] = round(float(reach[c.target, j]), 4)
             row["body_radius_cm"] = radius
         rows.append(row)
-        joint += float(length)
     return rows
 
 
 def write_cutlist(design: Design, path: str | os.PathLike[str]) -> Path:
-    """Write :func:`cutlist_rows` as CSV (atomically) and return the path."""
+    """Write :func:`cutlist_rows` as CSV (atomically) and return the path.
+
+    An infeasible design's cut list starts with one comment line (``# INFEASIBLE ...``)
+    naming what it violates.
+    """
     rows = cutlist_rows(design)
     buf = io.StringIO()
+    if not design.feasible:
+        buf.write("# INFEASIBLE design - do not build it as is: "
+                  + "; ".join(design.violations) + "\n")
     writer = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
     writer.writeheader()
     writer.writerows(rows)
