@@ -20,13 +20,19 @@ ensure_consistent_cache()
 
 __version__ = "0.1.0"
 
+from ._notebook import register_notebook_display  # noqa: E402
+
+register_notebook_display()  # a Design shows its picture in Jupyter (registered by name)
+
 #: public name -> the module that defines it
 _EXPORTS: dict[str, str] = {
     **dict.fromkeys(("BBBC", "DE", "GA", "PSO", "Setting", "paper_settings"), "algorithms"),
     "ConvergenceCallback": "callbacks",
     **dict.fromkeys(("CONSTRAINTS", "Configuration", "Design"), "design"),
     **dict.fromkeys(("SGRError", "TaskError"), "errors"),
-    **dict.fromkeys(("load_design", "save_design", "write_cutlist"), "export"),
+    **dict.fromkeys(("load_design", "save_design", "write_build_sheet", "write_cutlist",
+                     "write_drawing"), "export"),
+    **dict.fromkeys(("approach_direction", "orientation_from_direction"), "geometry"),
     "OBJECTIVES": "objectives",
     "SGROutput": "output",
     "VisitingPlan": "plan",
@@ -63,9 +69,11 @@ __all__ = [
     "Tolerance",
     "VisitingPlan",
     "__version__",
+    "approach_direction",
     "box_around",
     "load_design",
     "load_task",
+    "orientation_from_direction",
     "paper_settings",
     "paper_task",
     "rank_partitioning",
@@ -77,7 +85,9 @@ __all__ = [
     "validate_task",
     "wall",
     "wall_with_hole",
+    "write_build_sheet",
     "write_cutlist",
+    "write_drawing",
 ]
 
 
@@ -106,7 +116,14 @@ if TYPE_CHECKING:  # the names as static tools see them
     from .callbacks import ConvergenceCallback
     from .design import CONSTRAINTS, Configuration, Design
     from .errors import SGRError, TaskError
-    from .export import load_design, save_design, write_cutlist
+    from .export import (
+        load_design,
+        save_design,
+        write_build_sheet,
+        write_cutlist,
+        write_drawing,
+    )
+    from .geometry import approach_direction, orientation_from_direction
     from .objectives import OBJECTIVES
     from .output import SGROutput
     from .plan import VisitingPlan

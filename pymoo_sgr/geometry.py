@@ -3,17 +3,20 @@
 The scalar primitives are numba kernels used by the batched evaluation; they are plain
 functions of floats so that objectives, constraints, plots and export share one source.
 Cylinders are rows ``(x, y, z_top, z_bottom, r)`` of an (|o|, 5) array, with
-z_top = z_base − height (z points down, SPEC §1).
+z_top = z_base − height (z points down).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
 from ._jit import kernel
+from .errors import SGRError
 from .task.model import Task, in_closed_cylinder
+from .validation import Problems
 
 #: Column layout of the obstacle array used by the kernels.
 CYL_X, CYL_Y, CYL_ZTOP, CYL_ZBOT, CYL_R = range(5)
@@ -46,7 +49,7 @@ def _xy_clear(ax, ay, bx, by, r):
 
 @kernel
 def segment_hits_cylinder(ax, ay, az, bx, by, bz, cyls, k):
-    """True if segment a→b touches the vertical cylinder ``cyls[k]`` (SPEC §7).
+    """True if segment a→b touches the vertical cylinder ``cyls[k]``.
 
     The cylinder is given by the array and its row number, not as a row view (a view
     costs numba reference counting wherever that is on).
@@ -112,9 +115,36 @@ def segment_hits_any(ax, ay, az, bx, by, bz, cyls, reach):
 
 
 def approach_direction(orientation: tuple[float, float]) -> np.ndarray:
-    """Unit approach direction u = Rx(rx)·Ry(ry)·e_z for (rx, ry) in degrees (SPEC §1)."""
+    """Unit approach direction u = Rx(rx)·Ry(ry)·e_z for (rx, ry) in degrees: the
+    direction the robot's last link points when it arrives (z down; (0, 0) is straight
+    down)."""
     rx, ry = np.radians(orientation)
     return np.array([np.sin(ry), -np.sin(rx) * np.cos(ry), np.cos(rx) * np.cos(ry)])
+
+
+def orientation_from_direction(direction: Sequence[float]) -> tuple[float, float]:
+    """The orientation (rx, ry) in degrees whose approach direction
+    (:func:`approach_direction`) is ``direction``, any non-zero 3-vector (cm or unitless).
+
+    ry = asin(u_x) in [−90, 90], rx = atan2(−u_y, u_z) in (−180, 180], both rounded to
+    10 decimals; straight along ±x (ry = ±90) any rx gives the same direction and rx = 0
+    is returned. Examples, z down:
+    (0, 0, 1) straight down → (0, 0); (1, 0, 0) along +x → (0, 90); (0, 1, 0) along +y →
+    (−90, 0); (0, 0, −1) straight up → (180, 0).
+    """
+    d = np.array(Problems(lambda probs: SGRError(probs[0]), first=True).vector(
+        "direction", direction, 3))
+    norm = float(np.linalg.norm(d))
+    if norm == 0.0:
+        raise SGRError("direction: the zero vector has no direction")
+    u = d / norm
+    horizontal = math.hypot(u[1], u[2])  # = cos ry
+    ry = math.degrees(math.atan2(u[0], horizontal))  # asin(u_x), well-conditioned near ±90°
+    rx = 0.0 if horizontal < 1e-12 else math.degrees(math.atan2(-u[1], u[2]))
+    rx, ry = round(rx, 10), round(ry, 10)  # 45.0, not 44.99999999999999, in a task file
+    if rx <= -180.0:
+        rx += 360.0  # (−180, 180]
+    return (0.0 if rx == 0.0 else rx, 0.0 if ry == 0.0 else ry)  # no −0.0
 
 
 def point_in_cylinder(p: np.ndarray, cyl: np.ndarray) -> bool:
@@ -155,7 +185,7 @@ def first_contact(a: np.ndarray, b: np.ndarray, cyl: np.ndarray) -> float:
 
 
 def orientation_segments(task: Task) -> np.ndarray:
-    """Far ends b_i of the targets' orientation segments, shape (|t|, 3) (SPEC §4).
+    """Far ends b_i of the targets' orientation segments, shape (|t|, 3).
 
     An explicit ``segment_end`` is used as given. Otherwise b_i = t_i − L·u_i with
     L = (2/3)·max_k ‖t_k − p_h‖, moved to the first obstacle contact walking from t_i

@@ -1,4 +1,4 @@
-"""Genotype → phenotype for one configuration (SPEC §5): ε, θε, n̄, l_n̄ and the nodes.
+"""Genotype → phenotype for one configuration: ε, θε, n̄, l_n̄ and the nodes.
 
 The paper's "dynamic genotype": ε is the node closest to the target's orientation
 segment, θε the joint angles that re-aim link ε at the target, n̄ the last (partially
@@ -59,9 +59,9 @@ def phenotype(P, R, lens, fk_lens, radius, t, b, round_scale, Q, D, W, out):
     collapse onto the tip) and the effective everted lengths into W (n,): the distance
     each link spans as built (0 for folded links); D is (n+1,) scratch.
     ``out`` (8,) receives: ε, IK_i (distance of node ε), θx_ε, θy_ε, n̄, l_n̄ (material),
-    shortfall (> 0 only if unreachable, SPEC §5.4), reached (1.0/0.0).
+    shortfall (> 0 only if unreachable), reached (1.0/0.0).
 
-    With the loss model (radius > 0) every distance is effective (SPEC §12.1): fk_lens
+    With the loss model (radius > 0) every distance is effective: fk_lens
     holds the effective lengths of the genotype's bends (so nodes 1..ε are where the
     robot puts them); link ε, re-aimed, loses its material to the bend θε; links after ε
     run straight on (joint angles 0: effective = material). The growth walk subtracts

@@ -16,6 +16,7 @@ from .kinematics import rotation_xy
 from .objectives import OBJECTIVES
 from .options import RANGES
 from .survival.rank_partitioning.penalty import PENALTY_KEY
+from .survival.rank_partitioning.survival import check_mating
 from .task import Task, resolve_task, validate_task
 from .validation import MAX_ANGLE, Problems, is_integer, limit, limit_hint, show
 
@@ -59,9 +60,9 @@ def _options(R: Any, fixed_in_x: Any, round_decimals: Any, full_sweep_at_eps: An
 
 
 class SGRProblem(Problem):
-    """The paper's 5-objective design problem (SPEC §2–8), evaluated a population at a time.
+    """The paper's 5-objective design problem, evaluated a population at a time.
 
-    Decision vector x (SPEC §2): for each target i in turn, the θx of its joints then
+    Decision vector x: for each target i in turn, the θx of its joints then
     their θy (degrees), then the n link lengths l_1..l_n shared by all configurations
     (cm). The fixed first-joint angles are left out of x by default
     (``fixed_in_x=False``: n_var = (2|t|+1)·n − 2|t|), because several pymoo operators
@@ -70,8 +71,8 @@ class SGRProblem(Problem):
 
     Objectives F (minimised, in Rank Partitioning priority order): IK (cm), LtS, UND (%),
     LoS, LEN (cm) — raw, without penalty. Constraints G (≤ 0 feasible): g1..g9 of every
-    target, target-major: ``G[:, 9*i + k - 1]`` is g_k of target i (SPEC §7).
-    Extra outputs: the static penalty ``sgr_penalty`` (N,) = R·Σ terms (SPEC §8), always
+    target, target-major: ``G[:, 9*i + k - 1]`` is g_k of target i.
+    Extra outputs: the static penalty ``sgr_penalty`` (N,) = R·Σ terms, always
     (the ranking reads it from each individual), and, only when asked for, the phenotype
     (:data:`PHENOTYPE_KEYS`): ``sgr_eps`` and ``sgr_n_bar`` (N, |t|) 1-based node/link
     numbers, ``sgr_theta_eps`` (N, |t|, 2) deg, ``sgr_l_cut`` (N, |t|) cm, ``sgr_reached``
@@ -154,6 +155,7 @@ class SGRProblem(Problem):
         self._src_x = np.full(lo.shape, -1, dtype=np.int64)
         self._src_x[self._in_x] = np.arange(int(self._in_x.sum()))
         self._src_psi = np.arange(lo.size, dtype=np.int64).reshape(lo.shape)
+        kwargs.setdefault("requires_kwargs", True)  # pymoo then hands _evaluate the algorithm
         super().__init__(
             n_var=int(self._in_x.sum()),
             n_obj=len(OBJECTIVES),
@@ -278,9 +280,13 @@ class SGRProblem(Problem):
                 "round_decimals": self.round_decimals,
                 "full_sweep_at_eps": self.full_sweep_at_eps, "sweep_step": self.sweep_step}
 
-    def _evaluate(self, x: np.ndarray, out: dict, *args: Any, **kwargs: Any) -> None:
+    def _evaluate(self, x: np.ndarray, out: dict, *args: Any, algorithm: Any = None,
+                  **kwargs: Any) -> None:
         """F, G and the static penalty always; the phenotype outputs only when asked for
-        (pymoo hands ``_evaluate`` an ``out`` keyed by what was requested)."""
+        (pymoo hands ``_evaluate`` an ``out`` keyed by what was requested). An algorithm
+        whose mating cannot compare five objectives is stopped here, before any work
+        (see :func:`~pymoo_sgr.survival.rank_partitioning.check_mating`)."""
+        check_mating(algorithm)
         ev = self.evaluation(x)
         out["F"], out["G"], out[PENALTY_KEY] = ev.F, ev.G, ev.penalty
         for key, value in zip(PHENOTYPE_KEYS, (ev.eps, ev.nbar, ev.theta_eps, ev.l_cut,

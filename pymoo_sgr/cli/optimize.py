@@ -1,5 +1,6 @@
-"""``pymoo-sgr optimize TASK``: one optimisation run → design.json, cutlist.csv, design.png,
-log.csv in an output folder, and the design summary on stdout."""
+"""``pymoo-sgr optimize TASK``: one optimisation run → design.json, cutlist.csv,
+build_sheet.csv, drawing.svg, design.png, log.csv in an output folder, and the design
+summary on stdout."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ import glob
 import os
 import shlex
 import shutil
+import sys
 import tempfile
 import time
 from collections.abc import Iterator
@@ -17,6 +19,7 @@ from pathlib import Path
 from typing import IO, Any
 
 from pymoo_sgr.algorithms import ALGORITHMS
+from pymoo_sgr.cli._display import DISPLAYS, minimize_options
 from pymoo_sgr.cli._types import (
     bounded_int,
     non_negative_int,
@@ -35,7 +38,8 @@ _ALGO_OPTIONS: dict[str, tuple[str, ...]] = {
     "centre": ("BBBC",),
     "elitist": ("PSO", "DE", "BBBC"),
 }
-_OUTPUTS = ("design.json", "cutlist.csv", "design.png", "log.csv", "design.html")
+_OUTPUTS = ("design.json", "cutlist.csv", "build_sheet.csv", "drawing.svg", "design.png",
+            "log.csv", "design.html")
 #: The order in which finished files replace the old ones: the design file last, so a
 #: design.json is never newer than the files made from it.
 _PUBLISH_ORDER = (*_OUTPUTS[1:], _OUTPUTS[0])
@@ -45,12 +49,11 @@ _STAGE_SUFFIX, _STAGE_LOCK = ".partial", ".lock"
 _STAGE_GRACE = 3600.0
 
 
-
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``optimize`` sub-command."""
     p = sub.add_parser(
         "optimize", help="design a robot for a task (writes design.json, cutlist.csv, "
-        "design.png, log.csv)",
+        "build_sheet.csv, drawing.svg, design.png, log.csv)",
         description="Optimise a robot design for TASK (a task file or paper:1|2|3). With no "
         "options: the paper's GA (α = 0.5, dynamic mutation, μ+λ Rank Partitioning) at the "
         "paper's budget N = 500, G = 500 (about 10–20 s). Lengths in cm, angles in degrees.",
@@ -75,11 +78,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--threads", type=positive_int_or_auto, default="auto", metavar="K",
                    help="numba threads for the evaluation: an integer or 'auto' (one per "
                    "core, the default); results do not depend on it")
-    p.add_argument("--display", choices=("table", "progress", "none"), default="table",
-                   help="per-generation table (pymoo's verbose output), a progress bar, or "
-                   "nothing (default table)")
+    p.add_argument("--display", choices=DISPLAYS, default="auto",
+                   help="what to show while running: 'progress' (pymoo's progress bar), "
+                   "'lines' (the best design every G/10 generations), 'table' (pymoo's "
+                   "table, every generation) or 'none'; 'auto' (the default) is progress "
+                   "on a terminal, else lines")
     p.add_argument("--html", action="store_true",
-                   help="also write design.html, an interactive 3D view (needs plotly)")
+                   help="also write design.html, an interactive 3D view (needs plotly; "
+                   "plotly.js is embedded, so the file, about 5 MB, works offline)")
     p.add_argument("--no-plot", action="store_true", help="do not draw design.png")
     g = p.add_argument_group("GA")
     g.add_argument("--alpha", type=float,
@@ -268,7 +274,8 @@ def run(args: argparse.Namespace) -> int:
     """
     from pymoo.optimize import minimize
 
-    from pymoo_sgr.export import save_design, write_cutlist
+    from pymoo_sgr.callbacks import ConvergenceCallback
+    from pymoo_sgr.export import save_design, write_build_sheet, write_cutlist, write_drawing
     from pymoo_sgr.problem import SGRProblem
     from pymoo_sgr.task import resolve_task
     from pymoo_sgr.versions import versions
@@ -281,16 +288,17 @@ def run(args: argparse.Namespace) -> int:
         args._parser.error(f"--pop {args.pop}: a population of {args.pop} × {problem.n_var} "
                            f"genes is more than {limit('pop_genes')} "
                            f"({limit_hint('pop_genes')})")
+    _say_if_compiling(problem.threads)
     claimed = args.out is None
     out = args.out or _claim_default_dir(task.name, info["algorithm"], args.seed)
     out.parent.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
     try:
         with _staging(out) as stage:
-            log = _log_callback(stage / "log.csv", args.gen, args.display == "progress")
+            log = ConvergenceCallback(stage / "log.csv", fmt="csv")
             t0 = time.perf_counter()
             res = minimize(problem, algorithm, ("n_gen", args.gen), seed=args.seed,
-                           verbose=args.display == "table", callback=log)
+                           callback=log, **minimize_options(args.display, algorithm, args.gen))
             wall = time.perf_counter() - t0
             argv = getattr(args, "argv", None)
             design = replace(problem.decode(res.X), meta={
@@ -302,6 +310,8 @@ def run(args: argparse.Namespace) -> int:
             summary, plan = design.summary(), design.visiting_plan()  # before publishing
             save_design(design, stage / "design.json")
             write_cutlist(design, stage / "cutlist.csv")
+            write_build_sheet(design, stage / "build_sheet.csv")
+            write_drawing(design, stage / "drawing.svg")
             if not args.no_plot:
                 _plot(design, stage / "design.png")
             if args.html:
@@ -317,7 +327,19 @@ def run(args: argparse.Namespace) -> int:
     print(f"({args.gen} generations of {args.pop}, {info['algorithm']}, seed {args.seed}, "
           f"{wall:.1f} s)")
     print(escape("wrote " + ", ".join(str(p) for p in written)))
+    if not design.feasible:
+        print("pymoo-sgr optimize: warning: the design is INFEASIBLE (do not build it as is): "
+              + "; ".join(design.violations), file=sys.stderr)
     return 0
+
+
+def _say_if_compiling(threads: int) -> None:
+    """Tell the user what a long silence is: numba compiling the kernels (first run)."""
+    from pymoo_sgr.evaluate import kernels_ready
+
+    if not kernels_ready(threads):
+        print("pymoo-sgr optimize: compiling the kernels (first run only, about 10-30 s) ...",
+              file=sys.stderr, flush=True)
 
 
 def _plot(design: Any, path: Path) -> Path:
@@ -332,13 +354,3 @@ def _plot(design: Any, path: Path) -> Path:
     fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
     return path
-
-
-def _log_callback(path: Path, n_gen: int, progress: bool) -> Any:
-    from pymoo_sgr.callbacks import ConvergenceCallback
-
-    if not progress:
-        return ConvergenceCallback(path, fmt="csv")
-    from pymoo_sgr.cli._progress import ProgressLog
-
-    return ProgressLog(path, n_gen)
