@@ -3,55 +3,47 @@
 A task (targets with approach directions, cylinder obstacles, a link budget and joint
 limits) becomes a 5-objective pymoo Problem ranked lexicographically by Rank
 Partitioning (arXiv 2501.00368). Units: cm and degrees; z points down.
+
+The public names below are imported when first used (PEP 562), so that ``import
+pymoo_sgr`` — and the ``pymoo-sgr`` command, which starts by importing the package — is
+quick, and a Ctrl-C during the start of the command reaches the command's own handler.
 """
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
 
 from ._numba_cache import ensure_consistent_cache
 
 ensure_consistent_cache()
 
-from .algorithms import BBBC, DE, GA, PSO, Setting, paper_settings  # noqa: E402
-from .callbacks import ConvergenceCallback  # noqa: E402
-from .design import CONSTRAINTS, Configuration, Design  # noqa: E402
-from .errors import SGRError, TaskError  # noqa: E402
-from .export import (  # noqa: E402
-    load_design,
-    save_design,
-    write_build_sheet,
-    write_cutlist,
-    write_drawing,
-)
-from .geometry import approach_direction, orientation_from_direction  # noqa: E402
-from .objectives import OBJECTIVES  # noqa: E402
-from .output import SGROutput  # noqa: E402
-from .plan import VisitingPlan  # noqa: E402
-from .problem import SGRProblem  # noqa: E402
-from .robustness import Tolerance, tolerance  # noqa: E402
-from .survival.rank_partitioning import (  # noqa: E402
-    Ranking,
-    RankPartitioning,
-    rank_partitioning,
-    rank_partitioning_better,
-)
-from .task import (  # noqa: E402
-    Cylinder,
-    HomeBase,
-    Target,
-    Task,
-    box_around,
-    load_task,
-    paper_task,
-    resolve_task,
-    save_task,
-    validate_task,
-    wall,
-    wall_with_hole,
-)
-
 __version__ = "0.1.0"
 
 from ._notebook import register_notebook_display  # noqa: E402
 
-register_notebook_display()
+register_notebook_display()  # a Design shows its picture in Jupyter (registered by name)
+
+#: public name -> the module that defines it
+_EXPORTS: dict[str, str] = {
+    **dict.fromkeys(("BBBC", "DE", "GA", "PSO", "Setting", "paper_settings"), "algorithms"),
+    "ConvergenceCallback": "callbacks",
+    **dict.fromkeys(("CONSTRAINTS", "Configuration", "Design"), "design"),
+    **dict.fromkeys(("SGRError", "TaskError"), "errors"),
+    **dict.fromkeys(("load_design", "save_design", "write_build_sheet", "write_cutlist",
+                     "write_drawing"), "export"),
+    **dict.fromkeys(("approach_direction", "orientation_from_direction"), "geometry"),
+    "OBJECTIVES": "objectives",
+    "SGROutput": "output",
+    "VisitingPlan": "plan",
+    "SGRProblem": "problem",
+    **dict.fromkeys(("Tolerance", "tolerance"), "robustness"),
+    **dict.fromkeys(("Ranking", "RankPartitioning", "rank_partitioning",
+                     "rank_partitioning_better"), "survival.rank_partitioning"),
+    **dict.fromkeys(("Cylinder", "HomeBase", "Target", "Task", "box_around", "load_task",
+                     "paper_task", "resolve_task", "save_task", "validate_task", "wall",
+                     "wall_with_hole"), "task"),
+}
 
 __all__ = [
     "CONSTRAINTS",
@@ -97,3 +89,63 @@ __all__ = [
     "write_cutlist",
     "write_drawing",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """Import a public name (or a submodule, e.g. ``pymoo_sgr.problem``) on first use."""
+    if name in _EXPORTS:
+        value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    if name.startswith("__"):
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    try:
+        return importlib.import_module(f".{name}", __name__)
+    except ModuleNotFoundError as exc:
+        if exc.name != f"{__name__}.{name}":
+            raise
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_EXPORTS})
+
+
+if TYPE_CHECKING:  # the names as static tools see them
+    from .algorithms import BBBC, DE, GA, PSO, Setting, paper_settings
+    from .callbacks import ConvergenceCallback
+    from .design import CONSTRAINTS, Configuration, Design
+    from .errors import SGRError, TaskError
+    from .export import (
+        load_design,
+        save_design,
+        write_build_sheet,
+        write_cutlist,
+        write_drawing,
+    )
+    from .geometry import approach_direction, orientation_from_direction
+    from .objectives import OBJECTIVES
+    from .output import SGROutput
+    from .plan import VisitingPlan
+    from .problem import SGRProblem
+    from .robustness import Tolerance, tolerance
+    from .survival.rank_partitioning import (
+        Ranking,
+        RankPartitioning,
+        rank_partitioning,
+        rank_partitioning_better,
+    )
+    from .task import (
+        Cylinder,
+        HomeBase,
+        Target,
+        Task,
+        box_around,
+        load_task,
+        paper_task,
+        resolve_task,
+        save_task,
+        validate_task,
+        wall,
+        wall_with_hole,
+    )

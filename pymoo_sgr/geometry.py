@@ -15,7 +15,8 @@ import numpy as np
 
 from ._jit import kernel
 from .errors import SGRError
-from .task.model import Task
+from .task.model import Task, in_closed_cylinder
+from .validation import Problems
 
 #: Column layout of the obstacle array used by the kernels.
 CYL_X, CYL_Y, CYL_ZTOP, CYL_ZBOT, CYL_R = range(5)
@@ -131,9 +132,8 @@ def orientation_from_direction(direction: Sequence[float]) -> tuple[float, float
     (0, 0, 1) straight down → (0, 0); (1, 0, 0) along +x → (0, 90); (0, 1, 0) along +y →
     (−90, 0); (0, 0, −1) straight up → (180, 0).
     """
-    d = np.asarray(direction, dtype=float)
-    if d.shape != (3,) or not np.all(np.isfinite(d)):
-        raise SGRError(f"direction: expected 3 finite numbers, got {direction!r}")
+    d = np.array(Problems(lambda probs: SGRError(probs[0]), first=True).vector(
+        "direction", direction, 3))
     norm = float(np.linalg.norm(d))
     if norm == 0.0:
         raise SGRError("direction: the zero vector has no direction")
@@ -148,11 +148,10 @@ def orientation_from_direction(direction: Sequence[float]) -> tuple[float, float
 
 
 def point_in_cylinder(p: np.ndarray, cyl: np.ndarray) -> bool:
-    """True if point p lies in the closed cylinder row ``cyl``."""
-    dx, dy = p[0] - cyl[CYL_X], p[1] - cyl[CYL_Y]
-    return bool(
-        dx * dx + dy * dy <= cyl[CYL_R] ** 2 and cyl[CYL_ZTOP] <= p[2] <= cyl[CYL_ZBOT]
-    )
+    """True if point p lies in the closed cylinder row ``cyl`` (the task model's rule,
+    :func:`~pymoo_sgr.task.model.in_closed_cylinder`, which the task validation uses)."""
+    return in_closed_cylinder(p, cyl[CYL_X], cyl[CYL_Y], cyl[CYL_ZTOP], cyl[CYL_ZBOT],
+                              cyl[CYL_R])
 
 
 def first_contact(a: np.ndarray, b: np.ndarray, cyl: np.ndarray) -> float:

@@ -30,7 +30,6 @@ same seed gives the same samples, and a longer run starts with the samples of a 
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -44,6 +43,7 @@ from .kinematics import forward_kinematics, sincos_deg_array
 from .material_loss import effective_lengths_row
 from .phenotype import segment_distances
 from .problem import SGRProblem
+from .validation import Problems, is_real, show
 
 #: The defaults of :func:`tolerance` (cm, degrees), shared with the command line.
 DEFAULT_SAMPLES = 10_000
@@ -128,20 +128,22 @@ class Tolerance:
     __str__ = summary
 
 
+def _checks() -> Problems:
+    return Problems(lambda probs: ToleranceError(probs[0]), first=True)
+
+
 def _non_negative(v: Any, name: str) -> float:
-    if isinstance(v, bool) or not isinstance(v, int | float | np.integer | np.floating):
-        raise ToleranceError(f"{name}: expected a number, got {type(v).__name__} {v!r}")
-    if not math.isfinite(v) or v < 0:
-        raise ToleranceError(f"{name}: expected a finite number >= 0, got {v!r}")
-    return float(v)
+    p = _checks()
+    if not is_real(v):
+        p.add(name, f"expected a number, got {type(v).__name__} {show(v)}")
+    got = p.number(name, v, what="a finite number >= 0")
+    if got is not None and got < 0:
+        p.add(name, f"expected a finite number >= 0, got {show(v)}")
+    return got  # type: ignore[return-value]
 
 
-def _integer(v: Any, name: str, minimum: int) -> int:
-    if isinstance(v, bool) or not isinstance(v, int | np.integer):
-        raise ToleranceError(f"{name}: expected an integer, got {type(v).__name__} {v!r}")
-    if v < minimum:
-        raise ToleranceError(f"{name}: expected an integer >= {minimum}, got {v!r}")
-    return int(v)
+def _integer(v: Any, name: str, minimum: int, maximum: str | None = None) -> int:
+    return _checks().integer(name, v, minimum, maximum)  # type: ignore[return-value]
 
 
 @njit(cache=True, nogil=True)
@@ -234,7 +236,7 @@ def tolerance(design: Design, samples: int = DEFAULT_SAMPLES,
     if not isinstance(design, Design):
         raise ToleranceError(f"design: expected a pymoo_sgr Design, got "
                              f"{type(design).__name__}")
-    samples = _integer(samples, "samples", 1)
+    samples = _integer(samples, "samples", 1, "samples")
     sigma_length = _non_negative(sigma_length, "sigma_length")
     sigma_angle = _non_negative(sigma_angle, "sigma_angle")
     tau = _non_negative(tau, "tau")

@@ -13,6 +13,7 @@ from pymoo.core.population import Population
 from pymoo.core.result import Result
 from pymoo.operators.sampling.rnd import FloatRandomSampling
 
+from pymoo_sgr.options import check_options
 from pymoo_sgr.output import SGROutput
 from pymoo_sgr.survival.rank_partitioning import Ranking, RankPartitioning
 
@@ -88,12 +89,9 @@ class RankedAlgorithm(RankedMixin, Algorithm):
         ranking: Ranking | None = None,
         **kwargs: Any,
     ) -> None:
+        check_options(pop_size=pop_size, elitist=elitist)
         kwargs.setdefault("return_least_infeasible", True)
         super().__init__(output=SGROutput() if output is None else output, **kwargs)
-        if isinstance(pop_size, bool) or int(pop_size) != pop_size or pop_size < 1:
-            raise ValueError(f"pop_size must be a positive integer, got {pop_size}")
-        if not isinstance(elitist, bool):
-            raise ValueError(f"elitist must be True or False, got {elitist!r}")
         self.pop_size = int(pop_size)
         self.initialization = Initialization(
             FloatRandomSampling() if sampling is None else sampling

@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 from pymoo.core.population import Population
 
 from pymoo_sgr.algorithms._base import RankedAlgorithm
+from pymoo_sgr.options import check_options
 from pymoo_sgr.survival.rank_partitioning import Ranking
 
 #: The paper's variants and how many distinct random partners r1, r2, ... each needs.
@@ -107,12 +108,9 @@ class DE(RankedAlgorithm):
         ranking: Ranking | None = None,
         **kwargs: Any,
     ) -> None:
+        check_options(F=F, CR=CR)
         super().__init__(pop_size, sampling, survival, elitist, output, ranking, **kwargs)
         self.variant = normalize_variant(variant)
-        if not (np.isfinite(F) and F > 0):
-            raise ValueError(f"F must be positive, got {F}")
-        if not (0.0 <= CR <= 1.0):
-            raise ValueError(f"CR must be in [0, 1], got {CR}")
         if isinstance(K, str) and K not in ("random", "F"):
             raise ValueError(f"K must be 'random', 'F' or a number, got {K!r}")
         if self.pop_size < DE_VARIANTS[self.variant] + 1:

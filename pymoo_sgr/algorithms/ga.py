@@ -11,6 +11,7 @@ from pymoo.operators.sampling.rnd import FloatRandomSampling
 
 from pymoo_sgr.algorithms._base import RankedMixin, algorithm_ranking
 from pymoo_sgr.operators import BLXAlphaCrossover, RandomResetMutation, RankTournamentSelection
+from pymoo_sgr.options import check_options
 from pymoo_sgr.output import SGROutput
 from pymoo_sgr.survival.rank_partitioning import Ranking, RankPartitioning
 
@@ -54,6 +55,7 @@ class GA(RankedMixin, PymooGA):
         ranking: Ranking | None = None,
         **kwargs: Any,
     ) -> None:
+        check_options(pop_size=pop_size, alpha=alpha, prob_mut=prob_mut)
         kwargs.setdefault("return_least_infeasible", True)
         termination = kwargs.pop("termination", None)
         ranking = algorithm_ranking(ranking, survival)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
@@ -11,13 +10,8 @@ from pymoo.algorithms.soo.nonconvex.pso import pso_equation
 from pymoo.core.population import Population
 
 from pymoo_sgr.algorithms._base import RankedAlgorithm
+from pymoo_sgr.options import check_options
 from pymoo_sgr.survival.rank_partitioning import Ranking
-
-
-def _coefficient(name: str, v: Any) -> float:
-    if isinstance(v, bool) or not isinstance(v, int | float) or not (math.isfinite(v) and v >= 0):
-        raise ValueError(f"{name} must be a finite number >= 0, got {v!r}")
-    return float(v)
 
 
 class PSO(RankedAlgorithm):
@@ -63,17 +57,10 @@ class PSO(RankedAlgorithm):
         ranking: Ranking | None = None,
         **kwargs: Any,
     ) -> None:
+        check_options(w=w, c1=c1, c2=c2, max_velocity_rate=max_velocity_rate,
+                      adaptive=adaptive)
         super().__init__(pop_size, sampling, survival, elitist, output, ranking, **kwargs)
-        self.w, self.c1, self.c2 = (_coefficient(k, v) for k, v in (("w", w), ("c1", c1),
-                                                                     ("c2", c2)))
-        if max_velocity_rate is not None and (
-                isinstance(max_velocity_rate, bool)
-                or not isinstance(max_velocity_rate, int | float)
-                or not (math.isfinite(max_velocity_rate) and max_velocity_rate > 0)):
-            raise ValueError(f"max_velocity_rate must be a positive number or None, got "
-                             f"{max_velocity_rate!r}")
-        if not isinstance(adaptive, bool):
-            raise ValueError(f"adaptive must be True or False, got {adaptive!r}")
+        self.w, self.c1, self.c2 = float(w), float(c1), float(c2)
         if initial_velocity not in ("zero", "random"):
             raise ValueError(
                 f"initial_velocity must be 'zero' or 'random', got {initial_velocity!r}"

@@ -5,7 +5,12 @@ from __future__ import annotations
 import argparse
 import math
 import re
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
+
+from pymoo_sgr.readers import is_regular_file_or_absent
+from pymoo_sgr.validation import limit, limit_hint
 
 #: Image formats the commands write (by the suffix of the file name).
 IMAGE_SUFFIXES = (".png", ".svg", ".pdf", ".jpg", ".jpeg", ".eps", ".ps", ".tif", ".tiff",
@@ -24,6 +29,21 @@ def _int_at_least(text: str, minimum: int, expected: str) -> int:
     if v < minimum:
         raise argparse.ArgumentTypeError(f"expected {expected}, got {text!r}")
     return v
+
+
+def bounded_int(limit_name: str, expected: str = "a positive integer") -> Callable[[str], int]:
+    """An argparse type: an integer >= 1 and at most the limit ``limit_name`` (see
+    :data:`pymoo_sgr.validation.LIMITS`), read when the option is parsed."""
+    def parse(text: str) -> int:
+        v = _int_at_least(text, 1, expected)
+        most = limit(limit_name)
+        if v > most:
+            raise argparse.ArgumentTypeError(
+                f"expected at most {most}, got {text!r} ({limit_hint(limit_name)})")
+        return v
+
+    parse.__name__ = limit_name
+    return parse
 
 
 def positive_int(text: str) -> int:
@@ -67,13 +87,25 @@ def probability_or_dynamic(text: str) -> float | str:
 
 
 def image_path(parser: argparse.ArgumentParser, path: Path, option: str) -> Path:
-    """``path`` if its suffix is an image format (else a usage error); its folder is made."""
+    """``path`` if its suffix is an image format and it is not a folder, FIFO or device
+    (else a usage error). Nothing is made yet: see :func:`save_figure`."""
     if path.suffix.lower() not in IMAGE_SUFFIXES:
         parser.error(f"{option} {path}: unknown image format {path.suffix or '(no suffix)'!r}; "
                      f"use one of {', '.join(IMAGE_SUFFIXES)}")
     if path.exists() and path.is_dir():
         parser.error(f"{option} {path}: is a folder, expected an image file name")
+    if not is_regular_file_or_absent(path):
+        parser.error(f"{option} {path}: exists and is not a regular file")
+    return path
+
+
+def save_figure(fig: Any, path: Path) -> Path:
+    """Save ``fig`` to ``path`` (its folder made if needed) and close it."""
+    import matplotlib.pyplot as plt
+
     path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)
     return path
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from pymoo_sgr.cli._types import non_negative_float, non_negative_int, positive_int
+from pymoo_sgr.cli._types import bounded_int, non_negative_float, non_negative_int
 from pymoo_sgr.robustness import (
     DEFAULT_SAMPLES,
     DEFAULT_SEED,
@@ -25,7 +25,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "target the IK median and 95th percentile, the probability that every target is "
         "within τ and that no configuration collides, and draws the IK histograms.")
     p.add_argument("design", metavar="DESIGN", type=Path, help="design.json")
-    p.add_argument("--samples", type=positive_int, default=DEFAULT_SAMPLES, metavar="S",
+    p.add_argument("--samples", type=bounded_int("samples"), default=DEFAULT_SAMPLES, metavar="S",
                    help=f"robots to draw (default {DEFAULT_SAMPLES})")
     p.add_argument("--sigma-length", type=non_negative_float, default=DEFAULT_SIGMA_LENGTH,
                    metavar="CM", help="standard deviation of each link's length in cm "

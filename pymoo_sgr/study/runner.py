@@ -27,6 +27,7 @@ import numpy as np
 from pymoo_sgr._malloc import tune_malloc
 from pymoo_sgr.algorithms import Setting
 from pymoo_sgr.errors import SGRError
+from pymoo_sgr.validation import Problems
 from pymoo_sgr.versions import versions
 
 from . import store
@@ -151,7 +152,6 @@ def _run(task: Mapping[str, Any], setting: Setting, seed: int, pop_size: int,
     x = np.asarray(res.X, dtype=float).reshape(-1)
     design = problem.decode(x)
     wall_time = time.perf_counter() - start
-    n = len(design.link_lengths)
     configs = design.configurations
     data = res.algorithm.callback.data
     rows = _log_rows(len(data["n_gen"]))
@@ -169,8 +169,8 @@ def _run(task: Mapping[str, Any], setting: Setting, seed: int, pop_size: int,
             "eps": [int(c.eps) for c in configs],
             "n_bar": [int(c.n_bar) for c in configs],
             "l_cut": [float(c.l_cut) for c in configs],
-            "theta_eps": [[float(a) for a in c.joint_angles[c.eps - 1]] if c.eps <= n
-                          else None for c in configs],
+            "theta_eps": [None if c.theta_eps is None else list(c.theta_eps)
+                          for c in configs],
             "reached": [bool(c.reached) for c in configs],
         },
         "link_lengths": [float(v) for v in design.link_lengths],
@@ -446,9 +446,9 @@ def run_study(directory: str | os.PathLike[str], spec: StudySpec | None = None, 
     """
     start = time.monotonic()
     directory = Path(directory)
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
-                                or workers < 1):
-        raise SGRError(f"workers: expected an integer >= 1, got {workers!r}")
+    if workers is not None:
+        Problems(lambda probs: SGRError(probs[0]), first=True).integer(
+            "workers", workers, 1, "workers")
     if serial and (scheduler is not None or workers is not None):
         raise SGRError("serial: cannot be combined with workers or scheduler")
     if scheduler is not None and workers is not None:
@@ -462,6 +462,9 @@ def run_study(directory: str | os.PathLike[str], spec: StudySpec | None = None, 
         index = store.scan(directory)
         for tmp in index.temp:  # a previous driver died while writing; the lock is ours
             tmp.unlink(missing_ok=True)
+        note = store.corrupt_note(index)
+        if note:
+            print(note, file=sys.stderr if stream is None else stream, flush=True)
         jobs = [job for job in spec.jobs() if job.key not in index.done]
         summary = StudySummary(directory, spec.n_total, spec.n_total - len(jobs))
         bar = Progress(spec.n_total, summary.already_done, stream=stream, enabled=progress)
@@ -485,6 +488,7 @@ def _write_or_check_manifest(directory: Path, spec: StudySpec, stream: TextIO | 
     new = spec.manifest()
     path = directory / store.MANIFEST
     if not path.exists():
+        store.refuse_orphans(directory)
         store.write_json_atomic(path, new)
         return spec
     old = store.read_manifest(directory)
