@@ -11,11 +11,11 @@ from typing import Any
 
 import numpy as np
 import pytest
-from conftest import all_outputs
 from matplotlib.figure import Figure
 from matplotlib.image import imread
 from scipy.stats import friedmanchisquare
 
+from conftest import all_outputs
 from pymoo_sgr.algorithms import paper_settings
 from pymoo_sgr.errors import SGRError
 from pymoo_sgr.plot.study import (
