@@ -17,7 +17,15 @@ from pathlib import Path
 
 import numpy as np
 
-from pymoo_sgr import Cylinder, Design, SGRProblem, Target, Task, tolerance
+from pymoo_sgr import (
+    Cylinder,
+    Design,
+    SGRProblem,
+    Target,
+    Task,
+    orientation_from_direction,
+    tolerance,
+)
 from pymoo_sgr.plot import plot_design, plot_tolerance
 
 LINK = 30.0  # cm, every link
@@ -28,9 +36,7 @@ def branch(node_z: float, offset: tuple[float, float, float]) -> Target:
     node; its orientation segment runs through the node (so ε is that node)."""
     node = np.array([0.0, 0.0, node_z])
     t = node + np.asarray(offset, dtype=float)
-    u = (t - node) / np.linalg.norm(t - node)
-    rx, ry = np.degrees(np.arctan2(-u[1], u[2])), np.degrees(np.arcsin(u[0]))
-    return Target(position=tuple(t.tolist()), orientation=(float(rx), float(ry)),
+    return Target(position=tuple(t.tolist()), orientation=orientation_from_direction(t - node),
                   segment_end=tuple((t + 1.25 * (node - t)).tolist()))
 
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from ._jit import kernel
 from .errors import SGRError
-from .task.model import Task, in_closed_cylinder
+from .task.model import Task, approach_direction, in_closed_cylinder
 from .validation import Problems
 
 #: Column layout of the obstacle array used by the kernels.
@@ -112,14 +112,6 @@ def segment_hits_any(ax, ay, az, bx, by, bz, cyls, reach):
         if segment_hits_cylinder(ax, ay, az, bx, by, bz, cyls, k):
             return True
     return False
-
-
-def approach_direction(orientation: tuple[float, float]) -> np.ndarray:
-    """Unit approach direction u = Rx(rx)·Ry(ry)·e_z for (rx, ry) in degrees: the
-    direction the robot's last link points when it arrives (z down; (0, 0) is straight
-    down)."""
-    rx, ry = np.radians(orientation)
-    return np.array([np.sin(ry), -np.sin(rx) * np.cos(ry), np.cos(rx) * np.cos(ry)])
 
 
 def orientation_from_direction(direction: Sequence[float]) -> tuple[float, float]:

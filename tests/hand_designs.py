@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pymoo_sgr import Cylinder, SGRProblem, Target, Task
+from pymoo_sgr import Cylinder, SGRProblem, Target, Task, orientation_from_direction
 
 LINKS = (20.0, 30.0, 40.0, 50.0)
 NODE3 = np.array([0.0, 0.0, 50.0])
@@ -28,7 +28,9 @@ THETA_A = float(np.degrees(np.arctan2(30.0, 40.0)))  # 36.869... deg
 
 
 def _through_node3(t: np.ndarray) -> Target:
+    """A target approached from node 3: its orientation segment runs back through it."""
     return Target(position=tuple(t.tolist()),
+                  orientation=orientation_from_direction(t - NODE3),
                   segment_end=tuple((t + 1.25 * (NODE3 - t)).tolist()))
 
 

@@ -21,16 +21,20 @@ from pymoo_sgr.study import StoreError, StudySpec, run_study, study_status
 
 @st.composite
 def short_link_designs(draw):
-    """Designs of tasks whose links are far too short: ε is often the tip (n + 1) and
-    the targets unreachable."""
+    """Designs of tasks whose targets lie at the edge of the robot's reach (n·lmax, the
+    farthest a valid task may put them): ε is often the tip (n + 1) and the targets often
+    unreachable."""
     n = draw(st.integers(2, 6))
-    lo = draw(st.floats(0.01, 2.0))
-    targets = tuple(Target((draw(st.floats(-300, 300)), draw(st.floats(-300, 300)),
-                            draw(st.floats(20, 140))),
-                           (draw(st.floats(-60, 60)), draw(st.floats(-60, 60))))
-                    for _ in range(draw(st.integers(1, 3))))
-    task = Task(targets=targets, n_links=n, length_bounds=(lo, lo * draw(st.floats(1.1, 3))),
-                first_joint_fixed=draw(st.booleans()))
+    lmax = draw(st.floats(5.0, 60.0))
+    lmin = lmax * draw(st.floats(0.5, 0.99))
+    targets = []
+    for _ in range(draw(st.integers(1, 3))):
+        d = np.array([draw(st.floats(-1, 1)), draw(st.floats(-1, 1)), draw(st.floats(0.2, 1))])
+        d *= n * lmax * draw(st.floats(0.8, 1.0)) / np.linalg.norm(d)
+        targets.append(Target(tuple(d.tolist()),
+                              (draw(st.floats(-60, 60)), draw(st.floats(-60, 60)))))
+    task = Task(targets=tuple(targets), n_links=n, length_bounds=(lmin, lmax),
+                first_joint_fixed=False, z_limits=(-20.0, 400.0))
     problem = SGRProblem(task)
     rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
     return problem, problem.decode(rng.uniform(problem.xl, problem.xu))
@@ -57,8 +61,11 @@ def test_every_view_of_a_design_handles_the_tip_and_unreachable_targets(pd):
 
 
 def _far_task() -> Task:
-    """Links of 0.1–0.2 cm, a target a metre below: every ε is the tip."""
-    return Task(targets=(Target((0.0, 0.0, 100.0)),), n_links=3, length_bounds=(0.1, 0.2))
+    """Two links of 69–70 cm, the first pointing straight down, and a target (a point: its
+    orientation segment has no length) 139 cm below the base, just within reach: the tip
+    is always nearer to it than joint 2 (69–70 cm away), so every ε is the tip."""
+    t = (0.0, 0.0, 139.0)
+    return Task(targets=(Target(t, segment_end=t),), n_links=2, length_bounds=(69.0, 70.0))
 
 
 def test_a_tip_design_through_the_design_file_plot_and_record(tmp_path):
@@ -67,10 +74,10 @@ def test_a_tip_design_through_the_design_file_plot_and_record(tmp_path):
 
     problem = SGRProblem(_far_task())
     design = problem.decode((problem.xl + problem.xu) / 2)
-    assert [c.eps for c in design.configurations] == [4]
+    assert [c.eps for c in design.configurations] == [3]
     assert design.configurations[0].theta_eps is None and not design.feasible
     save_design(design, tmp_path / "d.json")
-    assert load_design(tmp_path / "d.json", verify=True).configurations[0].eps == 4
+    assert load_design(tmp_path / "d.json", verify=True).configurations[0].eps == 3
     plot_design(design)
     from pymoo_sgr import tolerance
 
@@ -88,7 +95,7 @@ def test_optimize_overwrite_with_a_tip_design(tmp_path, capsys):
     assert main([*argv, "--overwrite"]) == 0
     out = capsys.readouterr().out
     assert out.count("θε=— (ε is the tip)") == 2
-    assert load_design(tmp_path / "out" / "design.json").configurations[0].eps == 4
+    assert load_design(tmp_path / "out" / "design.json").configurations[0].eps == 3
 
 
 # ----------------------------------------------------------------------------- 14.4

@@ -8,11 +8,13 @@ import math
 import pickle
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pymoo_sgr.errors import SGRError
+from pymoo_sgr.geometry import approach_direction
 from pymoo_sgr.task import (
     SCHEMA_VERSION,
     Cylinder,
@@ -82,7 +84,9 @@ def test_base_dict_is_valid_and_defaults_match_dataclass():
 @pytest.mark.parametrize("suffix", [".yaml", ".yml", ".json"])
 def test_file_round_trip(tmp_path, suffix):
     t = Task(
-        targets=(Target((1.0 / 3.0, -0.1, 1e-7), (12.5, -0.0), (1e6, 2.0, -3.0)),
+        targets=(Target((1.0 / 3.0, -0.1, 1e-7), (12.5, -0.0),
+                        tuple((np.array([1.0 / 3.0, -0.1, 1e-7])
+                               - 1e3 / 3.0 * approach_direction((12.5, -0.0))).tolist())),
                  Target((5.0, 6.0, 7.0))),
         obstacles=(Cylinder(100.1, 0.2, 150.0, 1.0 / 7.0, 33.3),),
         name="yes", description="a: b # not a comment",
@@ -630,28 +634,41 @@ _pos = st.floats(1e-3, 1e3, allow_nan=False)
 
 
 @st.composite
+def _targets(draw, zs) -> Target:
+    """A target, with an explicit segment end on its approach line (behind it) or none."""
+    pos = (draw(_coord), draw(_coord), draw(zs))
+    ori = (draw(_ang), draw(_ang))
+    behind = draw(st.none() | st.floats(0, 500))
+    end = None if behind is None else tuple(
+        (np.asarray(pos) - behind * approach_direction(ori)).tolist())
+    return Target(pos, ori, end)
+
+
+@st.composite
 def tasks(draw) -> Task:
     zmin = draw(st.floats(-100, 0))
     zmax = draw(st.floats(100, 300))
     zs = st.floats(zmin, zmax, allow_nan=False)
-    targets = draw(st.lists(st.builds(
-        Target, st.tuples(_coord, _coord, zs), st.tuples(_ang, _ang),
-        st.none() | st.tuples(_coord, _coord, _coord)), min_size=1, max_size=5))
+    targets = draw(st.lists(_targets(zs), min_size=1, max_size=5))
     # obstacles live at x >= 500, away from the targets and the home base
     obstacles = draw(st.lists(st.builds(
         Cylinder, st.floats(1000, 2000), _coord, _coord, st.floats(1e-3, 400),
         _pos), max_size=5))
     lo, hi = sorted(draw(st.lists(_ang, min_size=2, max_size=2, unique=True)))
     lmin = draw(st.floats(1e-3, 50))
+    n = draw(st.integers(2, 40))
+    home = HomeBase((draw(_coord), draw(_coord), draw(zs)), (draw(_ang), draw(_ang)))
+    # links long enough that no target is certainly out of reach (checked by validation)
+    far = max(float(np.linalg.norm(np.subtract(t.position, home.position))) for t in targets)
+    lmax = max(lmin + draw(_pos), far / max(n - 2, 1) * 1.001 + 1e-3)
     return Task(
         targets=tuple(targets), obstacles=tuple(obstacles),
         name=draw(st.text(max_size=10)), description=draw(st.text(max_size=20)),
-        n_links=draw(st.integers(2, 40)), length_bounds=(lmin, lmin + draw(_pos)),
+        n_links=n, length_bounds=(lmin, lmax),
         angle_bounds_x=(lo, hi), angle_bounds_y=draw(st.sampled_from([(lo, hi), (-45.0, 45.0)])),
-        first_joint_fixed=draw(st.booleans()),
+        first_joint_fixed=draw(st.booleans()) and n > 2,
         first_joint_angle=draw(st.tuples(_ang, _ang) | _ang.map(lambda a: (a, a))),
-        home_base=HomeBase((draw(_coord), draw(_coord), draw(zs)), (draw(_ang), draw(_ang))),
-        z_limits=(zmin, zmax),
+        home_base=home, z_limits=(zmin, zmax),
     )
 
 

@@ -175,7 +175,7 @@ def test_box_walls_share_the_limit():
 
 @pytest.mark.parametrize(("n", "ok"), [(100, True), (101, False)])
 def test_target_count_limit(n, ok):
-    d = {"version": 1, "n_links": 2,
+    d = {"version": 1, "n_links": 4,
          "targets": [{"position": [100 + i, 0, 100]} for i in range(n)]}
     if ok:
         assert task_from_dict(d).n_targets == n

@@ -3,7 +3,8 @@
 Each rule checks one kind of field with a :class:`~pymoo_sgr.validation.Problems` and
 returns the clean value (floats, tuples) or None after reporting; :func:`finish` adds the
 cross-field checks (targets and home base inside an obstacle or outside ``z_limits``, the
-size limits) and builds the :class:`Task` or raises one TaskError with every problem.
+size limits, stale segment ends and targets out of reach: :mod:`.sanity`) and builds the
+:class:`Task` or raises one TaskError with every problem.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from typing import Any
 from ..errors import TaskError
 from ..validation import Problems, is_real, join, show
 from .model import Cylinder, HomeBase, Pair, Target, Task, Vec3
+from .sanity import check_reach, check_segment_ends
 
 __all__ = ["bounds", "cylinder", "finish", "home", "scalar_fields", "target", "validate_task"]
 
@@ -156,6 +158,9 @@ def finish(p: Problems, f: dict[str, Any], targets: list[Target | None] | None,
             more = f" (and {len(hits) - 1} more)" if len(hits) > 1 else ""
             p.add(path, f"{show(list(pt))} lies inside {hits[0][0]} "
                         f"({_describe(hits[0][1])}){more}")
+    if targets:
+        check_segment_ends(p, targets)
+        check_reach(p, f, targets)
     p.raise_if_any()
     return Task(targets=tuple(targets),  # type: ignore[arg-type]
                 obstacles=tuple(c for _, c in obstacles), **f)

@@ -9,6 +9,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
+import numpy as np
+
 Vec3 = tuple[float, float, float]
 Pair = tuple[float, float]
 
@@ -20,6 +22,14 @@ def in_closed_cylinder(p: Sequence[float], x: float, y: float, z_top: float,
     counts; the horizontal distance is compared squared, as the kernels do)."""
     dx, dy = p[0] - x, p[1] - y
     return bool(dx * dx + dy * dy <= radius * radius and z_top <= p[2] <= z_bottom)
+
+
+def approach_direction(orientation: Sequence[float]) -> np.ndarray:
+    """Unit approach direction u = Rx(rx)·Ry(ry)·e_z for (rx, ry) in degrees: the
+    direction the robot's last link points when it arrives (z down; (0, 0) is straight
+    down)."""
+    rx, ry = np.radians(orientation)
+    return np.array([np.sin(ry), -np.sin(rx) * np.cos(ry), np.cos(rx) * np.cos(ry)])
 
 
 @dataclass(frozen=True)
