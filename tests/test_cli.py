@@ -114,7 +114,7 @@ def test_optimize_task_file_and_default_out_dir(tmp_path, capsys, monkeypatch):
 
 @pytest.mark.parametrize(("argv", "message"), [
     (["--w", "0.5"], "--w does not apply to GA"),
-    (["--setting", "99"], "--setting: expected an id in 1..58"),
+    (["--setting", "99"], "--setting: expected an id in 1..59"),
     (["--setting", "3", "--alpha", "0.4"], "--setting fixes the algorithm's parameters"),
     (["--pop", "0"], "expected a positive integer"),
     (["--prob-mut", "1.5"], "expected a probability in [0, 1]"),

@@ -4,7 +4,12 @@ from pymoo_sgr.algorithms.bbbc import BBBC
 from pymoo_sgr.algorithms.de import DE, DE_VARIANTS, de_mutant
 from pymoo_sgr.algorithms.ga import GA, current_best, rank_partitioning_best
 from pymoo_sgr.algorithms.pso import PSO
-from pymoo_sgr.algorithms.settings import Setting, paper_settings
+from pymoo_sgr.algorithms.settings import (
+    Setting,
+    extra_settings,
+    known_settings,
+    paper_settings,
+)
 
 __all__ = [
     "BBBC",
@@ -15,6 +20,8 @@ __all__ = [
     "Setting",
     "current_best",
     "de_mutant",
+    "extra_settings",
+    "known_settings",
     "paper_settings",
     "rank_partitioning_best",
 ]

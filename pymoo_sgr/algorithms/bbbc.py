@@ -14,6 +14,11 @@ from pymoo_sgr.survival.rank_partitioning import RankPartitioning, static_penalt
 
 CENTRES = ("best", "mass")
 RESCALES = ("all", "variable", "individual")
+NOISES = ("textbook", "original")
+#: The original's angle range for the big bang's scatter (deg): it ignores the joint bounds.
+ORIGINAL_ANGLE_RANGE = (-179.0, 180.0)
+#: The original's scatter of an angle gene (deg); a length gene scatters by its upper bound.
+ORIGINAL_ANGLE_SCATTER = 180.0
 
 
 def rescaled_noise(
@@ -31,6 +36,35 @@ def rescaled_noise(
     return 2.0 * (z - lo) / span - 1.0
 
 
+def original_big_bang(
+    centre: NDArray[np.float64], problem: Any, k: int, n: int,
+    random_state: np.random.Generator,
+) -> NDArray[np.float64]:
+    """``n`` individuals scattered around ``centre`` as the original's code did it.
+
+    Per gene c + s·u/k with u ~ U(−1, 1): an angle scatters by s = 180° and is clipped to
+    [−179°, 180°] — not to the joint bounds —, a link length scatters by its upper bound
+    lmax and is clipped to the length bounds; a fixed gene (collapsed bounds xl = xu, the
+    fixed first joint kept in x) keeps its value. ``problem`` must be an
+    :class:`~pymoo_sgr.problem.SGRProblem` (it tells the angle genes from the lengths).
+    """
+    if not hasattr(problem, "psi_from_x"):
+        raise ValueError("noise='original' needs an SGRProblem: it scatters the joint "
+                         "angles and the link lengths of a design differently")
+    xl, xu = np.asarray(problem.xl, dtype=float), np.asarray(problem.xu, dtype=float)
+    is_length = np.zeros(problem.n_var, dtype=bool)
+    # the last row of ψ holds the link lengths: map x's column numbers through ψ
+    is_length[problem.psi_from_x(np.arange(problem.n_var, dtype=float))[-1].astype(int)] = True
+    scale = np.where(is_length, xu, ORIGINAL_ANGLE_SCATTER)
+    lo = np.where(is_length, xl, ORIGINAL_ANGLE_RANGE[0])
+    hi = np.where(is_length, xu, ORIGINAL_ANGLE_RANGE[1])
+    u = random_state.uniform(-1.0, 1.0, (n, problem.n_var))
+    X = np.clip(centre[None, :] + scale[None, :] * u / k, lo, hi)
+    fixed = xl == xu
+    X[:, fixed] = centre[fixed]
+    return X
+
+
 class BBBC(RPAlgorithm):
     """Big Bang–Big Crunch: crunch the population to a centre, then scatter around it.
 
@@ -41,6 +75,11 @@ class BBBC(RPAlgorithm):
     from :func:`rescaled_noise` (``rescale``) and k the number of the big bang (1 for the
     first offspring, i.e. generation 2; k = n_gen − 1).
 
+    ``noise="original"``: the big bang of the original's code instead (see
+    :func:`original_big_bang`: angles scatter by 180° and may leave the joint bounds,
+    lengths by lmax); it needs an :class:`~pymoo_sgr.problem.SGRProblem` and ignores
+    ``rescale``. The default ``"textbook"`` is the scatter above.
+
     ``elitist=False`` (the paper's): the big bang replaces the population; the best so
     far is the optimum. ``elitist=True``: (μ+λ) Rank Partitioning survival.
     """
@@ -50,6 +89,7 @@ class BBBC(RPAlgorithm):
         pop_size: int = 100,
         centre: str = "best",
         rescale: str = "all",
+        noise: str = "textbook",
         sampling: Any = None,
         survival: Any = None,
         elitist: bool = False,
@@ -61,7 +101,9 @@ class BBBC(RPAlgorithm):
             raise ValueError(f"centre must be one of {CENTRES}, got {centre!r}")
         if rescale not in RESCALES:
             raise ValueError(f"rescale must be one of {RESCALES}, got {rescale!r}")
-        self.centre, self.rescale = centre, rescale
+        if noise not in NOISES:
+            raise ValueError(f"noise must be one of {NOISES}, got {noise!r}")
+        self.centre, self.rescale, self.noise = centre, rescale, noise
 
     def big_crunch(self, pop: Population) -> NDArray[np.float64]:
         """The centre c of ``pop``."""
@@ -80,6 +122,9 @@ class BBBC(RPAlgorithm):
         problem = self.problem
         k = self.n_iter - 1
         c = self.big_crunch(self.pop)
+        if self.noise == "original":
+            return Population.new(X=original_big_bang(c, problem, k, self.pop_size,
+                                                      self.random_state))
         r = rescaled_noise((self.pop_size, problem.n_var), self.random_state, self.rescale)
         X = c[None, :] + (problem.xu - problem.xl)[None, :] * r / k
         return Population.new(X=np.clip(X, problem.xl, problem.xu))

@@ -60,3 +60,20 @@ def paper_settings() -> list[Setting]:
         rows.append(("DE", f"DE {v} F={f:.2f}", {"variant": v, "F": f}))
     rows.append(("BBBC", "BBBC", {}))
     return [Setting(i, alg, name, params) for i, (alg, name, params) in enumerate(rows, 1)]
+
+
+def extra_settings() -> list[Setting]:
+    """Settings beyond the paper's 58 that a study can run by id (from 59 on).
+
+    59: BBBC with the big bang of the original's code (``noise="original"``: angles
+    scatter by 180° regardless of the joint bounds, lengths by lmax), the BBBC that
+    produced the original's stored runs; setting 58 is the textbook BBBC the paper
+    describes.
+    """
+    return [Setting(59, "BBBC", "BBBC original noise", {"noise": "original"})]
+
+
+def known_settings() -> dict[int, Setting]:
+    """Every setting a study or ``optimize --setting`` accepts by id: the paper's 1–58
+    (:func:`paper_settings`) and :func:`extra_settings`."""
+    return {s.id: s for s in (*paper_settings(), *extra_settings())}

@@ -46,8 +46,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    choices=("GA", "PSO", "DE", "BBBC"), metavar="{ga,pso,de,bbbc}",
                    help="algorithm (default ga)")
     p.add_argument("--setting", type=int, metavar="ID",
-                   help="use setting ID (1-58) of the paper's study (see `pymoo-sgr study`); "
-                   "overrides --algorithm and its parameters")
+                   help="use setting ID of the paper's study (1-58, see `pymoo-sgr study`) or "
+                   "59 (BBBC with the original code's big bang); overrides --algorithm and "
+                   "its parameters")
     p.add_argument("--pop", type=positive_int, default=500, metavar="N",
                    help="population size (default 500)")
     p.add_argument("--gen", type=positive_int, default=500, metavar="G",
@@ -91,18 +92,19 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
     """(pymoo algorithm, provenance dict); usage errors exit with code 2."""
-    from pymoo_sgr.algorithms import BBBC, DE, GA, PSO, paper_settings
+    from pymoo_sgr.algorithms import BBBC, DE, GA, PSO, known_settings
 
     parser: argparse.ArgumentParser = args._parser
     given = {k: getattr(args, k) for k in _ALGO_OPTIONS if getattr(args, k) is not None}
     if args.setting is not None:
-        settings = paper_settings()
-        if not 1 <= args.setting <= len(settings):
-            parser.error(f"--setting: expected an id in 1..{len(settings)}, got {args.setting}")
+        settings = known_settings()
+        if args.setting not in settings:
+            parser.error(f"--setting: expected an id in {min(settings)}..{max(settings)}, "
+                         f"got {args.setting}")
         if given:
             parser.error("--setting fixes the algorithm's parameters; drop "
                          + ", ".join(f"--{k.replace('_', '-')}" for k in given))
-        s = settings[args.setting - 1]
+        s = settings[args.setting]
         try:
             algorithm = s.build(pop_size=args.pop)
         except ValueError as exc:

@@ -121,8 +121,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    metavar="TASK", help="'paper:1'..'paper:3' or task files (.yaml/.json); "
                                         "default: the three paper tasks")
     r.add_argument("--settings", type=parse_settings, default=None, metavar="IDS",
-                   help="ids of the paper's settings, e.g. 1,13,47 or 1-12 (default: all "
-                        "58: GA 1-12, PSO 13-39, DE 40-57, BBBC 58)")
+                   help="setting ids, e.g. 1,13,47 or 1-12 (default: the paper's 58: GA "
+                        "1-12, PSO 13-39, DE 40-57, BBBC 58; also 59: BBBC with the "
+                        "original code's big bang)")
     r.add_argument("--runs", type=positive_int, default=None, help="runs per task and setting "
                                                               "(default: 50)")
     r.add_argument("--pop", type=positive_int, default=None, metavar="N",

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from pymoo_sgr.algorithms import Setting, paper_settings
+from pymoo_sgr.algorithms import Setting, known_settings, paper_settings
 from pymoo_sgr.errors import SGRError
 from pymoo_sgr.task import Task, paper_task, resolve_task, task_from_dict, task_to_dict
 from pymoo_sgr.versions import versions
@@ -143,9 +143,9 @@ def _check_list(field: str, items: Any, scalars: tuple[type, ...], expected: str
 
 
 def _resolve_settings(items: Sequence[Setting | int] | None) -> tuple[Setting, ...]:
-    paper = {s.id: s for s in paper_settings()}
     if items is None:
-        return tuple(paper.values())
+        return tuple(paper_settings())
+    known = known_settings()
     _check_list("settings", items, (str, bytes, Setting), "setting ids or Settings")
     out: list[Setting] = []
     for i, s in enumerate(items):
@@ -162,10 +162,13 @@ def _resolve_settings(items: Sequence[Setting | int] | None) -> tuple[Setting, .
                                      f"({exc})") from None
             out.append(s)
         elif isinstance(s, numbers.Integral) and not isinstance(s, bool):
-            if int(s) not in paper:
+            if int(s) not in known:
+                paper = [p.id for p in paper_settings()]
+                extra = ", ".join(f"{e.id} ({e.name})" for e in known.values()
+                                  if e.id not in paper)
                 raise StudySpecError(f"settings: unknown setting id {s} (the paper's settings "
-                                     f"are {min(paper)}..{max(paper)})")
-            out.append(paper[int(s)])
+                                     f"are {min(paper)}..{max(paper)}; also known: {extra})")
+            out.append(known[int(s)])
         else:
             raise StudySpecError(f"settings[{i}]: expected a setting id or a Setting, got {s!r}")
     seen: set[int] = set()
@@ -200,7 +203,8 @@ class StudySpec:
     Args:
         tasks: "paper:K", task file paths (YAML/JSON) or :class:`Task` objects; default
             the paper's three tasks. Resolved to :class:`StudyTask` on construction.
-        settings: :class:`Setting` objects or ids of ``paper_settings()``; default all 58.
+        settings: :class:`Setting` objects or ids of ``known_settings()`` (the paper's
+            1–58, and 59: BBBC with the original's big bang); default the paper's 58.
         runs: runs per (task, setting), numbered 1..runs (paper: 50).
         pop_size: population size N (paper: 500). n_gen: generations G (paper: 500).
         root_seed: the root of every run's seed (see :mod:`pymoo_sgr.study.seeds`).
