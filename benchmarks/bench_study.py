@@ -32,7 +32,8 @@ for _k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_
 
 from pymoo_sgr import paper_settings, paper_task  # noqa: E402
 from pymoo_sgr.study import StudySpec, iter_records, run_study  # noqa: E402
-from pymoo_sgr.study.runner import local_cluster, run_one  # noqa: E402
+from pymoo_sgr.study.cluster import local_cluster  # noqa: E402
+from pymoo_sgr.study.runner import run_one  # noqa: E402
 from pymoo_sgr.task import task_to_dict  # noqa: E402
 
 PAPER_RUNS, PAPER_N, PAPER_G = 50, 500, 500

@@ -22,15 +22,9 @@ from pymoo_sgr.plot.study import (
     rank_boxplot_by_algorithm,
     rank_boxplot_by_setting,
 )
-from pymoo_sgr.study.analysis import (
-    StudyAnalysisError,
-    analyze,
-    best_designs,
-    friedman_per_task,
-    global_ranks,
-    load_study,
-    top_share,
-)
+from pymoo_sgr.study.analysis import best_designs, friedman_per_task, global_ranks, top_share
+from pymoo_sgr.study.data import StudyAnalysisError, load_study
+from pymoo_sgr.study.report import analyze
 from pymoo_sgr.study.stats import friedman
 
 SETTINGS = [
@@ -211,7 +205,7 @@ def test_friedman_needs_two_complete_blocks(tmp_path: Path):
     assert not tf.ok and "1 complete block" in tf.reason and tf.dropped_blocks == [2]
     report = analyze(d)
     assert "not enough data" in report.read_text()
-    assert not (report.parent / "friedman_bonferroni_dunn_task1.csv").exists()
+    assert not (report.parent / "friedman_bonferroni_dunn_paper-1.csv").exists()
 
 
 def read_csv(path: Path) -> list[dict[str, str]]:
@@ -249,7 +243,7 @@ def test_analyze_writes_report_and_csvs(study: Path):
     assert [(b["task_key"], b["algorithm"], b["overall_best"]) for b in best] == [
         ("paper:1", "GA", "Y"), ("paper:1", "PSO", "N"), ("paper:1", "DE", "N"),
         ("paper:2", "GA", "Y")]
-    pairs = read_csv(out / "friedman_bonferroni_dunn_task1.csv")
+    pairs = read_csv(out / "friedman_bonferroni_dunn_paper-1.csv")
     assert list(pairs[0]) == ["setting_i", "setting_j", "name_i", "name_j", "mean_rank_i",
                               "mean_rank_j", "z", "p", "p_adjusted", "significant"]
     assert [(p["setting_i"], p["setting_j"]) for p in pairs] == [
@@ -258,7 +252,7 @@ def test_analyze_writes_report_and_csvs(study: Path):
     se = np.sqrt(4 * 5 / (6 * 2))
     assert float(pairs[1]["z"]) == pytest.approx((1.5 - 3.5) / se)
     assert {p["significant"] for p in pairs} == {"N"}  # 2 blocks: nothing is significant
-    assert not (out / "friedman_bonferroni_dunn_task2.csv").exists()
+    assert not (out / "friedman_bonferroni_dunn_paper-2.csv").exists()
     shares = read_csv(out / "top_share.csv")
     assert [(s["algorithm"], s["n_top"]) for s in shares if s["task_key"] == "paper:1"] == [
         ("GA", "3"), ("PSO", "0"), ("DE", "0")]
@@ -268,17 +262,20 @@ def test_analyze_writes_report_and_csvs(study: Path):
     fr = read_csv(out / "friedman.csv")
     assert fr[0]["n_blocks"] == "2" and fr[0]["n_blocks_dropped"] == "1"
     assert "not enough data" in fr[1]["note"]
-    for name in ("rank_by_algorithm_task1.png", "rank_by_setting_task1.png", "cd_task1.png",
-                 "rank_by_algorithm_task2.png", "rank_by_setting_task2.png"):
+    for name in ("rank_by_algorithm_paper-1.png", "rank_by_setting_paper-1.png",
+                 "cd_paper-1.png", "rank_by_algorithm_paper-2.png",
+                 "rank_by_setting_paper-2.png"):
         check_png(out / name)
-    assert not (out / "cd_task2.png").exists()
+    assert not (out / "cd_paper-2.png").exists()
     links = check_report_links(report)
-    assert "cd_task1.png" in links and "friedman_bonferroni_dunn_task1.csv" in links
+    assert "cd_paper-1.png" in links and "friedman_bonferroni_dunn_paper-1.csv" in links
     text = report.read_text(encoding="utf-8")
     assert "2/3 (1 failed)" in text and "0/3" in text  # runs per cell vs expected
     assert "**GA**" in text  # the overall best row in bold
     assert "**not enough data" in text
     assert "Top-ranked setting: **1 GA α=0.500 pm=0.2**" in text
+    # tasks are named by their key, not numbered by their position in the manifest
+    assert "## Task `paper:1`: Task 1" in text and "## Task `paper:2`: Task 2" in text
     # another output folder
     other = analyze(study, out=study / "elsewhere")
     assert other.parent == study / "elsewhere" and (other.parent / "ranks.csv").is_file()
@@ -402,7 +399,7 @@ def test_real_tiny_runs_end_to_end(tmp_path: Path):
     assert (int(rank1[0]["setting_id"]), int(rank1[0]["run"])) == (best["setting_id"],
                                                                     best["run"])
     assert sorted(int(r["rank"]) for r in ranks)[0] == 1
-    pairs = read_csv(report.parent / "friedman_bonferroni_dunn_task1.csv")
+    pairs = read_csv(report.parent / "friedman_bonferroni_dunn_paper-1.csv")
     assert len(pairs) == 1 and (pairs[0]["setting_i"], pairs[0]["setting_j"]) == ("1", "13")
     best_rows = read_csv(report.parent / "best_designs.csv")
     assert [b["algorithm"] for b in best_rows] == ["GA", "PSO"]
@@ -435,10 +432,10 @@ def test_reanalysis_removes_its_own_stale_files_only(study: Path):
 
     out = study / "report"
     analyze(study)
-    assert (out / "cd_task1.png").is_file()
-    assert (out / "friedman_bonferroni_dunn_task1.csv").is_file()
-    assert (out / "rank_by_setting_task2.png").is_file()
-    mine = {"notes.md": "my notes", "my_data.csv": "a,b\n", "cd_task1.png.bak": "x",
+    assert (out / "cd_paper-1.png").is_file()
+    assert (out / "friedman_bonferroni_dunn_paper-1.csv").is_file()
+    assert (out / "rank_by_setting_paper-2.png").is_file()
+    mine = {"notes.md": "my notes", "my_data.csv": "a,b\n", "cd_paper-1.png.bak": "x",
             "ranks_old.csv": "x"}
     for name, text in mine.items():
         (out / name).write_text(text)
@@ -448,7 +445,7 @@ def test_reanalysis_removes_its_own_stale_files_only(study: Path):
     report = analyze(study)
     assert "not enough data" in report.read_text()
     written = {"report.md", "ranks.csv", "best_designs.csv", "top_share.csv", "counts.csv",
-               "friedman.csv", "rank_by_algorithm_task1.png", "rank_by_setting_task1.png"}
+               "friedman.csv", "rank_by_algorithm_paper-1.png", "rank_by_setting_paper-1.png"}
     assert {p.name for p in out.iterdir()} == written | set(mine)
     for name, text in mine.items():
         assert (out / name).read_text() == text

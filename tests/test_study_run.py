@@ -25,6 +25,7 @@ from pymoo_sgr.study import (
     study_status,
     write_json_atomic,
 )
+from pymoo_sgr.study import cluster as cluster_mod
 from pymoo_sgr.study import runner as runner_mod
 from pymoo_sgr.study.runner import run_one
 from pymoo_sgr.study.spec import manifest_differences
@@ -251,7 +252,7 @@ def test_dask_driver_retries_and_records_failures(tmp_path, flaky):
 def _worker_settings():
     import dask
 
-    return ({k: os.environ.get(k) for k in runner_mod.THREAD_VARS},
+    return ({k: os.environ.get(k) for k in cluster_mod.THREAD_VARS},
             dask.config.get("distributed.worker.profile.enabled"))
 
 
@@ -259,11 +260,11 @@ def test_local_workers_are_single_threaded_with_pinned_thread_counts(monkeypatch
     from distributed import Client
 
     monkeypatch.setenv("OMP_NUM_THREADS", "4")  # the process environment must not win
-    with runner_mod.local_cluster(1, dashboard_address=":0") as cluster, \
+    with cluster_mod.local_cluster(1, dashboard_address=":0") as cluster, \
             Client(cluster) as client:
         assert list(client.nthreads().values()) == [1]
         (env, profile), = client.run(_worker_settings).values()
-    assert env == dict.fromkeys(runner_mod.THREAD_VARS, "1") and profile is False
+    assert env == dict.fromkeys(cluster_mod.THREAD_VARS, "1") and profile is False
     assert os.environ["OMP_NUM_THREADS"] == "4"  # restored in the driver
 
 

@@ -34,18 +34,12 @@ def test_friedman_hand_worked_with_tie():
     raw = 12 / (4 * 3 * 4) * (5**2 + 8.5**2 + 10.5**2) - 3 * 4 * 4  # = 3.875
     c = 1 - (2**3 - 2) / (4 * 3 * (3**2 - 1))  # one tie of size 2 -> 0.9375
     assert raw == pytest.approx(3.875) and c == pytest.approx(0.9375)
-    assert r.tie_factor == pytest.approx(0.9375)
     assert r.statistic == pytest.approx(3.875 / 0.9375)  # 4.1333...
     assert r.dof == 2 and r.n_blocks == 4 and r.k == 3
     assert r.p_value == pytest.approx(math.exp(-r.statistic / 2))  # chi2 sf for dof 2
     # Iman–Davenport
     ff = 3 * r.statistic / (4 * 2 - r.statistic)
     assert r.iman_davenport == pytest.approx(ff) and r.iman_davenport_dof == (2, 6)
-    # textbook (Demšar) form without the tie correction
-    u = friedman(TIED, tie_correction=False)
-    assert u.statistic == pytest.approx(3.875) and u.tie_factor == 1.0
-    demsar = 12 * 4 / (3 * 4) * (np.sum(u.mean_ranks**2) - 3 * 4**2 / 4)
-    assert u.statistic == pytest.approx(demsar)
 
 
 def test_friedman_matches_scipy_with_and_without_ties():
@@ -56,10 +50,22 @@ def test_friedman_matches_scipy_with_and_without_ties():
         ref = friedmanchisquare(*np.asarray(v, dtype=float).T)
         assert ours.statistic == pytest.approx(float(ref.statistic), rel=1e-12)
         assert ours.p_value == pytest.approx(float(ref.pvalue), rel=1e-9, abs=1e-300)
-        if levels is not None and levels <= 6:  # ties present: the correction matters
-            plain = friedman(v, tie_correction=False)
-            assert plain.statistic < ours.statistic
-            assert plain.statistic == pytest.approx(ours.statistic * ours.tie_factor)
+
+
+def test_friedman_two_treatments_is_the_tie_corrected_formula():
+    """k = 2 (scipy refuses it): the sign-test form equals the general tie-corrected
+    formula, ties included."""
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        v = rng.integers(0, 3, (int(rng.integers(2, 15)), 2)).astype(float)
+        if np.all(v[:, 0] == v[:, 1]):
+            continue
+        ranks = np.where(v[:, :1] < v[:, 1:], [1.0, 2.0], np.where(v[:, :1] > v[:, 1:],
+                                                                    [2.0, 1.0], 1.5))
+        n = len(v)
+        raw = 12 / (n * 2 * 3) * float(np.sum(ranks.sum(0) ** 2)) - 3 * n * 3
+        c = 1 - 6 * np.count_nonzero(v[:, 0] == v[:, 1]) / (n * 2 * 3)
+        assert friedman(v).statistic == pytest.approx(raw / c, rel=1e-12, abs=1e-12)
 
 
 def test_friedman_higher_is_better_mirrors_ranks():

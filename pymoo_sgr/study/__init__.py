@@ -40,7 +40,8 @@ __all__ = [
 def analyze(directory: str | os.PathLike[str], out: str | os.PathLike[str] | None = None
             ) -> Path:
     """Analyse the study in ``directory`` into ``out`` (default ``DIR/report``); returns the
-    report's path. See :mod:`pymoo_sgr.study.analysis`."""
-    from .analysis import analyze as _analyze
+    report's path. See :func:`pymoo_sgr.study.report.analyze` (imported on first use: it
+    loads matplotlib)."""
+    from .report import analyze as _analyze
 
     return _analyze(directory, out)

@@ -1,4 +1,4 @@
-"""Analyse a study directory (SPEC §11): global ranks, best designs, Friedman, shares.
+"""Analyse a study (SPEC §11): global ranks, best designs, top shares, Friedman per task.
 
 Every run's best design is ranked against all runs of the same task by Rank Partitioning
 (1 = best of the task). Designs whose Rank Partitioning sort keys are identical (the binned
@@ -7,26 +7,21 @@ keys and the exact f1' = IK + penalty and LEN, see
 smallest rank of their group ("1224" competition ranking); ``order`` keeps the unique
 1-based position in the Rank Partitioning order (ties by record order: setting, run).
 
-Tables are lists of dicts (no pandas). :func:`analyze` writes the report folder.
+The input is a :class:`~pymoo_sgr.study.data.StudyData` (:func:`~pymoo_sgr.study.data.load_study`);
+tables are lists of dicts (no pandas). :func:`pymoo_sgr.study.report.analyze` writes them
+as the report folder.
 """
 
 from __future__ import annotations
 
-import csv
-import io
 import math
-import os
-import re
-from collections.abc import Iterable, Iterator, Mapping, Sequence
-from dataclasses import dataclass, field
-from pathlib import Path
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from pymoo_sgr.errors import SGRError
-from pymoo_sgr.export._atomic import write_text_atomic
-from pymoo_sgr.study import store
+from pymoo_sgr.study.data import OBJECTIVE_COLUMNS, StudyAnalysisError, StudyData, algorithm_order
 from pymoo_sgr.study.stats import (
     FriedmanResult,
     PairwiseTable,
@@ -37,247 +32,20 @@ from pymoo_sgr.study.stats import (
 from pymoo_sgr.survival.rank_partitioning import rank_partitioning, ranking_spec
 
 __all__ = [
-    "OBJECTIVE_COLUMNS",
-    "StudyAnalysisError",
-    "StudyData",
     "TaskFriedman",
-    "algorithm_order",
-    "analyze",
     "best_designs",
+    "by_task",
+    "competition_ranks",
     "friedman_per_task",
     "global_ranks",
-    "load_study",
     "top_share",
 ]
-
-#: Objective columns of a record's F, in order (IK cm, LtS, UND %, LoS, LEN cm).
-OBJECTIVE_COLUMNS: tuple[str, ...] = ("IK", "LtS", "UND", "LoS", "LEN")
-#: The paper's algorithm order; other algorithms follow in order of appearance.
-PAPER_ALGORITHMS: tuple[str, ...] = ("GA", "PSO", "DE", "BBBC")
-
-class StudyAnalysisError(SGRError, ValueError):
-    """A study directory (manifest or record) that cannot be analysed, or a bad argument."""
-
-
-@dataclass
-class StudyData:
-    """A study's manifest and its finished runs as a tidy table.
-
-    tasks: dicts (key, slug, name, position: 1-based in the manifest); settings: dicts (id,
-    algorithm, name); runs_expected: runs per cell (task × setting) from the manifest;
-    rows: one dict per ok record (task_key, setting_id, algorithm, setting_name, run, IK,
-    LtS, UND, LoS, LEN, penalty, feasible, wall_time s), sorted by task, setting, run;
-    failed: (task_key, setting_id) -> runs with a failed record and no ok record;
-    notes: things the report should mention (records outside the manifest, ...).
-    """
-
-    directory: Path
-    manifest: dict[str, Any]
-    tasks: list[dict[str, Any]]
-    settings: list[dict[str, Any]]
-    runs_expected: int | None
-    rows: list[dict[str, Any]]
-    failed: dict[tuple[str, int], int] = field(default_factory=dict)
-    notes: list[str] = field(default_factory=list)
-
-    def task(self, key: str) -> dict[str, Any]:
-        """The task entry with this key."""
-        for t in self.tasks:
-            if t["key"] == key:
-                return t
-        raise StudyAnalysisError(f"task {key!r} is not in the study (have {self.task_keys})")
-
-    @property
-    def task_keys(self) -> list[str]:
-        return [t["key"] for t in self.tasks]
-
-    def rows_of(self, task_key: str) -> list[dict[str, Any]]:
-        """The ok rows of one task (setting, run order)."""
-        return [r for r in self.rows if r["task_key"] == task_key]
-
-    def counts(self) -> list[dict[str, Any]]:
-        """Per cell (task × setting): ok runs, failed runs, expected runs, missing runs."""
-        ok: dict[tuple[str, int], int] = {}
-        for r in self.rows:
-            cell = (r["task_key"], r["setting_id"])
-            ok[cell] = ok.get(cell, 0) + 1
-        out = []
-        for t in self.tasks:
-            for s in self.settings:
-                cell = (t["key"], s["id"])
-                n_ok, n_failed = ok.get(cell, 0), self.failed.get(cell, 0)
-                exp = self.runs_expected
-                out.append({
-                    "task_key": t["key"], "task_position": t["position"],
-                    "setting_id": s["id"], "algorithm": s["algorithm"],
-                    "setting_name": s["name"], "ok": n_ok, "failed": n_failed,
-                    "expected": exp,
-                    "missing": None if exp is None else max(0, exp - n_ok - n_failed),
-                })
-        return out
-
-
-def algorithm_order(names: Iterable[str]) -> list[str]:
-    """The distinct algorithms of ``names``: GA, PSO, DE, BBBC first, then the others."""
-    seen = list(dict.fromkeys(names))
-    return [a for a in PAPER_ALGORITHMS if a in seen] + [a for a in seen
-                                                         if a not in PAPER_ALGORITHMS]
-
-
-# ----------------------------------------------------------------------------- loading
-
-
-def _iter_raw_records(directory: Path) -> Iterator[tuple[str, dict[str, Any]]]:
-    """(where, record) for every valid ok record and every failed run without one."""
-    for rec in store.iter_records(directory, include_failed=True):
-        where = (f"record {rec.get('task_slug')}/s{rec.get('setting_id')}/"
-                 f"r{rec.get('run')}")
-        yield where, rec
-
-
-def _num(where: str, rec: Mapping[str, Any], key: str, value: Any = ...) -> float:
-    v = rec.get(key) if value is ... else value
-    if v is None:
-        return math.nan
-    if isinstance(v, bool) or not isinstance(v, int | float):
-        raise StudyAnalysisError(f"{where}: {key} must be a number or null, got {v!r}")
-    return float(v)
-
-
-def _int(where: str, rec: Mapping[str, Any], key: str) -> int:
-    v = rec.get(key)
-    if isinstance(v, bool) or not isinstance(v, int):
-        raise StudyAnalysisError(f"{where}: {key} must be an integer, got {v!r}")
-    return v
-
-
-def _str(where: str, rec: Mapping[str, Any], key: str) -> str:
-    v = rec.get(key)
-    if not isinstance(v, str):
-        raise StudyAnalysisError(f"{where}: {key} must be a string, got {v!r}")
-    return v
-
-
-def _row(where: str, rec: Mapping[str, Any]) -> dict[str, Any]:
-    F = rec.get("F")
-    if not isinstance(F, list) or len(F) != len(OBJECTIVE_COLUMNS):
-        raise StudyAnalysisError(
-            f"{where}: F must be a list of {len(OBJECTIVE_COLUMNS)} numbers "
-            f"{list(OBJECTIVE_COLUMNS)}, got {F!r}"
-        )
-    feasible = rec.get("feasible")
-    if not isinstance(feasible, bool):
-        raise StudyAnalysisError(f"{where}: feasible must be true or false, got {feasible!r}")
-    row: dict[str, Any] = {
-        "task_key": _str(where, rec, "task_key"),
-        "setting_id": _int(where, rec, "setting_id"),
-        "algorithm": _str(where, rec, "algorithm"),
-        "setting_name": _str(where, rec, "setting_name"),
-        "run": _int(where, rec, "run"),
-    }
-    for name, v in zip(OBJECTIVE_COLUMNS, F, strict=True):
-        row[name] = _num(where, rec, f"F[{name}]", v)
-    row["penalty"] = _num(where, rec, "penalty")
-    row["feasible"] = feasible
-    row["wall_time"] = _num(where, rec, "wall_time")
-    return row
-
-
-def _manifest_lists(
-    directory: Path, manifest: Mapping[str, Any]
-) -> tuple[list[dict[str, Any]], list[dict[str, Any]], int | None]:
-    where = f"{directory / 'manifest.json'}"
-    tasks_raw, settings_raw = manifest.get("tasks"), manifest.get("settings")
-    if not isinstance(tasks_raw, list):
-        raise StudyAnalysisError(f"{where}: tasks must be a list")
-    if not isinstance(settings_raw, list):
-        raise StudyAnalysisError(f"{where}: settings must be a list")
-    tasks = []
-    for n, t in enumerate(tasks_raw, 1):
-        if not isinstance(t, dict):
-            raise StudyAnalysisError(f"{where}: tasks[{n - 1}] must be an object")
-        w = f"{where}: tasks[{n - 1}]"
-        key = _str(w, t, "key")
-        tasks.append({"key": key, "slug": t.get("slug", key), "name": t.get("name", key),
-                      "position": n})
-    settings = []
-    for n, s in enumerate(settings_raw):
-        if not isinstance(s, dict):
-            raise StudyAnalysisError(f"{where}: settings[{n}] must be an object")
-        w = f"{where}: settings[{n}]"
-        settings.append({"id": _int(w, s, "id"), "algorithm": _str(w, s, "algorithm"),
-                         "name": _str(w, s, "name")})
-    runs = manifest.get("runs")
-    if runs is not None and (isinstance(runs, bool) or not isinstance(runs, int) or runs < 0):
-        raise StudyAnalysisError(f"{where}: runs must be a non-negative integer, got {runs!r}")
-    return tasks, settings, runs
-
-
-def load_study(directory: str | os.PathLike[str]) -> StudyData:
-    """Read DIR/manifest.json and every valid record under DIR/runs (the study contract).
-
-    Records are read with :func:`pymoo_sgr.study.store.iter_records`. Ok records become
-    :attr:`StudyData.rows`; failed records count per cell only when the run has no ok record
-    (a later successful retry supersedes them). Skipped files (corrupt, outside the grid)
-    and records whose task key is not the manifest's are noted in ``notes``.
-    """
-    d = Path(directory)
-    if not d.is_dir():
-        raise StudyAnalysisError(f"study directory {str(d)!r} does not exist")
-    manifest = store.read_manifest(d)
-    tasks, settings, runs = _manifest_lists(d, manifest)
-    task_keys = {t["key"] for t in tasks}
-    setting_ids = {s["id"] for s in settings}
-    rows: list[dict[str, Any]] = []
-    seen: dict[tuple[str, int, int], str] = {}
-    failed_runs: set[tuple[str, int, int]] = set()
-    notes: list[str] = []
-    for where, rec in _iter_raw_records(d):
-        status = rec.get("status")
-        if status == "failed":
-            ident = (_str(where, rec, "task_key"), _int(where, rec, "setting_id"),
-                     _int(where, rec, "run"))
-            failed_runs.add(ident)
-            continue
-        if status != "ok":
-            raise StudyAnalysisError(f"{where}: status must be 'ok' or 'failed', got {status!r}")
-        row = _row(where, rec)
-        ident = (row["task_key"], row["setting_id"], row["run"])
-        if ident in seen:
-            raise StudyAnalysisError(
-                f"{where}: duplicate record of task {ident[0]!r} setting {ident[1]} run "
-                f"{ident[2]} (also in {seen[ident]})"
-            )
-        seen[ident] = where
-        if row["task_key"] not in task_keys:
-            task_keys.add(row["task_key"])
-            tasks.append({"key": row["task_key"], "slug": rec.get("task_slug", row["task_key"]),
-                          "name": rec.get("task_name", row["task_key"]),
-                          "position": len(tasks) + 1})
-            notes.append(f"task {row['task_key']!r} has records but is not in the manifest")
-        if row["setting_id"] not in setting_ids:
-            setting_ids.add(row["setting_id"])
-            settings.append({"id": row["setting_id"], "algorithm": row["algorithm"],
-                             "name": row["setting_name"]})
-            notes.append(f"setting {row['setting_id']} has records but is not in the manifest")
-        rows.append(row)
-    skipped = len(store.scan(d, load=False).done) - len(rows)
-    if skipped > 0:
-        notes.append(f"{skipped} record file(s) skipped: corrupt or outside the manifest's grid "
-                     "(`pymoo-sgr study status` lists them; a resumed run re-runs corrupt ones)")
-    position = {t["key"]: t["position"] for t in tasks}
-    rows.sort(key=lambda r: (position[r["task_key"]], r["setting_id"], r["run"]))
-    failed: dict[tuple[str, int], int] = {}
-    for task_key, sid, run in failed_runs:
-        if (task_key, sid, run) not in seen:
-            failed[(task_key, sid)] = failed.get((task_key, sid), 0) + 1
-    return StudyData(d, manifest, tasks, settings, runs, rows, failed, notes)
 
 
 # ----------------------------------------------------------------------------- ranking
 
 
-def _competition_ranks(keys: np.ndarray, order: np.ndarray) -> np.ndarray:
+def competition_ranks(keys: np.ndarray, order: np.ndarray) -> np.ndarray:
     """1-based rank per row: rows with identical keys share the smallest rank (1224)."""
     rank = np.empty(order.size, dtype=np.int64)
     for pos, idx in enumerate(order):
@@ -309,7 +77,7 @@ def global_ranks(
         F = np.array([[r[c] for c in OBJECTIVE_COLUMNS] for r in rows], dtype=float)
         pen = np.array([r["penalty"] for r in rows], dtype=float)
         order = rank_partitioning(F, penalty=pen, priority=priority, bins=bins)
-        rank = _competition_ranks(spec.keys(F, pen), order)
+        rank = competition_ranks(spec.keys(F, pen), order)
         position = np.empty(order.size, dtype=np.int64)
         position[order] = np.arange(1, order.size + 1)
         for n, r in enumerate(rows):
@@ -318,7 +86,7 @@ def global_ranks(
     return out
 
 
-def _by_task(ranks: Sequence[Mapping[str, Any]]) -> dict[str, list[Mapping[str, Any]]]:
+def by_task(ranks: Sequence[Mapping[str, Any]]) -> dict[str, list[Mapping[str, Any]]]:
     groups: dict[str, list[Mapping[str, Any]]] = {}
     for r in ranks:
         groups.setdefault(r["task_key"], []).append(r)
@@ -335,7 +103,7 @@ def best_designs(
     task; several algorithms are marked only when their designs tie exactly).
     """
     ranks = global_ranks(data) if ranks is None else ranks
-    groups = _by_task(ranks)
+    groups = by_task(ranks)
     out = []
     for t in data.tasks:
         rows = groups.get(t["key"], [])
@@ -369,7 +137,7 @@ def top_share(
     ):
         raise StudyAnalysisError(f"fraction must be in (0, 1], got {fraction!r}")
     ranks = global_ranks(data) if ranks is None else ranks
-    groups = _by_task(ranks)
+    groups = by_task(ranks)
     out = []
     for t in data.tasks:
         rows = groups.get(t["key"], [])
@@ -434,7 +202,7 @@ def friedman_per_task(
     that every setting of the task has recorded are used as blocks.
     """
     ranks = global_ranks(data) if ranks is None else ranks
-    groups = _by_task(ranks)
+    groups = by_task(ranks)
     info = {s["id"]: s for s in data.settings}
     out = []
     for t in data.tasks:
@@ -463,167 +231,3 @@ def friedman_per_task(
             tf.critical_difference = critical_difference(len(sids), len(used), alpha)
         out.append(tf)
     return out
-
-
-# ----------------------------------------------------------------------------- writing
-
-
-def _cell(v: Any) -> str:
-    if isinstance(v, bool):
-        return "Y" if v else "N"
-    if v is None:
-        return ""
-    if isinstance(v, float):
-        return repr(v)
-    return str(v)
-
-
-def write_csv(path: Path, columns: Sequence[str], rows: Iterable[Mapping[str, Any]]) -> Path:
-    """Write ``rows`` (dicts) as CSV, atomically, with the usual file mode (0o666 & ~umask);
-    booleans as Y/N, floats in full precision."""
-    buf = io.StringIO(newline="")
-    w = csv.writer(buf)
-    w.writerow(columns)
-    for r in rows:
-        w.writerow([_cell(r.get(c)) for c in columns])
-    return write_text_atomic(path, buf.getvalue())
-
-
-RANK_COLUMNS = ("task_key", "task_position", "setting_id", "algorithm", "setting_name", "run",
-                *OBJECTIVE_COLUMNS, "penalty", "feasible", "rank", "total", "order",
-                "wall_time")
-BEST_COLUMNS = ("task_key", "task_position", "algorithm", "setting_id", "setting_name", "run",
-                *OBJECTIVE_COLUMNS, "penalty", "feasible", "rank", "total", "overall_best")
-SHARE_COLUMNS = ("task_key", "task_position", "algorithm", "n_runs", "n_top_total", "n_top",
-                 "share", "run_share", "normalised", "in_top_rate")
-PAIR_COLUMNS = ("setting_i", "setting_j", "name_i", "name_j", "mean_rank_i", "mean_rank_j",
-                "z", "p", "p_adjusted", "significant")
-FRIEDMAN_COLUMNS = ("task_key", "task_position", "k", "n_blocks", "n_blocks_dropped",
-                    "statistic", "dof", "p_value", "iman_davenport", "iman_davenport_p",
-                    "critical_difference", "n_pairs", "n_significant", "note")
-COUNT_COLUMNS = ("task_key", "task_position", "setting_id", "algorithm", "setting_name", "ok",
-                 "failed", "expected", "missing")
-
-
-def pair_rows(tf: TaskFriedman) -> Iterator[dict[str, Any]]:
-    """The rows of a task's friedman_bonferroni_dunn CSV (settings by id)."""
-    if tf.pairwise is None:
-        return
-    for r in tf.pairwise.rows():
-        i, j = int(r["i"]), int(r["j"])
-        yield {"setting_i": tf.setting_ids[i], "setting_j": tf.setting_ids[j],
-               "name_i": tf.names[i], "name_j": tf.names[j],
-               **{c: r[c] for c in PAIR_COLUMNS[4:]}}
-
-
-def _friedman_row(tf: TaskFriedman) -> dict[str, Any]:
-    row: dict[str, Any] = {"task_key": tf.task_key, "task_position": tf.task_position,
-                           "k": len(tf.setting_ids), "n_blocks": len(tf.blocks),
-                           "n_blocks_dropped": len(tf.dropped_blocks), "note": tf.reason or ""}
-    if tf.result is not None and tf.pairwise is not None:
-        row.update(statistic=tf.result.statistic, dof=tf.result.dof, p_value=tf.result.p_value,
-                   iman_davenport=tf.result.iman_davenport,
-                   iman_davenport_p=tf.result.iman_davenport_p,
-                   critical_difference=tf.critical_difference, n_pairs=len(tf.pairwise),
-                   n_significant=int(tf.pairwise.significant.sum()))
-    return row
-
-
-def _save(fig: Any, path: Path) -> Path:
-    fig.savefig(path, dpi=110)
-    return path
-
-
-#: Names of the files :func:`analyze` writes (a re-analysis removes the ones it did not
-#: write this time; any other file in the report folder is left alone).
-REPORT_FILES = re.compile(
-    r"^(report\.md|ranks\.csv|best_designs\.csv|top_share\.csv|counts\.csv|friedman\.csv"
-    r"|friedman_bonferroni_dunn_task\d+\.csv"
-    r"|(rank_by_algorithm|rank_by_setting|cd)_task\d+\.png)$")
-
-
-def _remove_stale(dest: Path, written: set[str]) -> list[Path]:
-    """Delete the report files (:data:`REPORT_FILES`) in ``dest`` not in ``written``."""
-    removed = []
-    for p in sorted(dest.iterdir()):
-        if p.name not in written and REPORT_FILES.match(p.name) and p.is_file():
-            p.unlink()
-            removed.append(p)
-    return removed
-
-
-def analyze(
-    directory: str | os.PathLike[str],
-    out: str | os.PathLike[str] | None = None,
-    *,
-    alpha: float = 0.05,
-    fraction: float = 0.15,
-) -> Path:
-    """Analyse a (possibly partial) study and write its report; returns the report.md path.
-
-    Writes into ``out`` (default DIR/report/): report.md, ranks.csv, best_designs.csv,
-    top_share.csv, counts.csv, friedman.csv, friedman_bonferroni_dunn_task<k>.csv per task
-    with enough data (k = 1-based task position in the manifest) and PNG figures
-    (rank_by_algorithm_task<k>.png, rank_by_setting_task<k>.png, cd_task<k>.png). Files
-    of those names that this analysis did not write (left by an earlier one) are deleted,
-    so the folder holds exactly this report; other files in it are kept.
-    """
-    from pymoo_sgr.plot.study import (
-        critical_difference_diagram,
-        rank_boxplot_by_algorithm,
-        rank_boxplot_by_setting,
-    )
-    from pymoo_sgr.study.report import render_report
-
-    data = load_study(directory)
-    dest = data.directory / "report" if out is None else Path(out)
-    dest.mkdir(parents=True, exist_ok=True)
-    ranks = global_ranks(data)
-    best = best_designs(data, ranks)
-    shares = top_share(data, ranks, fraction)
-    tests = friedman_per_task(data, ranks, alpha)
-
-    files: dict[str, str] = {}
-    for name, cols, rows in (
-        ("ranks.csv", RANK_COLUMNS,
-         [{**r, "task_position": data.task(r["task_key"])["position"]} for r in ranks]),
-        ("best_designs.csv", BEST_COLUMNS, best),
-        ("top_share.csv", SHARE_COLUMNS, shares),
-        ("counts.csv", COUNT_COLUMNS, data.counts()),
-        ("friedman.csv", FRIEDMAN_COLUMNS, [_friedman_row(tf) for tf in tests]),
-    ):
-        write_csv(dest / name, cols, rows)
-        files[name] = name
-    figures: dict[int, dict[str, str]] = {}
-    groups = _by_task(ranks)
-    for tf in tests:
-        k = tf.task_position
-        figs: dict[str, str] = {}
-        if groups.get(tf.task_key):
-            title = f"task {k}: {tf.task_name}"
-            for kind, fn in (("rank_by_algorithm", rank_boxplot_by_algorithm),
-                             ("rank_by_setting", rank_boxplot_by_setting)):
-                fname = f"{kind}_task{k}.png"
-                _save(fn(ranks, tf.task_key, title=title), dest / fname)
-                figs[kind] = fname
-        if tf.ok and tf.result is not None and tf.critical_difference is not None:
-            pname = f"friedman_bonferroni_dunn_task{k}.csv"
-            write_csv(dest / pname, PAIR_COLUMNS, pair_rows(tf))
-            files[pname] = pname
-            labels = [f"{s} {n}" for s, n in zip(tf.setting_ids, tf.names, strict=True)]
-            fig = critical_difference_diagram(
-                tf.result.mean_ranks, labels, tf.critical_difference,
-                algorithms=tf.algorithms,
-                title=f"task {k}: mean ranks over {len(tf.blocks)} runs, "
-                      f"Bonferroni–Dunn α = {alpha:g}",
-            )
-            _save(fig, dest / f"cd_task{k}.png")
-            figs["cd"] = f"cd_task{k}.png"
-        figures[k] = figs
-    text = render_report(data=data, ranks=ranks, best=best, shares=shares, tests=tests,
-                         figures=figures, files=files, alpha=alpha, fraction=fraction)
-    report = write_text_atomic(dest / "report.md", text)
-    written = {report.name, *files.values(), *(f for figs in figures.values()
-                                                for f in figs.values())}
-    _remove_stale(dest, written)
-    return report

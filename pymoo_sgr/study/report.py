@@ -1,241 +1,192 @@
-"""Assemble a study's report.md from the analysis tables (relative links to figures/CSVs)."""
+"""Write a study's report folder: CSV tables, figures and report.md (:func:`analyze`).
+
+The tables come from :mod:`pymoo_sgr.study.analysis`, the figures from
+:mod:`pymoo_sgr.plot.study`, the Markdown text from :mod:`pymoo_sgr.study.markdown`.
+Per-task files are named by the task's slug (its folder under ``runs/``), e.g.
+``cd_paper-3.png`` for ``paper:3``.
+"""
 
 from __future__ import annotations
 
-import math
-from collections.abc import Mapping, Sequence
-from datetime import UTC, datetime
-from typing import TYPE_CHECKING, Any
+import csv
+import io
+import os
+import re
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from pathlib import Path
+from typing import Any
 
-if TYPE_CHECKING:
-    from pymoo_sgr.study.analysis import StudyData, TaskFriedman
+from pymoo_sgr.export._atomic import write_text_atomic
+from pymoo_sgr.plot.study import (
+    critical_difference_diagram,
+    rank_boxplot_by_algorithm,
+    rank_boxplot_by_setting,
+)
+from pymoo_sgr.study.analysis import (
+    TaskFriedman,
+    best_designs,
+    by_task,
+    friedman_per_task,
+    global_ranks,
+    top_share,
+)
+from pymoo_sgr.study.data import OBJECTIVE_COLUMNS, load_study
+from pymoo_sgr.study.markdown import render_report
 
-__all__ = ["markdown_table", "render_report"]
+__all__ = ["REPORT_FILES", "analyze", "pair_rows", "save_figure", "write_csv"]
 
 
-def _esc(v: Any) -> str:
-    return str(v).replace("|", "\\|").replace("\n", " ")
-
-
-def _fmt(v: Any, digits: int = 3) -> str:
+def _cell(v: Any) -> str:
     if isinstance(v, bool):
-        return "yes" if v else "no"
+        return "Y" if v else "N"
     if v is None:
-        return "–"
+        return ""
     if isinstance(v, float):
-        if math.isnan(v):
-            return "–"
-        if v.is_integer() and abs(v) < 1e15:
-            return str(int(v))
-        return f"{v:.{digits}f}"
+        return repr(v)
     return str(v)
 
 
-def _p(v: float) -> str:
-    return f"{v:.3g}" if v >= 1e-4 else f"{v:.2e}"
+def write_csv(path: Path, columns: Sequence[str], rows: Iterable[Mapping[str, Any]]) -> Path:
+    """Write ``rows`` (dicts) as CSV, atomically, with the usual file mode (0o666 & ~umask);
+    booleans as Y/N, floats in full precision."""
+    buf = io.StringIO(newline="")
+    w = csv.writer(buf)
+    w.writerow(columns)
+    for r in rows:
+        w.writerow([_cell(r.get(c)) for c in columns])
+    return write_text_atomic(path, buf.getvalue())
 
 
-def markdown_table(header: Sequence[str], rows: Sequence[Sequence[Any]],
-                   bold: Sequence[bool] | None = None) -> str:
-    """A GitHub Markdown table; rows flagged in ``bold`` have every cell in bold."""
-    lines = ["| " + " | ".join(_esc(h) for h in header) + " |",
-             "|" + "|".join("---" for _ in header) + "|"]
-    for n, row in enumerate(rows):
-        cells = [_esc(c) for c in row]
-        if bold is not None and bold[n]:
-            cells = [f"**{c}**" if c else c for c in cells]
-        lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines)
+RANK_COLUMNS = ("task_key", "task_position", "setting_id", "algorithm", "setting_name", "run",
+                *OBJECTIVE_COLUMNS, "penalty", "feasible", "rank", "total", "order",
+                "wall_time")
+BEST_COLUMNS = ("task_key", "task_position", "algorithm", "setting_id", "setting_name", "run",
+                *OBJECTIVE_COLUMNS, "penalty", "feasible", "rank", "total", "overall_best")
+SHARE_COLUMNS = ("task_key", "task_position", "algorithm", "n_runs", "n_top_total", "n_top",
+                 "share", "run_share", "normalised", "in_top_rate")
+PAIR_COLUMNS = ("setting_i", "setting_j", "name_i", "name_j", "mean_rank_i", "mean_rank_j",
+                "z", "p", "p_adjusted", "significant")
+FRIEDMAN_COLUMNS = ("task_key", "task_position", "k", "n_blocks", "n_blocks_dropped",
+                    "statistic", "dof", "p_value", "iman_davenport", "iman_davenport_p",
+                    "critical_difference", "n_pairs", "n_significant", "note")
+COUNT_COLUMNS = ("task_key", "task_position", "setting_id", "algorithm", "setting_name", "ok",
+                 "failed", "expected", "missing")
 
 
-def _spec_section(data: StudyData) -> list[str]:
-    m = data.manifest
-    by_alg: dict[str, list[int]] = {}
-    for s in data.settings:
-        by_alg.setdefault(s["algorithm"], []).append(s["id"])
-    algs = ", ".join(f"{a} {len(ids)} ({_ids(ids)})" for a, ids in by_alg.items())
-    out = ["## Study", "",
-           f"* tasks: {len(data.tasks)} — " + "; ".join(
-               f"{t['position']}. `{t['key']}` {t['name']}" for t in data.tasks),
-           f"* settings: {len(data.settings)} — {algs}",
-           f"* runs per setting and task: {_fmt(data.runs_expected)}; population size "
-           f"N = {_fmt(m.get('pop_size'))}, generations G = {_fmt(m.get('n_gen'))}, "
-           f"root seed {_fmt(m.get('root_seed'))}",
-           f"* created: {m.get('created', '–')}"]
-    versions = m.get("versions")
-    if isinstance(versions, dict) and versions:
-        out.append("* versions: " + ", ".join(f"{k} {v}" for k, v in versions.items()))
-    for note in data.notes:
-        out.append(f"* note: {note}")
-    return out + [""]
-
-
-def _ids(ids: Sequence[int]) -> str:
-    s = sorted(ids)
-    if s == list(range(s[0], s[-1] + 1)):
-        return f"{s[0]}–{s[-1]}" if len(s) > 1 else str(s[0])
-    return ", ".join(str(i) for i in s)
-
-
-def _counts_section(data: StudyData) -> list[str]:
-    counts = data.counts()
-    n_ok = sum(c["ok"] for c in counts)
-    n_failed = sum(c["failed"] for c in counts)
-    exp = data.runs_expected
-    total = None if exp is None else exp * len(data.tasks) * len(data.settings)
-    out = ["## Runs per cell", ""]
-    head = f"{n_ok} ok runs" + (f" of {total} expected" if total is not None else "")
-    head += f", {n_failed} failed (no successful retry)."
-    complete = exp is not None and all(c["ok"] == exp for c in counts)
-    out.append(head + (" Every cell is complete." if complete else
-                       " Cells are ok/expected runs; failed runs in brackets."))
-    out.append("")
-    cell = {(c["task_key"], c["setting_id"]): c for c in counts}
-    header = ["setting", "algorithm", "name",
-              *[f"task {t['position']} ({t['key']})" for t in data.tasks]]
-    rows = []
-    for s in data.settings:
-        row: list[Any] = [s["id"], s["algorithm"], s["name"]]
-        for t in data.tasks:
-            c = cell[(t["key"], s["id"])]
-            txt = f"{c['ok']}/{_fmt(exp)}"
-            if c["failed"]:
-                txt += f" ({c['failed']} failed)"
-            row.append(txt)
-        rows.append(row)
-    out += [markdown_table(header, rows), "", "(also in [counts.csv](counts.csv))", ""]
-    return out
-
-
-def _best_table(best: Sequence[Mapping[str, Any]]) -> str:
-    header = ["algorithm", "setting", "run", "IK (cm)", "LtS", "UND (%)", "LoS", "LEN (cm)",
-              "penalty", "rank/total", "feasible"]
-    rows = [[b["algorithm"], f"{b['setting_id']} {b['setting_name']}", b["run"],
-             _fmt(b["IK"]), _fmt(b["LtS"]), _fmt(b["UND"]), _fmt(b["LoS"]), _fmt(b["LEN"]),
-             _fmt(b["penalty"]), f"{b['rank']}/{b['total']}", _fmt(b["feasible"])]
-            for b in best]
-    return markdown_table(header, rows, bold=[bool(b["overall_best"]) for b in best])
-
-
-def _friedman_section(tf: TaskFriedman, figs: Mapping[str, str], files: Mapping[str, str],
-                      alpha: float) -> list[str]:
-    out = ["### Friedman and Bonferroni–Dunn", ""]
-    n_runs = len(tf.blocks) + len(tf.dropped_blocks)
-    n_set = len(tf.setting_ids)
-    out.append(f"Treatments: {n_set} setting{'' if n_set == 1 else 's'}; blocks: run indices. "
-               f"{len(tf.blocks)} of {n_runs} run indices have a run of every setting and are "
-               f"used; {len(tf.dropped_blocks)} dropped"
-               + (f" ({_ids(tf.dropped_blocks)})" if tf.dropped_blocks else "") + ".")
-    if tf.excluded_settings:
-        out.append(f"Settings with no run in this task (left out): "
-                   f"{_ids(tf.excluded_settings)}.")
-    out.append("")
-    if tf.result is None or tf.pairwise is None or tf.critical_difference is None:
-        out += [f"**{tf.reason}** — no test, no pairwise table, no CD diagram.", ""]
-        return out
-    res, pw = tf.result, tf.pairwise
-    out += [f"* Friedman χ²_F = {res.statistic:.4g} (dof {res.dof}, tie-corrected as "
-            f"scipy), p = {_p(res.p_value)}",
-            f"* Iman–Davenport F_F = {res.iman_davenport:.4g} (dof {res.iman_davenport_dof[0]}"
-            f", {res.iman_davenport_dof[1]}), p = {_p(res.iman_davenport_p)}",
-            f"* Bonferroni–Dunn over all {pw.n_comparisons} pairs at α = {alpha:g}: "
-            f"critical difference CD = {tf.critical_difference:.3f} in mean rank; "
-            f"**{int(pw.significant.sum())}** pairs differ significantly"]
-    pname = f"friedman_bonferroni_dunn_task{tf.task_position}.csv"
-    if pname in files:
-        out.append(f"* all pairs: [{pname}]({files[pname]})")
-    out.append("")
-    best = int(res.mean_ranks.argmin())
-    sid = tf.setting_ids[best]
-    sig = []
-    for r in pw.rows():
+def pair_rows(tf: TaskFriedman) -> Iterator[dict[str, Any]]:
+    """The rows of a task's friedman_bonferroni_dunn CSV (settings by id)."""
+    if tf.pairwise is None:
+        return
+    for r in tf.pairwise.rows():
         i, j = int(r["i"]), int(r["j"])
-        if r["significant"] == "Y" and best in (i, j):
-            other = j if i == best else i
-            sig.append((other, float(r["p_adjusted"])))
-    out.append(f"Top-ranked setting: **{sid} {tf.names[best]}** (mean rank "
-               f"{res.mean_ranks[best]:.2f}). Significantly better than {len(sig)} of "
-               f"{len(tf.setting_ids) - 1} other settings" + (":" if sig else "."))
-    if sig:
-        out.append("")
-        sig.sort(key=lambda t: res.mean_ranks[t[0]])
-        out.append(markdown_table(
-            ["setting", "name", "mean rank", "p adjusted"],
-            [[tf.setting_ids[o], tf.names[o], f"{res.mean_ranks[o]:.2f}", _p(p)]
-             for o, p in sig]))
-    out.append("")
-    if "cd" in figs:
-        out += [f"![critical-difference diagram, task {tf.task_position}]({figs['cd']})", ""]
-    return out
+        yield {"setting_i": tf.setting_ids[i], "setting_j": tf.setting_ids[j],
+               "name_i": tf.names[i], "name_j": tf.names[j],
+               **{c: r[c] for c in PAIR_COLUMNS[4:]}}
 
 
-def _share_table(shares: Sequence[Mapping[str, Any]]) -> str:
-    header = ["algorithm", "runs", "in top", "share of top", "share of runs", "normalised",
-              "top rate"]
-    rows = [[s["algorithm"], s["n_runs"], s["n_top"], f"{100 * s['share']:.1f} %",
-             f"{100 * s['run_share']:.1f} %", f"{s['normalised']:.2f}",
-             f"{100 * s['in_top_rate']:.1f} %"] for s in shares]
-    return markdown_table(header, rows)
+def _friedman_row(tf: TaskFriedman) -> dict[str, Any]:
+    row: dict[str, Any] = {"task_key": tf.task_key, "task_position": tf.task_position,
+                           "k": len(tf.setting_ids), "n_blocks": len(tf.blocks),
+                           "n_blocks_dropped": len(tf.dropped_blocks), "note": tf.reason or ""}
+    if tf.result is not None and tf.pairwise is not None:
+        row.update(statistic=tf.result.statistic, dof=tf.result.dof, p_value=tf.result.p_value,
+                   iman_davenport=tf.result.iman_davenport,
+                   iman_davenport_p=tf.result.iman_davenport_p,
+                   critical_difference=tf.critical_difference, n_pairs=len(tf.pairwise),
+                   n_significant=int(tf.pairwise.significant.sum()))
+    return row
 
 
-def render_report(
+def save_figure(fig: Any, path: Path) -> Path:
+    """Save a matplotlib figure as the report does (PNG at 110 dpi); returns ``path``."""
+    fig.savefig(path, dpi=110)
+    return path
+
+
+#: Names of the files :func:`analyze` writes (a re-analysis removes the ones it did not
+#: write this time; any other file in the report folder is left alone).
+REPORT_FILES = re.compile(
+    r"^(report\.md|ranks\.csv|best_designs\.csv|top_share\.csv|counts\.csv|friedman\.csv"
+    r"|friedman_bonferroni_dunn_[A-Za-z0-9][A-Za-z0-9._-]*\.csv"
+    r"|(rank_by_algorithm|rank_by_setting|cd)_[A-Za-z0-9][A-Za-z0-9._-]*\.png)$")
+
+
+def _remove_stale(dest: Path, written: set[str]) -> list[Path]:
+    """Delete the report files (:data:`REPORT_FILES`) in ``dest`` not in ``written``."""
+    removed = []
+    for p in sorted(dest.iterdir()):
+        if p.name not in written and REPORT_FILES.match(p.name) and p.is_file():
+            p.unlink()
+            removed.append(p)
+    return removed
+
+
+def analyze(
+    directory: str | os.PathLike[str],
+    out: str | os.PathLike[str] | None = None,
     *,
-    data: StudyData,
-    ranks: Sequence[Mapping[str, Any]],
-    best: Sequence[Mapping[str, Any]],
-    shares: Sequence[Mapping[str, Any]],
-    tests: Sequence[TaskFriedman],
-    figures: Mapping[int, Mapping[str, str]],
-    files: Mapping[str, str],
-    alpha: float,
-    fraction: float,
-) -> str:
-    """The Markdown text of report.md; ``figures``: task position -> kind -> relative file
-    (kinds rank_by_algorithm, rank_by_setting, cd); ``files``: CSV name -> relative file."""
-    from pymoo_sgr import __version__
+    alpha: float = 0.05,
+    fraction: float = 0.15,
+) -> Path:
+    """Analyse a (possibly partial) study and write its report; returns the report.md path.
 
-    now = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
-    out = [f"# Study report: {data.directory.resolve().name}", "",
-           f"Generated {now} by pymoo_sgr {__version__} from `{data.directory}`. Ranks are "
-           "global Rank Partitioning ranks of each run's best design within its task "
-           "(1 = best; identical designs share the smaller rank). Units: IK and LEN in cm, "
-           "UND in %.", ""]
-    out += _spec_section(data)
-    out += _counts_section(data)
-    n_by_task: dict[str, int] = {}
-    for r in ranks:
-        n_by_task[r["task_key"]] = n_by_task.get(r["task_key"], 0) + 1
+    Writes into ``out`` (default DIR/report/): report.md, ranks.csv, best_designs.csv,
+    top_share.csv, counts.csv, friedman.csv, friedman_bonferroni_dunn_<slug>.csv per task
+    with enough data (slug = the task's folder under ``runs/``, e.g. ``paper-3``) and PNG
+    figures (rank_by_algorithm_<slug>.png, rank_by_setting_<slug>.png, cd_<slug>.png). Files
+    of those names that this analysis did not write (left by an earlier one) are deleted,
+    so the folder holds exactly this report; other files in it are kept.
+    """
+    data = load_study(directory)
+    dest = data.directory / "report" if out is None else Path(out)
+    dest.mkdir(parents=True, exist_ok=True)
+    ranks = global_ranks(data)
+    best = best_designs(data, ranks)
+    shares = top_share(data, ranks, fraction)
+    tests = friedman_per_task(data, ranks, alpha)
+
+    files: dict[str, str] = {}
+    for name, cols, rows in (
+        ("ranks.csv", RANK_COLUMNS,
+         [{**r, "task_position": data.task(r["task_key"])["position"]} for r in ranks]),
+        ("best_designs.csv", BEST_COLUMNS, best),
+        ("top_share.csv", SHARE_COLUMNS, shares),
+        ("counts.csv", COUNT_COLUMNS, data.counts()),
+        ("friedman.csv", FRIEDMAN_COLUMNS, [_friedman_row(tf) for tf in tests]),
+    ):
+        write_csv(dest / name, cols, rows)
+        files[name] = name
+    figures: dict[str, dict[str, str]] = {}
+    groups = by_task(ranks)
     for tf in tests:
-        k = tf.task_position
-        figs = figures.get(k, {})
-        out += [f"## Task {k}: {tf.task_name} (`{tf.task_key}`)", ""]
-        n = n_by_task.get(tf.task_key, 0)
-        if n == 0:
-            out += ["No finished runs yet.", ""]
-            continue
-        out += [f"{n} runs ranked together.", ""]
-        for kind, what in (("rank_by_algorithm", "global ranks per algorithm"),
-                           ("rank_by_setting", "global ranks per setting")):
-            if kind in figs:
-                out += [f"![{what}, task {k}]({figs[kind]})", ""]
-        out += ["### Best design per algorithm", "",
-                "The overall best of the task in **bold** "
-                "(see [best_designs.csv](best_designs.csv)).", "",
-                _best_table([b for b in best if b["task_key"] == tf.task_key]), ""]
-        out += _friedman_section(tf, figs, files, alpha)
-        task_shares = [s for s in shares if s["task_key"] == tf.task_key]
-        if task_shares:
-            n_top = task_shares[0]["n_top_total"]
-            out += [f"### Top {100 * fraction:g} % of the runs", "",
-                    f"The {n_top} runs with global rank ≤ ⌈{fraction:g}·{n}⌉ (ties at the "
-                    "boundary included); normalised = share of top / share of runs "
-                    "(1 = proportional to the algorithm's number of runs). "
-                    "See [top_share.csv](top_share.csv).", "",
-                    _share_table(task_shares), ""]
-    out += ["## Files", "",
-            "* [ranks.csv](ranks.csv): every run with its global rank and total",
-            "* [best_designs.csv](best_designs.csv), [top_share.csv](top_share.csv), "
-            "[counts.csv](counts.csv), [friedman.csv](friedman.csv)"]
-    for name in sorted(n for n in files if n.startswith("friedman_bonferroni_dunn")):
-        out.append(f"* [{name}]({files[name]})")
-    return "\n".join(out) + "\n"
+        slug = data.task(tf.task_key)["slug"]
+        figs: dict[str, str] = {}
+        if groups.get(tf.task_key):
+            title = f"{tf.task_key}: {tf.task_name}"
+            for kind, fn in (("rank_by_algorithm", rank_boxplot_by_algorithm),
+                             ("rank_by_setting", rank_boxplot_by_setting)):
+                fname = f"{kind}_{slug}.png"
+                save_figure(fn(ranks, tf.task_key, title=title), dest / fname)
+                figs[kind] = fname
+        if tf.ok and tf.result is not None and tf.critical_difference is not None:
+            pname = f"friedman_bonferroni_dunn_{slug}.csv"
+            write_csv(dest / pname, PAIR_COLUMNS, pair_rows(tf))
+            files[pname] = pname
+            figs["pairs"] = pname
+            labels = [f"{s} {n}" for s, n in zip(tf.setting_ids, tf.names, strict=True)]
+            fig = critical_difference_diagram(
+                tf.result.mean_ranks, labels, tf.critical_difference,
+                algorithms=tf.algorithms,
+                title=f"{tf.task_key}: mean ranks over {len(tf.blocks)} runs, "
+                      f"Bonferroni–Dunn α = {alpha:g}",
+            )
+            save_figure(fig, dest / f"cd_{slug}.png")
+            figs["cd"] = f"cd_{slug}.png"
+        figures[tf.task_key] = figs
+    text = render_report(data=data, ranks=ranks, best=best, shares=shares, tests=tests,
+                         figures=figures, files=files, alpha=alpha, fraction=fraction)
+    report = write_text_atomic(dest / "report.md", text)
+    written = {report.name, *files.values(), *(f for figs in figures.values()
+                                                for f in figs.values())}
+    _remove_stale(dest, written)
+    return report

@@ -9,7 +9,6 @@ record as its future completes, so workers need no shared filesystem. A run that
 
 from __future__ import annotations
 
-import contextlib
 import functools
 import os
 import sys
@@ -17,7 +16,7 @@ import time
 import traceback
 import uuid
 from collections import deque
-from collections.abc import Iterator, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TextIO
@@ -30,17 +29,15 @@ from pymoo_sgr.errors import SGRError
 from pymoo_sgr.versions import versions
 
 from . import store
+from .cluster import connect
 from .progress import Progress
 from .spec import RunJob, StudySpec, manifest_differences, now_iso
 
-__all__ = ["LOG_MAX_ROWS", "THREAD_VARS", "WORKER_WAIT_NOTE", "StudySummary", "job_arguments",
-           "local_cluster", "pinned_threads", "run_one", "run_study"]
+__all__ = ["LOG_MAX_ROWS", "WORKER_WAIT_NOTE", "StudySummary", "job_arguments", "run_one",
+           "run_study"]
 
 #: Convergence-log rows kept per record (always the first and the last generation).
 LOG_MAX_ROWS = 101
-#: Thread-count variables pinned to 1 in local workers (one single-threaded run per core).
-THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
-               "NUMBA_NUM_THREADS")
 #: Seconds between the "waiting for workers" notes while a scheduler has no workers (at
 #: the start of a study, or when every worker has left during it).
 WORKER_WAIT_NOTE = 30.0
@@ -255,120 +252,19 @@ def _run_serial(jobs: list[RunJob], spec: StudySpec, writer: _Writer) -> None:
             writer.failure(job, result, errors)
 
 
-@contextlib.contextmanager
-def pinned_threads() -> Iterator[None]:
-    """Thread variables = 1 while local workers are created.
-
-    dask's Nanny reads ``distributed.nanny.pre-spawn-environ`` when it is created and sets
-    it in the environment *before* spawning the worker process (so numpy/OpenBLAS and numba
-    see it at import; the Nanny ``env=`` argument is applied too late for OpenBLAS). The
-    process environment wins over that config, hence the temporary override.
-    """
-    import dask
-
-    pin = dict.fromkeys(THREAD_VARS, "1")
-    old = {k: os.environ.get(k) for k in THREAD_VARS}
-    pre = {**dask.config.get("distributed.nanny.pre-spawn-environ", {}), **pin}
-    os.environ.update(pin)
-    try:
-        with dask.config.set({"distributed.nanny.pre-spawn-environ": pre}):
-            yield
-    finally:
-        for k, v in old.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v
-
-
-def local_cluster(workers: int | None = None, **kwargs: Any) -> Any:
-    """A dask ``LocalCluster`` of ``workers`` (default: one per core) single-threaded worker
-    processes with numpy/numba threads pinned to 1 (see :func:`pinned_threads`).
-
-    The workers' statistical profiler is off: it samples the running thread every 10 ms and
-    cost about 7 % of the throughput of study runs here (the dashboard's profile page stays
-    empty)."""
-    from distributed import LocalCluster
-
-    with pinned_threads():  # the Nanny's config= is given to every (re)started worker
-        return LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
-                            processes=True,
-                            config={"distributed.worker.profile.enabled": False}, **kwargs)
-
-
-def _check_workers(client: Any, address: str, progress: Progress) -> None:
-    """Refuse workers that cannot import pymoo_sgr; report versions that differ from ours
-    (a different numpy or pymoo may change the runs' numbers)."""
-    try:
-        found = client.run(versions)
-    except Exception as exc:  # noqa: BLE001 - e.g. ModuleNotFoundError on the workers
-        raise SGRError(f"scheduler: the workers at {address!r} cannot run pymoo_sgr "
-                       f"({type(exc).__name__}: {exc}); install it there") from None
-    ours = _versions()
-    for worker, theirs in sorted(found.items()):
-        if theirs != ours:
-            progress.message(f"study: note: worker {worker} has {theirs}, this driver {ours}")
-
-
-def _wait_for_workers(client: Any, address: str, progress: Progress) -> None:
-    """Block until the scheduler at ``address`` has a worker, saying so every
-    :data:`WORKER_WAIT_NOTE` seconds (the wait itself sleeps; it does not spin)."""
-    while not client.nthreads():
-        progress.message(f"study: waiting for workers at {address} ...")
-        with contextlib.suppress(TimeoutError):  # distributed's WorkerStartTimeoutError
-            client.wait_for_workers(1, timeout=WORKER_WAIT_NOTE)
-
-
-@contextlib.contextmanager
-def _client(workers: int | None, scheduler: str | None, progress: Progress) -> Iterator[Any]:
-    from distributed import Client
-
-    if scheduler is not None:
-        try:
-            client = Client(scheduler, timeout="20s")
-        except (OSError, TimeoutError, ValueError) as exc:
-            raise SGRError(f"scheduler: cannot connect to {scheduler!r}: {exc}") from None
-        cluster = None
-        try:
-            _wait_for_workers(client, scheduler, progress)
-            _check_workers(client, scheduler, progress)
-        except BaseException:
-            client.close()
-            raise
-    else:
-        cluster = local_cluster(workers)
-        try:
-            client = Client(cluster)
-            client.wait_for_workers(len(cluster.workers), timeout=120)
-        except BaseException:
-            cluster.close()
-            raise
-    try:
-        link = client.dashboard_link
-        note = ""
-        if cluster is not None:
-            try:
-                import bokeh  # noqa: F401
-            except ImportError:
-                note = "  (install bokeh>=3.1 to see it)"
-        progress.message(f"study: Dask dashboard: {link}{note}")  # even with progress off
-        yield client
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
-
-
 def _run_dask(jobs: list[RunJob], spec: StudySpec, writer: _Writer, client: Any) -> None:
-    """Bounded window: at most 2 × (worker threads) runs in flight.
+    """Bounded window: at most 2 × (worker threads) runs in flight, fed to
+    ``distributed.as_completed`` with ``.add()`` as earlier ones finish.
 
     Why not submit everything: the runs then finish roughly in the spec's order (block by
     block, see :meth:`StudySpec.jobs`), an interruption loses at most one window of work, the
     scheduler holds a few tasks rather than 8 700, and a shared or adaptive cluster gets more
     work as it grows (the window follows the current worker count). Twice the threads keeps
-    every worker busy while the driver writes a record.
+    every worker busy while the driver writes a record. Each pass of ``as_completed`` waits
+    at most :data:`WORKER_WAIT_NOTE` s; a pass in which nothing finished and no worker is
+    left is reported, and the next pass goes on with the runs in flight.
     """
-    from distributed import wait
+    from distributed import as_completed
 
     queue: deque[tuple[RunJob, int, list[dict[str, str]]]] = deque(
         (job, 1, []) for job in jobs)
@@ -382,12 +278,13 @@ def _run_dask(jobs: list[RunJob], spec: StudySpec, writer: _Writer, client: Any)
             window_at[:] = [now, max(2, 2 * sum(client.nthreads().values()))]
         return int(window_at[1])
 
-    def fill() -> None:
+    def fill(pending: Any) -> None:
         while queue and len(in_flight) < window():
             job, attempt, errors = queue.popleft()
             fut = client.submit(run_one, **job_arguments(job, spec), pure=False,
                                 key=f"sgr-run-{job.label.replace('/', '-')}-a{attempt}-{token}")
             in_flight[fut] = (job, attempt, errors)
+            pending.add(fut)
 
     def finished(fut: Any) -> None:
         job, attempt, errors = in_flight.pop(fut)
@@ -403,20 +300,20 @@ def _run_dask(jobs: list[RunJob], spec: StudySpec, writer: _Writer, client: Any)
         else:
             writer.failure(job, result, [*errors, result["error"]])
 
-    fill()
-    while in_flight:
+    while queue or in_flight:
+        pending = as_completed(list(in_flight), loop=client.loop, timeout=WORKER_WAIT_NOTE)
+        fill(pending)
+        progressed = False
         try:
-            done = wait(list(in_flight), timeout=WORKER_WAIT_NOTE,
-                        return_when="FIRST_COMPLETED").done
-        except TimeoutError:  # nothing finished for a while: say so if no worker is left
-            if not client.nthreads():
+            for fut in pending:
+                finished(fut)
+                progressed = True
+                fill(pending)
+        except TimeoutError:  # a pass without news: say so if no worker is left
+            if not progressed and not client.nthreads():
                 writer.progress.message(
                     f"study: no workers left at {client.scheduler.address}; {len(in_flight)} "
                     "runs wait for one to join ...")
-            continue
-        for fut in done:
-            finished(fut)
-        fill()
 
 
 def run_study(directory: str | os.PathLike[str], spec: StudySpec | None = None, *,
@@ -471,7 +368,7 @@ def run_study(directory: str | os.PathLike[str], spec: StudySpec | None = None, 
             if serial:
                 _run_serial(jobs, spec, writer)
             else:
-                with _client(workers, scheduler, bar) as client:
+                with connect(workers, scheduler, bar, WORKER_WAIT_NOTE) as client:
                     _run_dask(jobs, spec, writer, client)
         bar.close()
     summary.elapsed = time.monotonic() - start

@@ -4,14 +4,15 @@ Pure numpy/scipy. Treatments (the study's settings) are the columns of a values 
 blocks (the run indices) its rows. Within each block the treatments are ranked 1..k
 (ties get the average rank), so the mean ranks run from 1 (best) to k.
 
-Friedman statistic, with ``tie_correction=True`` (the default, exactly scipy's
-``friedmanchisquare``)::
+Friedman statistic: scipy's ``friedmanchisquare`` (tie-corrected)::
 
     χ²_F = [12 / (N k (k+1)) · Σ_j S_j² − 3 N (k+1)] / c,   c = 1 − Σ (t³ − t) / (N k (k² − 1))
 
-with S_j the rank sum of treatment j and t the size of each tie group within a block;
-``tie_correction=False`` gives Demšar's textbook form (c = 1). When every block is fully
-tied the statistic is 0 and p = 1 (scipy returns NaN there: 0/0).
+with S_j the rank sum of treatment j and t the size of each tie group within a block.
+scipy needs k >= 3; for k = 2 the same formula reduces to the sign test's
+χ²_F = (n₊ − n₋)² / (n₊ + n₋) (n₊, n₋: blocks won by each treatment, ties left out), used
+there. When every block is fully tied the statistic is 0 and p = 1 (scipy returns NaN
+there: 0/0).
 
 Bonferroni–Dunn over all m = k(k−1)/2 pairs: z = (R_i − R_j) / √(k(k+1)/(6N)),
 p = 2·(1 − Φ(|z|)), p_adjusted = min(1, m·p), significant iff p_adjusted < α, which is
@@ -50,8 +51,8 @@ class FriedmanResult:
     """Friedman's test over k treatments in N blocks.
 
     mean_ranks: (k,) average within-block rank of each treatment (1 = best);
-    statistic: χ²_F; dof: k − 1; p_value: P(χ²_{k−1} ≥ χ²_F); tie_factor: c (1 without
-    ties or without correction); iman_davenport: F_F = (N−1)χ²_F / (N(k−1) − χ²_F) with
+    statistic: χ²_F (tie-corrected, as scipy); dof: k − 1; p_value: P(χ²_{k−1} ≥ χ²_F);
+    iman_davenport: F_F = (N−1)χ²_F / (N(k−1) − χ²_F) with
     dof (k−1, (k−1)(N−1)) and its p-value ``iman_davenport_p``.
     """
 
@@ -61,8 +62,6 @@ class FriedmanResult:
     p_value: float
     n_blocks: int
     k: int
-    tie_factor: float
-    tie_correction: bool
     iman_davenport: float
     iman_davenport_dof: tuple[int, int]
     iman_davenport_p: float
@@ -86,13 +85,12 @@ def _check_sizes(k: int, n_blocks: int) -> tuple[int, int]:
     return int(k), int(n_blocks)
 
 
-def friedman(
-    values: ArrayLike, lower_is_better: bool = True, tie_correction: bool = True
-) -> FriedmanResult:
+def friedman(values: ArrayLike, lower_is_better: bool = True) -> FriedmanResult:
     """Friedman's test of ``values`` (N_blocks, k): rows are blocks, columns treatments.
 
     Needs k >= 2 treatments and N >= 2 blocks, all values finite. ``lower_is_better``:
-    rank 1 goes to the smallest value of a block (else to the largest).
+    rank 1 goes to the smallest value of a block (else to the largest); the statistic does
+    not depend on the direction, the mean ranks do.
     """
     v = np.asarray(values, dtype=float)
     if v.ndim != 2:
@@ -104,20 +102,14 @@ def friedman(
         raise StatsError(f"values: Friedman's test needs >= 2 blocks (rows), got {n}")
     if not np.all(np.isfinite(v)):
         raise StatsError("values: every entry must be finite (found NaN or inf)")
-    ranks = _st.rankdata(v if lower_is_better else -v, method="average", axis=1)
-    mean_ranks = ranks.mean(axis=0)
-    ties = 0.0
-    for row in v:
-        _, t = np.unique(row, return_counts=True)
-        ties += float(np.sum(t.astype(float) ** 3 - t))
-    c = 1.0 - ties / (n * k * (k * k - 1)) if tie_correction else 1.0
-    sums = ranks.sum(axis=0)
-    raw = 12.0 / (n * k * (k + 1)) * float(np.sum(sums**2)) - 3.0 * n * (k + 1)
-    raw = max(raw, 0.0)  # rounding can leave a tiny negative value when all ranks are equal
-    if c <= 1e-12:  # every block fully tied: no evidence of any difference
+    mean_ranks = _st.rankdata(v if lower_is_better else -v, method="average", axis=1).mean(0)
+    if np.all(v == v[:, :1]):  # every block fully tied: no evidence of any difference
         chi2 = 0.0
+    elif k == 2:  # scipy refuses k = 2; its formula is then the sign test's
+        wins = np.count_nonzero(v[:, 0] < v[:, 1]), np.count_nonzero(v[:, 1] < v[:, 0])
+        chi2 = (wins[0] - wins[1]) ** 2 / (wins[0] + wins[1])
     else:
-        chi2 = raw / c
+        chi2 = float(_st.friedmanchisquare(*v.T).statistic)
     dof = k - 1
     p = float(_st.chi2.sf(chi2, dof))
     dof2 = (k - 1) * (n - 1)
@@ -129,8 +121,7 @@ def friedman(
         pf = float(_st.f.sf(ff, dof, dof2))
     return FriedmanResult(
         mean_ranks=mean_ranks, statistic=float(chi2), dof=dof, p_value=p, n_blocks=n, k=k,
-        tie_factor=float(c), tie_correction=bool(tie_correction), iman_davenport=float(ff),
-        iman_davenport_dof=(dof, dof2), iman_davenport_p=pf,
+        iman_davenport=float(ff), iman_davenport_dof=(dof, dof2), iman_davenport_p=pf,
     )
 
 
