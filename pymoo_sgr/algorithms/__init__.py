@@ -6,6 +6,7 @@ from pymoo_sgr.algorithms.ga import GA, current_best, rank_partitioning_best
 from pymoo_sgr.algorithms.pso import PSO
 from pymoo_sgr.algorithms.settings import (
     Setting,
+    algorithm_label,
     extra_settings,
     known_settings,
     paper_settings,
@@ -18,6 +19,7 @@ __all__ = [
     "GA",
     "PSO",
     "Setting",
+    "algorithm_label",
     "current_best",
     "de_mutant",
     "extra_settings",

@@ -36,6 +36,17 @@ def rescaled_noise(
     return 2.0 * (z - lo) / span - 1.0
 
 
+def _length_genes(problem: Any) -> NDArray[np.bool_]:
+    """Which genes of x are link lengths (the others are joint angles)."""
+    if not hasattr(problem, "psi_from_x"):
+        raise ValueError("noise='original' needs an SGRProblem: it scatters the joint "
+                         "angles and the link lengths of a design differently")
+    is_length = np.zeros(problem.n_var, dtype=bool)
+    # the last row of ψ holds the link lengths: map x's column numbers through ψ
+    is_length[problem.psi_from_x(np.arange(problem.n_var, dtype=float))[-1].astype(int)] = True
+    return is_length
+
+
 def original_big_bang(
     centre: NDArray[np.float64], problem: Any, k: int, n: int,
     random_state: np.random.Generator,
@@ -48,13 +59,8 @@ def original_big_bang(
     fixed first joint kept in x) keeps its value. ``problem`` must be an
     :class:`~pymoo_sgr.problem.SGRProblem` (it tells the angle genes from the lengths).
     """
-    if not hasattr(problem, "psi_from_x"):
-        raise ValueError("noise='original' needs an SGRProblem: it scatters the joint "
-                         "angles and the link lengths of a design differently")
     xl, xu = np.asarray(problem.xl, dtype=float), np.asarray(problem.xu, dtype=float)
-    is_length = np.zeros(problem.n_var, dtype=bool)
-    # the last row of ψ holds the link lengths: map x's column numbers through ψ
-    is_length[problem.psi_from_x(np.arange(problem.n_var, dtype=float))[-1].astype(int)] = True
+    is_length = _length_genes(problem)
     scale = np.where(is_length, xu, ORIGINAL_ANGLE_SCATTER)
     lo = np.where(is_length, xl, ORIGINAL_ANGLE_RANGE[0])
     hi = np.where(is_length, xu, ORIGINAL_ANGLE_RANGE[1])
@@ -104,6 +110,11 @@ class BBBC(RPAlgorithm):
         if noise not in NOISES:
             raise ValueError(f"noise must be one of {NOISES}, got {noise!r}")
         self.centre, self.rescale, self.noise = centre, rescale, noise
+
+    def _setup(self, problem: Any, **kwargs: Any) -> None:
+        super()._setup(problem, **kwargs)
+        if self.noise == "original":
+            _length_genes(problem)  # refuse a problem it cannot scatter, before any work
 
     def big_crunch(self, pop: Population) -> NDArray[np.float64]:
         """The centre c of ``pop``."""

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from itertools import product
 from typing import Any
@@ -77,3 +78,12 @@ def known_settings() -> dict[int, Setting]:
     """Every setting a study or ``optimize --setting`` accepts by id: the paper's 1–58
     (:func:`paper_settings`) and :func:`extra_settings`."""
     return {s.id: s for s in (*paper_settings(), *extra_settings())}
+
+
+def algorithm_label(algorithm: str, params: Mapping[str, Any]) -> str:
+    """The name under which a setting's runs are grouped when algorithms are compared:
+    ``algorithm``, or "BBBC (original noise)" for BBBC with the original's big bang
+    (setting 59) — the two BBBC scatters are different algorithms."""
+    if algorithm == "BBBC" and params.get("noise") == "original":
+        return "BBBC (original noise)"
+    return algorithm

@@ -13,6 +13,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from pymoo_sgr.algorithms.bbbc import NOISES
 from pymoo_sgr.cli._types import (
     non_negative_int,
     positive_int,
@@ -26,7 +27,7 @@ _ALGO_OPTIONS: dict[str, tuple[str, ...]] = {
     "alpha": ("GA",), "prob_mut": ("GA",),
     "w": ("PSO",), "c1": ("PSO",), "c2": ("PSO",),
     "variant": ("DE",), "F": ("DE",), "CR": ("DE",),
-    "centre": ("BBBC",),
+    "centre": ("BBBC",), "noise": ("BBBC",),
     "elitist": ("PSO", "DE", "BBBC"),
 }
 _OUTPUTS = ("design.json", "cutlist.csv", "design.png", "log.csv", "design.html")
@@ -84,6 +85,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     g = p.add_argument_group("BBBC")
     g.add_argument("--centre", choices=("best", "mass"),
                    help="big-crunch centre (default best)")
+    g.add_argument("--noise", choices=NOISES,
+                   help="big-bang scatter: textbook (the paper's, default) or original (the "
+                        "original code's: 180° and lmax, ignoring the joint bounds)")
     g = p.add_argument_group("PSO, DE, BBBC")
     g.add_argument("--elitist", action=argparse.BooleanOptionalAction, default=None,
                    help="μ+λ survival instead of replacement (default: off, as in the paper)")

@@ -97,8 +97,23 @@ def _analyze(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _compare(args: argparse.Namespace) -> int:
+    import warnings
+
+    from pymoo_sgr.study.compare import ComparisonWarning, compare
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", ComparisonWarning)
+        result = compare(args.directory, args.out)
+    for w in caught:
+        print(f"pymoo-sgr study compare: warning: {w.message}", file=sys.stderr)
+    print(result.report)
+    return EXIT_OK
+
+
 def register(sub: argparse._SubParsersAction) -> None:
-    """Add ``study`` with its sub-commands ``run``, ``status`` and ``analyze``."""
+    """Add ``study`` with its sub-commands ``run``, ``status``, ``analyze`` and
+    ``compare``."""
     p = sub.add_parser(
         "study", help="run, inspect and analyse a study (tasks × settings × runs)",
         description="A study: every task × every algorithm setting × runs, each run one "
@@ -158,3 +173,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     a.add_argument("--out", default=None, metavar="FOLDER",
                    help="where to write the report (default: DIR/report)")
     a.set_defaults(func=_analyze)
+
+    c = ssub.add_parser(
+        "compare", help="pool the study's runs with the original's stored runs and rank them",
+        description="For every paper task of the study, pool the best design of each run "
+                    "with the original implementation's 1 400 stored runs of that task "
+                    "(N = 500, G = 350; shipped with the package), rank the pool by Rank "
+                    "Partitioning and write original_comparison.csv (task, algorithm, side, "
+                    "runs, median_percentile, feasible_share, top15_share; percentile 0 = "
+                    "best of the pool), original_comparison.md and original_comparison.png "
+                    "into DIR/report. Warns when the study's N or G differ from 500 / 350. "
+                    "The stored runs' algorithm labels are certain for GA only.")
+    c.add_argument("directory", metavar="DIR")
+    c.add_argument("--out", default=None, metavar="FOLDER",
+                   help="where to write the files (default: DIR/report)")
+    c.set_defaults(func=_compare)

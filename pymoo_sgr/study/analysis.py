@@ -38,6 +38,7 @@ __all__ = [
     "competition_ranks",
     "friedman_per_task",
     "global_ranks",
+    "rank_rows",
     "top_share",
 ]
 
@@ -56,6 +57,25 @@ def competition_ranks(keys: np.ndarray, order: np.ndarray) -> np.ndarray:
     return rank
 
 
+def rank_rows(
+    rows: Sequence[Mapping[str, Any]],
+    priority: Sequence[str | int] | None = None,
+    bins: Mapping[str | int, float | None] | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """(rank, position) of each row ranked together by Rank Partitioning, with the
+    penalty added to IK as the ranking does (rows: mappings with IK, LtS, UND, LoS, LEN
+    and penalty). rank: 1 = best, identical sort keys share the smallest rank; position:
+    the unique 1-based place in the Rank Partitioning order."""
+    F = np.array([[r[c] for c in OBJECTIVE_COLUMNS] for r in rows], dtype=float)
+    F = F.reshape(len(rows), len(OBJECTIVE_COLUMNS))
+    pen = np.array([r["penalty"] for r in rows], dtype=float)
+    order = rank_partitioning(F, penalty=pen, priority=priority, bins=bins)
+    rank = competition_ranks(ranking_spec(priority, bins).keys(F, pen), order)
+    position = np.empty(order.size, dtype=np.int64)
+    position[order] = np.arange(1, order.size + 1)
+    return rank, position
+
+
 def global_ranks(
     data: StudyData,
     priority: Sequence[str | int] | None = None,
@@ -68,18 +88,12 @@ def global_ranks(
     to a copy of each row; same row order as ``data.rows``. ``priority``/``bins`` as in
     :func:`pymoo_sgr.rank_partitioning` (default: the paper's).
     """
-    spec = ranking_spec(priority, bins)
     out: list[dict[str, Any]] = []
     for t in data.tasks:
         rows = data.rows_of(t["key"])
         if not rows:
             continue
-        F = np.array([[r[c] for c in OBJECTIVE_COLUMNS] for r in rows], dtype=float)
-        pen = np.array([r["penalty"] for r in rows], dtype=float)
-        order = rank_partitioning(F, penalty=pen, priority=priority, bins=bins)
-        rank = competition_ranks(spec.keys(F, pen), order)
-        position = np.empty(order.size, dtype=np.int64)
-        position[order] = np.arange(1, order.size + 1)
+        rank, position = rank_rows(rows, priority, bins)
         for n, r in enumerate(rows):
             out.append({**r, "rank": int(rank[n]), "total": len(rows),
                         "order": int(position[n])})
