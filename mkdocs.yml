@@ -18,6 +18,7 @@ nav:
   - Rank Partitioning: rank_partitioning.md
   - Algorithms: algorithms.md
   - Study: study.md
+  - Replication: replication.md
   - Command line: cli.md
   - API reference: api.md
 markdown_extensions:
