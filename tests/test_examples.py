@@ -59,7 +59,7 @@ def test_small_study_example(tmp_path):
 
     report = _example("small_study").main(["--out", str(tmp_path / "s"), "--runs", "2",
                                            "--pop", "10", "--gen", "3", "--serial"])
-    assert report.name == "report.md" and "Task 2" in report.read_text()
+    assert report.name == "report.md" and "## Task `paper:2`" in report.read_text()
     with (report.parent / "ranks.csv").open() as fh:
         rows = list(csv.DictReader(fh))
     assert len(rows) == 2 * 4 * 2  # tasks × settings × runs
