@@ -31,6 +31,7 @@ def comparison_boxplot(
     ``pooled``: rows with ``task``, ``label`` (the algorithm as compared), ``algorithm``
     (its family, for the colour), ``side`` ("study" or "original") and ``percentile``;
     ``tasks``: (task key, panel title) in panel order; ``labels``: algorithms in box order.
+    The original's box of a label is that of its family (its BBBC beside each of ours).
     """
     fig = Figure(figsize=(max(6.0, 1.3 * len(labels) + 2.0), 3.4 * len(tasks)),
                  layout="constrained")
@@ -42,8 +43,10 @@ def comparison_boxplot(
         for n, label in enumerate(labels):
             color = algorithm_color(family.get(label, label))
             for side, dx, hatch in (("study", -0.2, None), ("original", 0.2, "///")):
+                # the original's runs of the algorithm family (its BBBC beside both of ours)
+                want = label if side == "study" else family.get(label, label)
                 values = [r["percentile"] for r in rows
-                          if r["label"] == label and r["side"] == side]
+                          if r["label"] == want and r["side"] == side]
                 if not values:
                     continue
                 box = ax.boxplot([values], positions=[n + dx], widths=0.34,
@@ -57,7 +60,7 @@ def comparison_boxplot(
                 if hatch:
                     patch.set_hatch(hatch)
             ticks.append(n)
-            names.append(label)
+            names.append(label.replace(" (", "\n("))
         ax.set_xticks(ticks, names)
         ax.set_xlim(-0.6, len(labels) - 0.4)
         ax.set_ylim(103, -3)  # 0 = best of the pool, at the top

@@ -80,6 +80,11 @@ class OriginalComparison:
         """The compared algorithms, GA, PSO, DE, BBBC first."""
         return algorithm_order(r["label"] for r in self.pooled)
 
+    def family(self, label: str) -> str:
+        """The algorithm a compared label belongs to ("BBBC (original noise)" -> "BBBC"):
+        the original's runs of it are what the label is compared with."""
+        return next((r["algorithm"] for r in self.pooled if r["label"] == label), label)
+
     def row(self, task: str, label: str, side: str) -> dict[str, Any] | None:
         """The summary row of ``task``, algorithm ``label`` and ``side`` (None if absent)."""
         return next((r for r in self.rows if (r["task"], r["algorithm"], r["side"])
@@ -202,8 +207,7 @@ def _markdown(cmp: OriginalComparison, directory: Path, figure: str | None) -> s
         table = []
         for label in cmp.labels:
             mine = cmp.row(key, label, "study")
-            family = label.split(" (")[0]
-            theirs = cmp.row(key, family, "original")
+            theirs = cmp.row(key, cmp.family(label), "original")
             if mine is None and theirs is None:
                 continue
 

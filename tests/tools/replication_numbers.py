@@ -77,6 +77,7 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
     )
     from pymoo_sgr.study.compare import compare_runs
     from pymoo_sgr.study.original import original_runs
+    from pymoo_sgr.task import paper_task
 
     v: dict[str, str] = {}
     studies = meta["studies"]
@@ -118,11 +119,11 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
 
     # pooled comparison with the original's stored runs
     cmp = compare_runs({k: (int(k[-1]), [r for r in rows if r["task_key"] == k])
-                        for k in tasks})
+                        for k in tasks}, names={k: paper_task(k).name for k in tasks})
     table = []
     for k in tasks:
         for label in cmp.labels:
-            mine, theirs = cmp.row(k, label, "study"), cmp.row(k, label.split(" (")[0],
+            mine, theirs = cmp.row(k, label, "study"), cmp.row(k, cmp.family(label),
                                                                "original")
             if mine is None:
                 continue
@@ -152,9 +153,9 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
         parts = []
         for label in ("GA", "PSO", "DE", "BBBC", "BBBC (original noise)"):
             mine = cmp.row(k, label, "study")
-            theirs = cmp.row(k, label.split(" (")[0], "original")
+            theirs = cmp.row(k, cmp.family(label), "original")
             if mine is not None:
-                name = "BBBC-orig" if label != label.split(" (")[0] else label
+                name = "BBBC-orig" if label != cmp.family(label) else label
                 parts.append(f"{name} {_f(mine['median_percentile'])} vs "
                              f"{_f(theirs['median_percentile'])}")
         headline.append(f"`{k}`: " + ", ".join(parts))
@@ -227,14 +228,14 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
                 if b is None:
                     continue
                 star = b["overall_best"]
-            key = next(p for p in ptab if p.rstrip("*") == alg.split(" (")[0])
+            key = next(p for p in ptab if p.rstrip("*") == cmp.family(alg))
             p = ptab[key]
             ours = (f"{_f(b['IK'], 2)} | {b['LtS']:.0f} | {b['UND']:.0f} | {b['LoS']:.0f} | "
                     f"{_f(b['LEN'], 2)} | {b['rank']}{'*' if star else ''}"
                     f"{'' if b['feasible'] else ' (infeasible)'}")
             theirs = (f"{_f(p[0], 2)} | {p[1]} | {p[2]} | {p[3]} | {_f(p[4], 2)} | "
                       f"{p[5]}{'*' if key.endswith('*') else ''}"
-                      if alg == alg.split(" (")[0] else "– | – | – | – | – | –")
+                      if alg == cmp.family(alg) else "– | – | – | – | – | –")
             table.append(f"| `{k}` | {alg} | {ours} | {theirs} |")
     v["best_table"] = "\n".join([
         "| task | algorithm | IK (cm) | LtS | UND (%) | LoS | LEN (cm) | rank of "
