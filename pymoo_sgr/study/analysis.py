@@ -39,6 +39,7 @@ __all__ = [
     "friedman_per_task",
     "global_ranks",
     "rank_rows",
+    "top_cut",
     "top_share",
 ]
 
@@ -135,6 +136,12 @@ def best_designs(
     return out
 
 
+def top_cut(total: int, fraction: float) -> int:
+    """The largest rank of the top ``fraction`` of ``total`` ranked runs: ⌈fraction·total⌉
+    (at least 1); runs tied at that rank all belong to the top."""
+    return max(1, math.ceil(fraction * total - 1e-9))
+
+
 def top_share(
     data: StudyData, ranks: Sequence[Mapping[str, Any]] | None = None, fraction: float = 0.15
 ) -> list[dict[str, Any]]:
@@ -158,7 +165,7 @@ def top_share(
         if not rows:
             continue
         total = len(rows)
-        cut = max(1, math.ceil(fraction * total - 1e-9))
+        cut = top_cut(total, fraction)
         top = [r for r in rows if r["rank"] <= cut]
         for alg in algorithm_order(r["algorithm"] for r in rows):
             n_runs = sum(r["algorithm"] == alg for r in rows)

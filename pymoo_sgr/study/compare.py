@@ -16,7 +16,6 @@ textbook BBBC; both are set against the original's BBBC.
 
 from __future__ import annotations
 
-import math
 import os
 import statistics
 import warnings
@@ -28,8 +27,8 @@ from typing import Any
 from pymoo_sgr.algorithms import algorithm_label
 from pymoo_sgr.export._atomic import write_text_atomic
 from pymoo_sgr.plot.compare import comparison_boxplot
-from pymoo_sgr.study.analysis import rank_rows
-from pymoo_sgr.study.data import StudyAnalysisError, algorithm_order, load_study
+from pymoo_sgr.study.analysis import rank_rows, top_cut
+from pymoo_sgr.study.data import StudyAnalysisError, StudyData, algorithm_order, load_study
 from pymoo_sgr.study.markdown import fmt, markdown_table
 from pymoo_sgr.study.original import (
     LABEL_NOTE,
@@ -140,7 +139,7 @@ def compare_runs(
             {**r, "side": "original", "label": r["algorithm"]} for r in theirs]
         rank, _ = rank_rows(pool)
         total = len(pool)
-        cut = max(1, math.ceil(TOP_FRACTION * total - 1e-9))
+        cut = top_cut(total, TOP_FRACTION)
         pooled = []
         for r, k in zip(pool, rank, strict=True):
             pct = 0.0 if total == 1 else 100.0 * (int(k) - 1) / (total - 1)
@@ -152,7 +151,7 @@ def compare_runs(
     return OriginalComparison(tasks, pooled_all, rows, notes=[LABEL_NOTE])
 
 
-def _study_runs(data: Any) -> tuple[dict[str, tuple[int, list[dict[str, Any]]]], list[str]]:
+def _study_runs(data: StudyData) -> tuple[dict[str, tuple[int, list[dict[str, Any]]]], list[str]]:
     params = {s.get("id"): s.get("params") or {} for s in data.manifest.get("settings", [])
               if isinstance(s, Mapping)}
     entries = {t.get("key"): t for t in data.manifest.get("tasks", []) if isinstance(t, Mapping)}
