@@ -100,6 +100,11 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
     v["root_seed"] = str(main["root_seed"])
     v["versions"] = ", ".join(f"{k} {x}" for k, x in main["versions"].items())
     v["machine"] = meta["machine"]
+    from datetime import datetime
+
+    wall = (datetime.fromisoformat(main["last_finished"]) -
+            datetime.fromisoformat(main["created"])).total_seconds()
+    v["main_wall"] = f"{int(wall // 3600)} h {int(wall % 3600 // 60):02d} min"
     v["main_created"] = main["created"]
     v["main_last"] = (f"its last record was written {main['last_finished']}" if complete
                       else f"its last record so far was written {main['last_finished']}")
