@@ -153,18 +153,16 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
                          f"{ours_best['rank']} ({ours_best['label']}, setting "
                          f"{ours_best['setting_id']})")
     v["best_of_pool"] = "\n".join(f"* {b}" for b in best_pool)
-    headline = []
-    for k in tasks:
-        parts = []
-        for label in ("GA", "PSO", "DE", "BBBC", "BBBC (original noise)"):
-            mine = cmp.row(k, label, "study")
-            theirs = cmp.row(k, cmp.family(label), "original")
-            if mine is not None:
-                name = "BBBC-orig" if label != cmp.family(label) else label
-                parts.append(f"{name} {_f(mine['median_percentile'])} vs "
-                             f"{_f(theirs['median_percentile'])}")
-        headline.append(f"`{k}`: " + ", ".join(parts))
-    v["headline"] = "; ".join(headline)
+    head_rows = []
+    for label in cmp.labels:
+        cells = []
+        for k in tasks:
+            mine, theirs = cmp.row(k, label, "study"), cmp.row(k, cmp.family(label), "original")
+            cells.append("–" if mine is None else f"**{_f(mine['median_percentile'])}** / "
+                                                  f"{_f(theirs['median_percentile'])}")
+        head_rows.append([label, *cells])
+    v["headline"] = _table(["algorithm", *(f"`{k}` (ours / original)" for k in tasks)],
+                           head_rows)
     ga = [(cmp.row(k, "GA", "study"), cmp.row(k, "GA", "original")) for k in tasks]
     v["readme_line"] = (
         "**[Replication](docs/replication.md)**: the paper's 58 settings × 3 tasks rerun on "
