@@ -192,25 +192,33 @@ def load_runs(path: Path = DATA / "runs.csv") -> list[dict[str, Any]]:
 
 
 def _figures(v: Mapping[str, Any], dest: Path) -> None:
+    """The page's figures (and only those: older files in ``dest`` are removed)."""
     from pymoo_sgr.plot.compare import comparison_boxplot
     from pymoo_sgr.plot.study import critical_difference_diagram, rank_boxplot_by_setting
 
     dest.mkdir(parents=True, exist_ok=True)
+    written = {"original_comparison.png"}
     cmp = v["_cmp"]
     fig = comparison_boxplot(cmp.pooled, [(k, f"{k}: {n}") for k, _, n in cmp.tasks],
                              cmp.labels)
     fig.savefig(dest / "original_comparison.png", dpi=90)
     for tf in v["_tests"]:
         slug = tf.task_key.replace(":", "-")
-        rank_boxplot_by_setting(v["_ranks"], tf.task_key,
-                                title=f"{tf.task_key}: global ranks per setting").savefig(
-            dest / f"rank_by_setting_{slug}.png", dpi=90)
+        if tf.task_key == "paper:3":
+            rank_boxplot_by_setting(v["_ranks"], tf.task_key,
+                                    title=f"{tf.task_key}: global ranks per setting").savefig(
+                dest / f"rank_by_setting_{slug}.png", dpi=90)
+            written.add(f"rank_by_setting_{slug}.png")
         if tf.ok:
             labels = [f"{s} {n}" for s, n in zip(tf.setting_ids, tf.names, strict=True)]
             critical_difference_diagram(
                 tf.result.mean_ranks, labels, tf.critical_difference, algorithms=tf.algorithms,
                 title=f"{tf.task_key}: mean ranks over {len(tf.blocks)} runs, "
                       f"Bonferroni–Dunn α = {ALPHA:g}").savefig(dest / f"cd_{slug}.png", dpi=90)
+            written.add(f"cd_{slug}.png")
+    for old in dest.glob("*.png"):
+        if old.name not in written:
+            old.unlink()
 
 
 README = ROOT / "README.md"

@@ -309,12 +309,11 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
         c5.append(f"`{tf.task_key}`: BBBC is not significantly different from {bb_ga} of "
                   f"the 12 GA settings (paper: none); against {', '.join(bb_o)}")
     v["claim3"] = "\n".join(f"* {x}" for x in c3)
-    t3 = next((tf for tf in tests if tf.task_key == "paper:3" and tf.ok), None)
-    v["cd_figure"] = ("![critical-difference diagram of the 58 settings, paper:3: settings "
-                      "joined by a bar do not differ significantly]"
-                      "(images/replication/cd_paper-3.png)" if t3 else
-                      "(The critical-difference diagram of `paper:3` needs two complete "
-                      "blocks of runs.)")
+    cds = [tf.task_key for tf in tests if tf.ok]
+    v["cd_figure"] = "\n\n".join(
+        f"![critical-difference diagram of the 58 settings, {k}: settings joined by a bar "
+        f"do not differ significantly](images/replication/cd_{k.replace(':', '-')}.png)"
+        for k in cds) or "(The critical-difference diagrams need two complete blocks of runs.)"
     untested = "**Not tested yet** (too few complete blocks of runs)"
     n_tested = sum(tf.ok for tf in tests)
     scope = "" if n_tested == len(tests) else (
