@@ -26,6 +26,7 @@ nav:
   - From a design to a robot: building.md
   - For pymoo users: pymoo.md
   - Study: study.md
+  - Replication: replication.md
   - Command line: cli.md
   - API reference: api.md
 # the pictures are drawn by the package when the site builds (tools/docs_figures.py)

@@ -4,7 +4,14 @@ from pymoo_sgr.algorithms.bbbc import BBBC
 from pymoo_sgr.algorithms.de import DE, DE_VARIANTS, de_mutant
 from pymoo_sgr.algorithms.ga import GA
 from pymoo_sgr.algorithms.pso import PSO
-from pymoo_sgr.algorithms.settings import ALGORITHMS, Setting, paper_settings
+from pymoo_sgr.algorithms.settings import (
+    ALGORITHMS,
+    Setting,
+    algorithm_label,
+    extra_settings,
+    known_settings,
+    paper_settings,
+)
 
 __all__ = [
     "ALGORITHMS",
@@ -14,6 +21,9 @@ __all__ = [
     "GA",
     "PSO",
     "Setting",
+    "algorithm_label",
     "de_mutant",
+    "extra_settings",
+    "known_settings",
     "paper_settings",
 ]

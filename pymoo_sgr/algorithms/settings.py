@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from itertools import product
 from typing import Any
@@ -63,3 +64,29 @@ def paper_settings() -> list[Setting]:
         rows.append(("DE", f"DE {v} F={f:.2f}", {"variant": v, "F": f}))
     rows.append(("BBBC", "BBBC", {}))
     return [Setting(i, alg, name, params) for i, (alg, name, params) in enumerate(rows, 1)]
+
+
+def extra_settings() -> list[Setting]:
+    """Settings beyond the paper's 58 that a study can run by id (from 59 on).
+
+    59: BBBC with the big bang of the original's code (``noise="original"``: angles
+    scatter by 180° regardless of the joint bounds, lengths by lmax), the BBBC that
+    produced the original's stored runs; setting 58 is the textbook BBBC the paper
+    describes.
+    """
+    return [Setting(59, "BBBC", "BBBC original noise", {"noise": "original"})]
+
+
+def known_settings() -> dict[int, Setting]:
+    """Every setting a study or ``optimize --setting`` accepts by id: the paper's 1–58
+    (:func:`paper_settings`) and :func:`extra_settings`."""
+    return {s.id: s for s in (*paper_settings(), *extra_settings())}
+
+
+def algorithm_label(algorithm: str, params: Mapping[str, Any]) -> str:
+    """The name under which a setting's runs are grouped when algorithms are compared:
+    ``algorithm``, or "BBBC (original noise)" for BBBC with the original's big bang
+    (setting 59) — the two BBBC scatters are different algorithms."""
+    if algorithm == "BBBC" and params.get("noise") == "original":
+        return "BBBC (original noise)"
+    return algorithm

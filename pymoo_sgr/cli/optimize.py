@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import IO, Any
 
 from pymoo_sgr.algorithms import ALGORITHMS
+from pymoo_sgr.algorithms.bbbc import NOISES
 from pymoo_sgr.cli._display import DISPLAYS, minimize_options
 from pymoo_sgr.cli._types import (
     bounded_int,
@@ -35,7 +36,7 @@ _ALGO_OPTIONS: dict[str, tuple[str, ...]] = {
     "alpha": ("GA",), "prob_mut": ("GA",),
     "w": ("PSO",), "c1": ("PSO",), "c2": ("PSO",),
     "variant": ("DE",), "F": ("DE",), "CR": ("DE",),
-    "centre": ("BBBC",),
+    "centre": ("BBBC",), "noise": ("BBBC",),
     "elitist": ("PSO", "DE", "BBBC"),
 }
 _OUTPUTS = ("design.json", "cutlist.csv", "build_sheet.csv", "drawing.svg", "design.png",
@@ -63,8 +64,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    choices=tuple(ALGORITHMS), metavar="{" + ",".join(ALGORITHMS).lower() + "}",
                    help="algorithm (default ga)")
     p.add_argument("--setting", type=int, metavar="ID",
-                   help="use setting ID (1-58) of the paper's study (see `pymoo-sgr study`); "
-                   "overrides --algorithm and its parameters")
+                   help="use setting ID of the paper's study (1-58, see `pymoo-sgr study`) or "
+                   "59 (BBBC with the original code's big bang); overrides --algorithm and "
+                   "its parameters")
     p.add_argument("--pop", type=bounded_int("pop_size"), default=500, metavar="N",
                    help="population size (default 500)")
     p.add_argument("--gen", type=bounded_int("n_gen"), default=500, metavar="G",
@@ -108,6 +110,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     g = p.add_argument_group("BBBC")
     g.add_argument("--centre", choices=("best", "mass"),
                    help="big-crunch centre (default best)")
+    g.add_argument("--noise", choices=NOISES,
+                   help="big-bang scatter: textbook (the paper's, default) or original (the "
+                        "original code's: 180° and lmax, ignoring the joint bounds)")
     g = p.add_argument_group("PSO, DE, BBBC")
     g.add_argument("--elitist", action=argparse.BooleanOptionalAction, default=None,
                    help="μ+λ survival instead of replacement (default: off, as in the paper)")
@@ -116,18 +121,19 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
     """(pymoo algorithm, provenance dict); usage errors exit with code 2."""
-    from pymoo_sgr.algorithms import paper_settings
+    from pymoo_sgr.algorithms import known_settings
 
     parser: argparse.ArgumentParser = args._parser
     given = {k: getattr(args, k) for k in _ALGO_OPTIONS if getattr(args, k) is not None}
     if args.setting is not None:
-        settings = paper_settings()
-        if not 1 <= args.setting <= len(settings):
-            parser.error(f"--setting: expected an id in 1..{len(settings)}, got {args.setting}")
+        settings = known_settings()
+        if args.setting not in settings:
+            parser.error(f"--setting: expected an id in {min(settings)}..{max(settings)}, "
+                         f"got {args.setting}")
         if given:
             parser.error("--setting fixes the algorithm's parameters; drop "
                          + ", ".join(f"--{k.replace('_', '-')}" for k in given))
-        s = settings[args.setting - 1]
+        s = settings[args.setting]
         try:
             algorithm = s.build(pop_size=args.pop)
         except ValueError as exc:

@@ -20,9 +20,9 @@ _RANGE = re.compile(r"^(\d+)(?:-(\d+))?$")
 
 def parse_settings(text: str) -> list[int]:
     """``"1,13,47"`` or ranges ``"1-12,40"`` → setting ids (in the order given)."""
-    from pymoo_sgr.algorithms.settings import paper_settings
+    from pymoo_sgr.algorithms.settings import known_settings, paper_settings
 
-    n_paper = len(paper_settings())
+    n_paper, n_known = len(paper_settings()), max(known_settings())
     ids: list[int] = []
     for part in text.split(","):
         m = _RANGE.match(part.strip())
@@ -33,9 +33,12 @@ def parse_settings(text: str) -> list[int]:
         hi = int(m.group(2)) if m.group(2) else lo
         if hi < lo:
             raise argparse.ArgumentTypeError(f"empty range {part.strip()!r} in {text!r}")
-        if lo < 1 or hi > n_paper:  # checked before the range is made
-            raise argparse.ArgumentTypeError(f"the paper's settings are 1..{n_paper}, got "
-                                             f"{part.strip()!r}")
+        if lo < 1 or hi > n_known:  # checked before the range is made
+            beyond = (f"{n_known}" if n_known == n_paper + 1
+                      else f"{n_paper + 1}..{n_known}")
+            raise argparse.ArgumentTypeError(
+                f"the settings are 1..{n_known} (1..{n_paper} the paper's, {beyond} beyond "
+                f"it), got {part.strip()!r}")
         ids.extend(range(lo, hi + 1))
     return ids
 
@@ -103,8 +106,23 @@ def _analyze(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _compare(args: argparse.Namespace) -> int:
+    import warnings
+
+    from pymoo_sgr.study.compare import ComparisonWarning, compare
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", ComparisonWarning)
+        result = compare(args.directory, args.out)
+    for w in caught:
+        print(f"pymoo-sgr study compare: warning: {w.message}", file=sys.stderr)
+    print(result.report)
+    return EXIT_OK
+
+
 def register(sub: argparse._SubParsersAction) -> None:
-    """Add ``study`` with its sub-commands ``run``, ``status`` and ``analyze``."""
+    """Add ``study`` with its sub-commands ``run``, ``status``, ``analyze`` and
+    ``compare``."""
     p = sub.add_parser(
         "study", help="run, inspect and analyse a study (tasks × settings × runs)",
         description="A study: every task × every algorithm setting × runs, each run one "
@@ -127,8 +145,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    metavar="TASK", help="'paper:1'..'paper:3' or task files (.yaml/.json); "
                                         "default: the three paper tasks")
     r.add_argument("--settings", type=parse_settings, default=None, metavar="IDS",
-                   help="ids of the paper's settings, e.g. 1,13,47 or 1-12 (default: all "
-                        "58: GA 1-12, PSO 13-39, DE 40-57, BBBC 58)")
+                   help="setting ids, e.g. 1,13,47 or 1-12 (default: the paper's 58: GA "
+                        "1-12, PSO 13-39, DE 40-57, BBBC 58; also 59: BBBC with the "
+                        "original code's big bang)")
     r.add_argument("--runs", type=positive_int, default=None, help="runs per task and setting "
                                                               "(default: 50)")
     r.add_argument("--pop", type=positive_int, default=None, metavar="N",
@@ -163,3 +182,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     a.add_argument("--out", default=None, metavar="FOLDER",
                    help="where to write the report (default: DIR/report)")
     a.set_defaults(func=_analyze)
+
+    c = ssub.add_parser(
+        "compare", help="pool the study's runs with the original's stored runs and rank them",
+        description="For every paper task of the study, pool the best design of each run "
+                    "with the original implementation's 1 400 stored runs of that task "
+                    "(N = 500, G = 350; shipped with the package), rank the pool by Rank "
+                    "Partitioning and write original_comparison.csv (task, algorithm, side, "
+                    "runs, median_percentile, feasible_share, top15_share; percentile 0 = "
+                    "best of the pool), original_comparison.md and original_comparison.png "
+                    "into DIR/report. Warns when the study's N or G differ from 500 / 350. "
+                    "The stored runs' algorithm labels are certain for GA only.")
+    c.add_argument("directory", metavar="DIR")
+    c.add_argument("--out", default=None, metavar="FOLDER",
+                   help="where to write the files (default: DIR/report)")
+    c.set_defaults(func=_compare)

@@ -17,7 +17,7 @@ import re
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from pymoo_sgr.algorithms.settings import Setting, paper_settings
+from pymoo_sgr.algorithms.settings import Setting, known_settings
 from pymoo_sgr.errors import SGRError, TaskError
 from pymoo_sgr.objectives import OBJECTIVES
 from pymoo_sgr.task import task_from_dict
@@ -38,7 +38,8 @@ MANIFEST_INTS = (("runs", 1, "runs"), ("pop_size", 1, "pop_size"), ("n_gen", 1, 
 
 
 def _paper() -> dict[int, Setting]:
-    return {s.id: s for s in paper_settings()}
+    """The settings the package knows by id: the paper's 1–58 and the extra ones (59)."""
+    return known_settings()
 
 
 def _same_params(a: Mapping[str, Any], b: Mapping[str, Any]) -> bool:
@@ -48,8 +49,9 @@ def _same_params(a: Mapping[str, Any], b: Mapping[str, Any]) -> bool:
 def setting_problem(s: Setting, pop_size: int | None = None) -> str | None:
     """What is wrong with setting ``s`` (``"id: ..."``, ``"algorithm: ..."``), or None.
 
-    The paper's ids are the paper's settings: a setting with id 1..58 must be that
-    setting (algorithm, name, params); a setting with another id must not be one of them.
+    The package's ids are its settings: a setting with id 1..58 (the paper's) or 59 (BBBC
+    with the original's big bang) must be that setting (algorithm, name, params); a
+    setting with another id must not be one of them.
     With ``pop_size`` the setting must also build with that population size.
     """
     if not is_integer(s.id) or s.id < 1:
