@@ -14,14 +14,19 @@ from pymoo.core.population import Population
 from pymoo.core.variable import get
 
 from pymoo_sgr.errors import SGRError
-from pymoo_sgr.objectives import COUNT_OBJECTIVES, OBJECTIVES
+from pymoo_sgr.objectives import COUNT_OBJECTIVES, OBJECTIVES, objective_names
 from pymoo_sgr.survival.rank_partitioning import current_best, ranking_of, static_penalty
 
-#: The recorded fields, in column order.
-FIELDS = (
-    "n_gen", "n_eval", *OBJECTIVES, "penalty", "feasible",
-    "first_partition_size", "p_mut", "penalty_multiplier",
-)
+
+def log_fields(objectives: tuple[str, ...] = OBJECTIVES) -> tuple[str, ...]:
+    """The recorded fields, in column order, of a problem with these objectives."""
+    return ("n_gen", "n_eval", *objectives, "penalty", "feasible",
+            "first_partition_size", "p_mut", "penalty_multiplier")
+
+
+#: The recorded fields of a run on the paper's five objectives (with TRAVEL: it follows
+#: LEN, see :func:`log_fields`).
+FIELDS = log_fields()
 
 
 class CallbackSettingsError(SGRError, ValueError):
@@ -43,11 +48,12 @@ def _mutation_prob(algorithm: Any) -> float:
 class ConvergenceCallback(Callback):
     """Record the best design of every generation; optionally stream it to a file.
 
-    Per generation: n_gen, n_eval, the best individual's IK, LtS, UND, LoS, LEN (raw),
-    its static penalty and feasibility, the size of the first IK partition of the
-    population (by the algorithm's ranking: for PSO the personal bests), the mutation
-    probability used for that generation's offspring (NaN when
-    no mutation ran yet) and the adaptive-penalty factor (1 unless adaptive).
+    Per generation: n_gen, n_eval, the best individual's IK, LtS, UND, LoS, LEN (raw;
+    and TRAVEL, cm, when the problem has it), its static penalty and feasibility, the
+    size of the first IK partition of the population (by the algorithm's ranking: for
+    PSO the personal bests), the mutation probability used for that generation's
+    offspring (NaN when no mutation ran yet) and the adaptive-penalty factor (1 unless
+    adaptive).
 
     Args:
         path: file to write while running (overwritten at the first generation); None
@@ -68,15 +74,19 @@ class ConvergenceCallback(Callback):
             raise CallbackSettingsError(f"fmt must be 'csv' or 'jsonl', got {fmt!r}")
         self.path = None if path is None else Path(path)
         self.fmt = fmt
-        self.data = {k: [] for k in FIELDS}
+        #: The fields recorded (:data:`FIELDS`; with TRAVEL after LEN when the problem
+        #: has it), set when the run starts.
+        self.fields: tuple[str, ...] = FIELDS
+        self.data = {k: [] for k in self.fields}
 
     def initialize(self, algorithm: Any) -> None:
-        self.data = {k: [] for k in FIELDS}
+        self.fields = log_fields(objective_names(algorithm.problem))
+        self.data = {k: [] for k in self.fields}
         if self.path is not None:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             with self.path.open("w", newline="") as fh:
                 if self.fmt == "csv":
-                    csv.writer(fh).writerow(FIELDS)
+                    csv.writer(fh).writerow(self.fields)
 
     def record(self, algorithm: Any) -> dict[str, Any]:
         """The row for the current generation (without storing it)."""
@@ -87,11 +97,12 @@ class ConvergenceCallback(Callback):
         pen = float(static_penalty(problem, Population.create(best))[0])
         first = ranking.first_partition_size(problem, pop)
         mult = ranking.multiplier
-        values = [float(v) for v in F[:len(OBJECTIVES)]]
-        values += [math.nan] * (len(OBJECTIVES) - len(values))  # a problem with fewer
+        names = objective_names(problem)
+        values = [float(v) for v in F[:len(names)]]
+        values += [math.nan] * (len(names) - len(values))  # a problem with fewer
         obj = [int(round(v)) if name in COUNT_OBJECTIVES and math.isfinite(v) else v
-               for name, v in zip(OBJECTIVES, values, strict=True)]
-        row = dict(zip(FIELDS, [
+               for name, v in zip(names, values, strict=True)]
+        row = dict(zip(log_fields(names), [
             int(algorithm.n_gen), int(algorithm.evaluator.n_eval), *obj, pen,
             bool(best.feas), int(first), _mutation_prob(algorithm), float(mult),
         ], strict=True))
@@ -104,7 +115,7 @@ class ConvergenceCallback(Callback):
         if self.path is not None:
             with self.path.open("a", newline="") as fh:
                 if self.fmt == "csv":
-                    csv.writer(fh).writerow([row[k] for k in FIELDS])
+                    csv.writer(fh).writerow([row[k] for k in self.fields])
                 else:
                     clean = {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
                              for k, v in row.items()}

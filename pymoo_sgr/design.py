@@ -13,7 +13,7 @@ import numpy as np
 from .constraints import N_G
 from .evaluate import Evaluation
 from .material_loss import effective_lengths
-from .objectives import OBJECTIVES
+from .objectives import OBJECTIVES, TRAVEL
 from .phenotype import as_built
 from .plan import ANGLE_TOL, VisitingPlan, plan_visits
 from .task.model import Task
@@ -79,7 +79,8 @@ class Design:
         x: the decision vector.
         psi: the paper's (2|t|+1) × n matrix ψ.
         link_lengths: (n,) cm, the design lengths l_1..l_n.
-        objectives: IK, LtS, UND, LoS, LEN.
+        objectives: IK, LtS, UND, LoS, LEN (and TRAVEL, cm, when the problem had it), in
+            the problem's column order.
         G: (9·|t|,) the constraints, target-major.
         penalty: the static penalty.
         configurations: one per target.
@@ -125,7 +126,7 @@ class Design:
     @property
     def F(self) -> np.ndarray:
         """The objective vector in SGRProblem's column order."""
-        return np.array([self.objectives[k] for k in OBJECTIVES])
+        return np.array(list(self.objectives.values()), dtype=float)
 
     def visiting_plan(self, return_home: bool = False,
                       angle_tol: float = ANGLE_TOL) -> VisitingPlan:
@@ -149,7 +150,8 @@ class Design:
             f"Design for {self.task.name}: {'feasible' if self.feasible else 'INFEASIBLE'}"
             f" (penalty {self.penalty:g})",
             f"  IK {o['IK']:.3f} cm | LtS {o['LtS']:.0f} | UND {o['UND']:.0f} % | "
-            f"LoS {o['LoS']:.0f} | LEN {o['LEN']:.2f} cm",
+            f"LoS {o['LoS']:.0f} | LEN {o['LEN']:.2f} cm"
+            + (f" | TRAVEL {o[TRAVEL]:.2f} cm" if TRAVEL in o else ""),
             f"  links to manufacture ({self.n_used_links}): "
             + ", ".join(f"{v:.2f}" for v in self.used_link_lengths) + " cm",
         ]
@@ -171,8 +173,10 @@ class Design:
 
 
 def decode_design(task: Task, x: np.ndarray, psi: np.ndarray, ev: Evaluation,
-                  ends: np.ndarray, problem: dict[str, Any] | None = None) -> Design:
-    """Assemble a Design from a one-individual Evaluation (used by SGRProblem.decode)."""
+                  ends: np.ndarray, problem: dict[str, Any] | None = None,
+                  objectives: dict[str, float] | None = None) -> Design:
+    """Assemble a Design from a one-individual Evaluation (used by SGRProblem.decode);
+    ``objectives`` (name -> value, in column order) default to the evaluation's five."""
     T = task.n_targets
     F, G, penalty = ev.F[0], ev.G[0], float(ev.penalty[0])
     lens = psi[-1]
@@ -189,7 +193,8 @@ def decode_design(task: Task, x: np.ndarray, psi: np.ndarray, ev: Evaluation,
         ))
     return Design(
         task=task, x=np.asarray(x, float).copy(), psi=psi.copy(), link_lengths=lens.copy(),
-        objectives={k: float(v) for k, v in zip(OBJECTIVES, F, strict=True)},
+        objectives=(dict(objectives) if objectives is not None else
+                    {k: float(v) for k, v in zip(OBJECTIVES, F, strict=True)}),
         G=G.copy(), penalty=penalty, configurations=tuple(configs),
         problem=dict(problem or {}),
     )

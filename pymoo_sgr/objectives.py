@@ -1,13 +1,17 @@
-"""The five objectives (SPEC §6), in Rank Partitioning priority order.
+"""The five objectives (SPEC §6), in Rank Partitioning priority order, and the names of
+every objective a problem can have.
 
 f1 IK: mean node–segment distance of node ε (cm); f2 LtS ("links to segment"):
 Σ (ε_i − 1); f3 UND: undulation as an integer percentage; f4 LoS ("links on segment"):
-Σ (n̄_i − ε_i + 1); f5 LEN: everted length of the longest configuration (cm).
+Σ (n̄_i − ε_i + 1); f5 LEN: everted length of the longest configuration (cm). The
+optional sixth, TRAVEL (SPEC §12.2), is the visiting plan's total retract + grow length
+(cm); it is computed outside the kernel (:mod:`pymoo_sgr.plan`).
 """
 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from ._jit import kernel
 
@@ -15,6 +19,22 @@ from ._jit import kernel
 OBJECTIVES: tuple[str, ...] = ("IK", "LtS", "UND", "LoS", "LEN")
 #: The objectives whose values are whole numbers (link counts, the rounded percentage).
 COUNT_OBJECTIVES: tuple[str, ...] = ("LtS", "UND", "LoS")
+#: The optional sixth objective: the visiting plan's total (cm), ``SGRProblem(travel=True)``.
+TRAVEL = "TRAVEL"
+#: Every objective SGRProblem can have, in its column order: the paper's five, then TRAVEL.
+ALL_OBJECTIVES: tuple[str, ...] = (*OBJECTIVES, TRAVEL)
+
+
+def objective_names(problem: Any = None, travel: bool = False) -> tuple[str, ...]:
+    """The names of a problem's objectives, in its column order.
+
+    A problem that names its own (``problem.objective_names``, as SGRProblem does) gets
+    those; any other problem, or none, the paper's five (``travel=True``: and TRAVEL).
+    """
+    names = getattr(problem, "objective_names", None)
+    if names is not None:
+        return tuple(names)
+    return ALL_OBJECTIVES if travel else OBJECTIVES
 
 _SIGN_TOL = 1e-9  # rad: angle differences below this count as zero (SPEC §6)
 

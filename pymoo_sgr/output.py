@@ -7,24 +7,21 @@ from typing import Any
 from pymoo.util.display.column import Column
 from pymoo.util.display.output import Output
 
-from pymoo_sgr.objectives import COUNT_OBJECTIVES, OBJECTIVES
+from pymoo_sgr.objectives import COUNT_OBJECTIVES, objective_names
 from pymoo_sgr.survival.rank_partitioning import current_best
 
 
 def _column(name: str) -> tuple[str, int, str]:
     """(name, width, format) of an objective's column: counts as integers, IK to 0.1 µm,
-    lengths to 0.01 cm."""
+    lengths (LEN, TRAVEL) to 0.01 cm."""
     if name in COUNT_OBJECTIVES:
         return name, 5, "{:d}"
     return (name, 10, "{:.4f}") if name == "IK" else (name, 9, "{:.2f}")
 
 
-#: The objectives' columns, in SGRProblem's order.
-_OBJ_COLUMNS = tuple(_column(name) for name in OBJECTIVES)
-
-
 class SGROutput(Output):
-    """Columns n_gen, n_eval, IK, LtS, UND, LoS, LEN, feasible of the current best design.
+    """Columns n_gen, n_eval, IK, LtS, UND, LoS, LEN, feasible of the current best design
+    (with TRAVEL after LEN when the problem has it: the problem's objectives in order).
 
     The best design is the algorithm's optimum when it is a single individual (as in
     :class:`pymoo_sgr.GA`), else the best of the population by the algorithm's ranking
@@ -34,14 +31,22 @@ class SGROutput(Output):
 
     def __init__(self) -> None:
         super().__init__()
-        self.obj = [Column(name, width=w) for name, w, _ in _OBJ_COLUMNS]
         self.feasible = Column("feasible", width=8)
-        self.columns += [*self.obj, self.feasible]
+        self._set_objectives(objective_names())
+
+    def _set_objectives(self, names: tuple[str, ...]) -> None:
+        self._formats = tuple(_column(name) for name in names)
+        self.obj = [Column(name, width=w) for name, w, _ in self._formats]
+        self.columns = [self.n_gen, self.n_eval, *self.obj, self.feasible]
+
+    def initialize(self, algorithm: Any) -> None:
+        super().initialize(algorithm)
+        self._set_objectives(objective_names(algorithm.problem))
 
     def update(self, algorithm: Any) -> None:
         super().update(algorithm)
         best = current_best(algorithm)
         F = best.F
-        for col, (_, _, fmt), v in zip(self.obj, _OBJ_COLUMNS, F, strict=False):
+        for col, (_, _, fmt), v in zip(self.obj, self._formats, F, strict=False):
             col.set(fmt.format(int(round(v)) if fmt == "{:d}" else float(v)))
         self.feasible.set("yes" if best.feas else "no")

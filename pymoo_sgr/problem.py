@@ -13,7 +13,9 @@ from .errors import SGRError
 from .evaluate import Evaluation, Scene, evaluate_population, make_scene
 from .geometry import cylinder_array, orientation_segments
 from .kinematics import rotation_xy
-from .objectives import OBJECTIVES
+from .objectives import objective_names
+from .phenotype import as_built
+from .plan import plan_totals
 from .survival.rank_partitioning.penalty import PENALTY_KEY
 from .task import Task, resolve_task, validate_task
 
@@ -42,7 +44,10 @@ class SGRProblem(Problem):
     (n_var = (2|t|+1)·n) and the fixed genes get collapsed bounds xl = xu.
 
     Objectives F (minimised, in Rank Partitioning priority order): IK (cm), LtS, UND (%),
-    LoS, LEN (cm) — raw, without penalty. Constraints G (≤ 0 feasible): g1..g9 of every
+    LoS, LEN (cm) — raw, without penalty — and, with ``travel=True``, a sixth column
+    TRAVEL (cm): the total retract + grow length of the design's visiting plan (the
+    open path from home, exactly :meth:`Design.visiting_plan` ``.total``); the names are
+    :attr:`objective_names`. Constraints G (≤ 0 feasible): g1..g9 of every
     target, target-major: ``G[:, 9*i + k - 1]`` is g_k of target i (SPEC §7).
     Extra outputs: the static penalty ``sgr_penalty`` (N,) = R·Σ terms (SPEC §8), always
     (the ranking reads it from each individual), and, only when asked for, the phenotype
@@ -60,6 +65,7 @@ class SGRProblem(Problem):
 
     Options:
         R: static penalty weight (paper: 100).
+        travel: add the sixth objective TRAVEL (default False: the paper's five).
         fixed_in_x: keep the fixed first-joint angles in x (see above).
         round_decimals: round node–segment distances to this many decimals before
             choosing ε, as the original does (3); None for exact distances.
@@ -82,9 +88,15 @@ class SGRProblem(Problem):
         full_sweep_at_eps: bool = False,
         sweep_step: float = 3.0,
         threads: int | str = 1,
+        travel: bool = False,
         **kwargs: Any,
     ) -> None:
         task = validate_task(resolve_task(task))
+        if not isinstance(travel, bool | np.bool_):
+            raise SGRError(f"travel: expected True or False, got {travel!r}")
+        self.travel = bool(travel)
+        #: The objectives' names in F's column order.
+        self.objective_names: tuple[str, ...] = objective_names(travel=self.travel)
         if not (np.isfinite(R) and R >= 0):
             raise SGRError(f"R: expected a finite number >= 0, got {R!r}")
         if not (np.isfinite(sweep_step) and sweep_step > 0):
@@ -137,7 +149,7 @@ class SGRProblem(Problem):
         self._length_cols = self._src_x[-1]
         super().__init__(
             n_var=int(self._in_x.sum()),
-            n_obj=len(OBJECTIVES),
+            n_obj=len(self.objective_names),
             n_ieq_constr=N_G * T,
             xl=lo[self._in_x],
             xu=hi[self._in_x],
@@ -230,13 +242,21 @@ class SGRProblem(Problem):
         only changes the speed)."""
         return {"R": self.R, "fixed_in_x": self.fixed_in_x,
                 "round_decimals": self.round_decimals,
-                "full_sweep_at_eps": self.full_sweep_at_eps, "sweep_step": self.sweep_step}
+                "full_sweep_at_eps": self.full_sweep_at_eps, "sweep_step": self.sweep_step,
+                **({"travel": True} if self.travel else {})}
+
+    def _objectives(self, x: np.ndarray, ev: Evaluation) -> np.ndarray:
+        """F of x (N, n_var) from its evaluation: the kernel's five, then TRAVEL if asked."""
+        if not self.travel:
+            return ev.F
+        A, E = as_built(self.psi_from_x(x), ev.eps, ev.theta_eps, ev.nbar, ev.l_cut)
+        return np.column_stack([ev.F, plan_totals(A, E)])
 
     def _evaluate(self, x: np.ndarray, out: dict, *args: Any, **kwargs: Any) -> None:
         """F, G and the static penalty always; the phenotype outputs only when asked for
         (pymoo hands ``_evaluate`` an ``out`` keyed by what was requested)."""
         ev = self.evaluation(x)
-        out["F"], out["G"], out[PENALTY_KEY] = ev.F, ev.G, ev.penalty
+        out["F"], out["G"], out[PENALTY_KEY] = self._objectives(x, ev), ev.G, ev.penalty
         for key, value in zip(PHENOTYPE_KEYS, (ev.eps, ev.nbar, ev.theta_eps, ev.l_cut,
                                                ev.reached), strict=True):
             if key in out:
@@ -250,5 +270,8 @@ class SGRProblem(Problem):
                            f"got shape {x.shape}")
         self._check_x(x[None])
         ev = self._run(x[None], self._src_x, nodes=True)
+        F = self._objectives(x[None], ev)[0]
         return decode_design(self.task, x, self.psi_from_x(x), ev, self._ends,
-                             problem=self.options)
+                             problem=self.options,
+                             objectives=dict(zip(self.objective_names, map(float, F),
+                                                 strict=True)))

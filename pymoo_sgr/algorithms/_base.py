@@ -50,6 +50,7 @@ class RankedMixin:
     ranking: Ranking
 
     def _setup(self, problem: Any, **kwargs: Any) -> None:
+        self.ranking.check_problem(problem)  # e.g. TRAVEL ranked but not an objective
         super()._setup(problem, **kwargs)  # type: ignore[misc]
         self.ranking.reset()
 

@@ -68,6 +68,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--html", action="store_true",
                    help="also write design.html, an interactive 3D view (needs plotly)")
     p.add_argument("--no-plot", action="store_true", help="do not draw design.png")
+    p.add_argument("--travel", action="store_true",
+                   help="add a sixth objective TRAVEL (cm): the visiting plan's total retract "
+                   "+ grow length, ranked after LEN (off by default: the paper's five)")
     g = p.add_argument_group("GA")
     g.add_argument("--alpha", type=float, help="BLX-α (default 0.5)")
     g.add_argument("--prob-mut", type=probability_or_dynamic, dest="prob_mut",
@@ -202,7 +205,7 @@ def run(args: argparse.Namespace) -> int:
     _check_out(args)
     task = resolve_task(args.task)
     algorithm, info = _algorithm(args)
-    problem = SGRProblem(task, threads=args.threads)
+    problem = SGRProblem(task, threads=args.threads, travel=args.travel)
     claimed = args.out is None
     out = args.out or _claim_default_dir(task.name, info["algorithm"], args.seed)
     out.parent.mkdir(parents=True, exist_ok=True)

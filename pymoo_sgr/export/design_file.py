@@ -5,7 +5,7 @@ Schema 1 (units cm and degrees)::
     {"schema": 1, "kind": "pymoo_sgr.design",
      "task": {...task file schema...}, "problem": {R, fixed_in_x, ...},
      "meta": {algorithm, settings, seed, pop_size, n_gen, n_eval, wall_time, versions, ...},
-     "x": [...], "psi": [[...]...], "objectives": {IK, LtS, UND, LoS, LEN},
+     "x": [...], "psi": [[...]...], "objectives": {IK, LtS, UND, LoS, LEN[, TRAVEL]},
      "penalty": .., "feasible": .., "G": [...], "link_lengths": [...],
      "used_link_lengths": [...],
      "configurations": [{"target": 1, "eps": .., "n_bar": .., "l_cut": .., "reached": ..,
@@ -20,6 +20,9 @@ With material lost in bends (the task's ``body_radius`` > 0) the file also holds
 ``"material_loss": {"body_radius_cm": r, "lengths": "material", ...}`` and each
 configuration its ``"effective_lengths"`` (how far each link reaches as bent); every other
 length stays material. Without it neither key is written.
+
+``objectives`` holds the problem's objectives: the paper's five, and TRAVEL (cm) when
+``problem`` has ``"travel": true``.
 
 Targets are numbered from 1 in the file (``Configuration.target`` is 0-based).
 ``visiting_plan`` (the open plan of :meth:`Design.visiting_plan`) is written for the
@@ -42,7 +45,6 @@ from pymoo_sgr.design import CONSTRAINTS, Configuration, Design
 from pymoo_sgr.errors import SGRError, TaskError
 from pymoo_sgr.export._atomic import write_text_atomic
 from pymoo_sgr.export._json import jsonable
-from pymoo_sgr.objectives import OBJECTIVES
 
 #: The design-file schema version this package reads and writes.
 DESIGN_SCHEMA_VERSION = 1
@@ -167,8 +169,6 @@ def design_from_dict(data: Mapping[str, Any], *, verify: bool = False,
     x = r.array(data, "x", "", (None,))
     psi = r.array(data, "psi", "", (2 * T + 1, n))
     G = r.array(data, "G", "", (len(CONSTRAINTS) * T,))
-    objectives = r.get(data, "objectives", "")
-    obj = {k: r.number(objectives, k, "objectives") for k in OBJECTIVES}
     raw_configs = r.get(data, "configurations", "")
     if not isinstance(raw_configs, list) or len(raw_configs) != T:
         raise r.fail("configurations", f"expected a list of {T} configurations (one per "
@@ -190,6 +190,8 @@ def design_from_dict(data: Mapping[str, Any], *, verify: bool = False,
             segment=r.array(c, "segment", p, (2, 3)),
         ))
     sgr_problem = _check_consistent(task, dict(problem), x, psi, configs, r)
+    objectives = r.get(data, "objectives", "")
+    obj = {k: r.number(objectives, k, "objectives") for k in sgr_problem.objective_names}
     design = Design(
         task=task, x=x, psi=psi, link_lengths=psi[-1].copy(), objectives=obj, G=G,
         penalty=r.number(data, "penalty", ""), configurations=tuple(configs),
@@ -215,7 +217,8 @@ def _problem(task: Any, options: dict[str, Any], r: _Reader) -> Any:
 
 
 #: SGRProblem options a design file may carry (SGRProblem.options).
-_PROBLEM_OPTIONS = ("R", "fixed_in_x", "round_decimals", "full_sweep_at_eps", "sweep_step")
+_PROBLEM_OPTIONS = ("R", "fixed_in_x", "round_decimals", "full_sweep_at_eps", "sweep_step",
+                    "travel")
 
 
 def _check_consistent(task: Any, options: dict[str, Any], x: np.ndarray, psi: np.ndarray,
@@ -249,7 +252,8 @@ def _verify(design: Design, problem: Any, r: _Reader) -> None:
     checks: list[tuple[str, Any, Any]] = [
         ("psi", design.psi, fresh.psi), ("G", design.G, fresh.G),
         ("penalty", design.penalty, fresh.penalty),
-        *((f"objectives.{k}", design.objectives[k], fresh.objectives[k]) for k in OBJECTIVES),
+        *((f"objectives.{k}", design.objectives[k], fresh.objectives[k])
+          for k in problem.objective_names),
     ]
     for i, (a, b) in enumerate(zip(design.configurations, fresh.configurations, strict=True)):
         for name in ("eps", "n_bar", "l_cut", "reached", "joint_angles", "everted_lengths",

@@ -1,7 +1,8 @@
-"""The paper's genetic operators as pymoo operators (SPEC §10)."""
+"""The paper's genetic operators as pymoo operators (SPEC §10), and trunk sharing (an
+option beside them)."""
 
 from pymoo_sgr.operators.crossover import BLXAlphaCrossover
-from pymoo_sgr.operators.mutation import RandomResetMutation
+from pymoo_sgr.operators.mutation import RandomResetMutation, TrunkSharingMutation
 from pymoo_sgr.operators.schedule import LinearDecay, OperatorSettingsError, max_generations
 from pymoo_sgr.operators.selection import (
     RankTournamentSelection,
@@ -15,6 +16,7 @@ __all__ = [
     "OperatorSettingsError",
     "RandomResetMutation",
     "RankTournamentSelection",
+    "TrunkSharingMutation",
     "compare_by_rank",
     "max_generations",
     "population_rank",

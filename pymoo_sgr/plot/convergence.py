@@ -12,15 +12,17 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..objectives import OBJECTIVES
+from ..objectives import OBJECTIVES, TRAVEL
 from . import _style
 from .scene import PlotError
 
 #: The log fields the plot needs (a subset of ``pymoo_sgr.callbacks.FIELDS``).
 REQUIRED = ("n_gen", *OBJECTIVES, "penalty", "feasible")
-#: The small panels: field, axis label.
+#: Log fields plotted when the log has them (a run with the TRAVEL objective).
+OPTIONAL = (TRAVEL,)
+#: The small panels: field, axis label (the optional ones only when the log has them).
 PANELS = (("LtS", "LtS (links to segment)"), ("UND", "UND (%)"), ("LoS", "LoS (links on segment)"),
-          ("LEN", "LEN (cm)"), ("penalty", "static penalty"))
+          ("LEN", "LEN (cm)"), (TRAVEL, "TRAVEL (cm)"), ("penalty", "static penalty"))
 _TRUE, _FALSE = {"true", "1", "1.0", "yes"}, {"false", "0", "0.0", "no"}
 
 #: A ConvergenceCallback (anything with a ``.data`` mapping), its data, or a log file.
@@ -83,8 +85,8 @@ def read_log(log: LogSource) -> dict[str, np.ndarray]:
     ``log``: a :class:`~pymoo_sgr.ConvergenceCallback`, its ``.data`` dict, or the path of
     the CSV (``.csv``) / JSON-lines (any other suffix) file it writes. Returns
     ``REQUIRED`` fields: n_gen (int), IK, LtS, UND, LoS, LEN, penalty (float; IK and LEN
-    in cm, UND in %), feasible (bool). Raises PlotError naming a missing field or a bad
-    value.
+    in cm, UND in %), feasible (bool); and TRAVEL (cm) if the log has it. Raises
+    PlotError naming a missing field or a bad value.
     """
     if isinstance(getattr(log, "data", None), Mapping):  # a ConvergenceCallback
         cols: Mapping[str, Sequence[Any]] = log.data
@@ -101,14 +103,15 @@ def read_log(log: LogSource) -> dict[str, np.ndarray]:
     if missing:
         raise PlotError(f"{where}: missing field(s) {', '.join(missing)} "
                         f"(expected the columns of ConvergenceCallback: {', '.join(REQUIRED)})")
-    sizes = {k: len(cols[k]) for k in REQUIRED}
+    fields = (*REQUIRED, *(k for k in OPTIONAL if k in cols))
+    sizes = {k: len(cols[k]) for k in fields}
     if len(set(sizes.values())) != 1:
         raise PlotError(f"{where}: fields have different lengths {sizes}")
     n = sizes["n_gen"]
     if n == 0:
         raise PlotError(f"{where}: no generations recorded")
     out = {k: np.array([_float(v, k, i) for i, v in enumerate(cols[k])])
-           for k in REQUIRED if k != "feasible"}
+           for k in fields if k != "feasible"}
     out["feasible"] = np.array([_bool(v, i) for i, v in enumerate(cols["feasible"])])
     gen = out["n_gen"]
     if not np.all(np.isfinite(gen) & (gen == np.round(gen))):
@@ -136,7 +139,8 @@ def _infeasible_runs(gen: np.ndarray, feasible: np.ndarray) -> list[tuple[int, i
 def plot_convergence(log: LogSource, *, title: str | None = None, ik_floor: float = 1e-3,
                      figsize: tuple[float, float] = (12.0, 7.0),
                      fig: Figure | None = None) -> Figure:
-    """Best IK per generation on a log scale, and LtS, UND, LoS, LEN, penalty below it.
+    """Best IK per generation on a log scale, and LtS, UND, LoS, LEN, penalty below it
+    (and TRAVEL, when the log has it).
 
     Generations whose best design is infeasible are shaded in every panel. IK = 0 cannot
     sit on a log axis: such generations are drawn at a floor (``ik_floor`` cm, or a
@@ -151,9 +155,10 @@ def plot_convergence(log: LogSource, *, title: str | None = None, ik_floor: floa
     elif fig.axes:
         raise PlotError("fig: expected an empty figure, it already has axes")
     gen, ik, feas = data["n_gen"], data["IK"], data["feasible"]
-    gs = fig.add_gridspec(2, len(PANELS), height_ratios=(1.6, 1.0))
+    panels = [(f, label) for f, label in PANELS if f in data]
+    gs = fig.add_gridspec(2, len(panels), height_ratios=(1.6, 1.0))
     ax_ik = fig.add_subplot(gs[0, :])
-    axes = [ax_ik] + [fig.add_subplot(gs[1, k], sharex=ax_ik) for k in range(len(PANELS))]
+    axes = [ax_ik] + [fig.add_subplot(gs[1, k], sharex=ax_ik) for k in range(len(panels))]
 
     positive = ik[ik > 0]
     floor = min(ik_floor, float(positive.min()) / 10) if positive.size else ik_floor
@@ -168,7 +173,7 @@ def plot_convergence(log: LogSource, *, title: str | None = None, ik_floor: floa
     ax_ik.set_ylabel("IK (cm, log scale)")
     ax_ik.set_title(title or "Convergence: the best design of each generation")
 
-    for ax, (field, label) in zip(axes[1:], PANELS, strict=True):
+    for ax, (field, label) in zip(axes[1:], panels, strict=True):
         ax.plot(gen, data[field], "-", color=_style.PALETTE[1], linewidth=1.4,
                 gid=f"conv-{field}")
         ax.set_ylabel(label)

@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pymoo.core.population import Population
 
+from pymoo_sgr.objectives import TRAVEL, objective_names
 from pymoo_sgr.survival.rank_partitioning.penalty import (
     PENALTY_MODES,
     AdaptivePenalty,
@@ -25,6 +26,7 @@ from pymoo_sgr.survival.rank_partitioning.ranking import (
     Priority,
     RankingSpec,
     RankPartitioningError,
+    objective_name,
     partition_size,
     ranking_spec,
     rows_better,
@@ -35,8 +37,13 @@ class Ranking:
     """Rank Partitioning of pymoo populations under one penalty mode.
 
     Args:
-        priority: objectives, most important first (default IK > LtS > UND > LoS > LEN).
-        bins: bin sizes per objective, merged over the defaults {IK: 0.5, LEN: 5.0}.
+        priority: objectives, most important first: names (IK, LtS, UND, LoS, LEN,
+            TRAVEL) or F columns. Default: the problem's objectives in column order, IK >
+            LtS > UND > LoS > LEN, then TRAVEL when the problem has it
+            (``SGRProblem(task, travel=True)``); e.g. ``("IK", "LtS", "TRAVEL", "UND",
+            "LoS", "LEN")`` ranks TRAVEL third.
+        bins: bin sizes per objective, merged over the defaults {IK: 0.5, LEN: 5.0}
+            (TRAVEL is not binned unless given, e.g. ``{"TRAVEL": 10.0}``).
         penalty: ``"static"`` (the paper's: f1' = IK + R·Σ terms), ``"adaptive"`` (the
             original's default: f1' = IK + max(1, λ)·static, λ adapted over the last
             ``window`` generations' best individuals, see :class:`AdaptivePenalty`), or
@@ -73,14 +80,18 @@ class Ranking:
         if R is not None and (isinstance(R, bool) or not isinstance(R, int | float | np.number)
                               or not (math.isfinite(R) and R >= 0)):
             raise RankPartitioningError(f"R must be a finite number >= 0, got {R!r}")
-        self.spec: RankingSpec = ranking_spec(priority, bins)
+        self.spec: RankingSpec = ranking_spec(priority, bins)  # validates; five columns
+        self._settings = (priority, bins)
+        self._specs: dict[int, RankingSpec] = {}
         self.penalty = penalty
         self.R = None if R is None else float(R)
         adaptive = AdaptivePenalty(lambda0, window, beta_feasible, beta_infeasible)
         self.adaptive: AdaptivePenalty | None = adaptive if penalty == "adaptive" else None
 
     def __repr__(self) -> str:
-        return (f"Ranking(columns={self.spec.columns}, bins={self.spec.sizes}, "
+        priority = self._settings[0]
+        columns = ("every column in order" if priority is None else self.spec.columns)
+        return (f"Ranking(columns={columns}, bins={self.spec.sizes}, "
                 f"penalty={self.penalty!r}, R={self.R})")
 
     # ------------------------------------------------------------------ penalty
@@ -105,14 +116,38 @@ class Ranking:
             self.adaptive.observe(bool(feasible), generation)
 
     # ------------------------------------------------------------------ order
+    def spec_for(self, n_obj: int) -> RankingSpec:
+        """The settings resolved for an F with ``n_obj`` columns (the default priority
+        ranks them all, in column order)."""
+        spec = self._specs.get(n_obj)
+        if spec is None:
+            spec = self._specs[n_obj] = ranking_spec(*self._settings, n_obj=n_obj)
+        return spec
+
+    def check_problem(self, problem: Any) -> None:
+        """Raise RankPartitioningError, before any evaluation, if the priority names an
+        objective the problem does not have (e.g. TRAVEL without ``travel=True``)."""
+        n_obj = getattr(problem, "n_obj", None)
+        if not isinstance(n_obj, int | np.integer):
+            return
+        spec = self.spec_for(int(n_obj))
+        missing = [objective_name(c) for c in spec.columns if c >= n_obj]
+        if missing:
+            has = ", ".join(objective_names(problem)[:n_obj])
+            raise RankPartitioningError(
+                f"priority: ranks {', '.join(missing)}, but the problem has {n_obj} "
+                f"objectives ({has})"
+                + ("; TRAVEL needs SGRProblem(task, travel=True)" if TRAVEL in missing else ""))
+
     def keys(self, problem: Any, pop: Population) -> NDArray[np.float64]:
         """Sort keys of ``pop`` (N, k), most significant first."""
         F = pop.get("F")
         if F.dtype == object:
             raise RankPartitioningError("population is not evaluated (F missing)")
+        spec = self.spec_for(F.shape[1] if F.ndim == 2 else 0)
         if self.penalty == "feasibility":
-            return self.spec.keys(F, None, pop.get("CV").astype(float).reshape(-1))
-        return self.spec.keys(F, self.penalties(problem, pop))
+            return spec.keys(F, None, pop.get("CV").astype(float).reshape(-1))
+        return spec.keys(F, self.penalties(problem, pop))
 
     def order(self, problem: Any, pop: Population) -> NDArray[np.intp]:
         """Indices of ``pop`` best-first."""

@@ -1,7 +1,9 @@
 """Rank Partitioning (SPEC §9): the pure ranking function and the pairwise comparison.
 
 The objective matrix ``F`` is in :class:`~pymoo_sgr.problem.SGRProblem`'s column order
-``[IK, LtS, UND, LoS, LEN]``. A penalty, when given, is added to the IK column (f1' = f1 +
+``[IK, LtS, UND, LoS, LEN]``, with ``TRAVEL`` as a sixth column when the problem has it.
+The default priority is every column of F in that order (the paper's five; TRAVEL after
+LEN). A penalty, when given, is added to the IK column (f1' = f1 +
 pen). Each objective in the priority order becomes one sort key; a binned objective's key
 is ``f - mod(f, size)`` (bins anchored at 0, exactly as the original). Rows equal on every
 key are then ordered by the exact values of the binned objectives (priority order; by
@@ -22,11 +24,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pymoo_sgr.errors import SGRError
-from pymoo_sgr.objectives import OBJECTIVES
+from pymoo_sgr.objectives import ALL_OBJECTIVES, OBJECTIVES, TRAVEL
 
-#: The paper's priority order (most important first): SGRProblem's column order.
+#: The paper's priority order (most important first): SGRProblem's column order. For an F
+#: with more columns (e.g. TRAVEL) the default priority goes on through them in order.
 DEFAULT_PRIORITY: tuple[str, ...] = OBJECTIVES
-#: The paper's bin sizes (IK in cm, LEN in cm); objectives not listed are not binned.
+#: The paper's bin sizes (IK in cm, LEN in cm); objectives not listed are not binned
+#: (TRAVEL neither: ranked after LEN, its exact value decides among designs that share
+#: every bin of the paper's five).
 DEFAULT_BINS: Mapping[str, float] = {"IK": 0.5, "LEN": 5.0}
 
 Priority = Sequence[str | int] | None
@@ -39,16 +44,21 @@ class RankPartitioningError(SGRError, ValueError):
 
 def _column(name: str | int) -> int:
     if isinstance(name, bool):
-        raise RankPartitioningError(f"unknown objective {name!r}; use one of {OBJECTIVES}")
+        raise RankPartitioningError(f"unknown objective {name!r}; use one of {ALL_OBJECTIVES}")
     if isinstance(name, int | np.integer):
         if name < 0:
             raise RankPartitioningError(f"objective column must be >= 0, got {name}")
         return int(name)
     if isinstance(name, str):
-        lower = {n.lower(): i for i, n in enumerate(OBJECTIVES)}
+        lower = {n.lower(): i for i, n in enumerate(ALL_OBJECTIVES)}
         if name.lower() in lower:
             return lower[name.lower()]
-    raise RankPartitioningError(f"unknown objective {name!r}; use one of {OBJECTIVES}")
+    raise RankPartitioningError(f"unknown objective {name!r}; use one of {ALL_OBJECTIVES}")
+
+
+def objective_name(column: int) -> str:
+    """The name of F's column ``column`` in SGRProblem (IK .. TRAVEL), else "column k"."""
+    return ALL_OBJECTIVES[column] if column < len(ALL_OBJECTIVES) else f"column {column}"
 
 
 @dataclass(frozen=True)
@@ -78,9 +88,14 @@ class RankingSpec:
         if F.ndim == 1:
             F = F[None, :]
         if F.ndim != 2 or F.shape[1] < self.n_min_obj:
+            width = F.shape[1] if F.ndim == 2 else 0
+            missing = [objective_name(c) for c in self.columns if c >= width]
+            hint = (f": {', '.join(missing)} missing" if missing else "") + (
+                " (TRAVEL is an objective only of SGRProblem(task, travel=True))"
+                if TRAVEL in missing else "")
             raise RankPartitioningError(
                 f"F must have shape (N, >= {self.n_min_obj}) for priority columns "
-                f"{self.columns}, got {F.shape}"
+                f"{self.columns}, got {F.shape}{hint}"
             )
         n = F.shape[0]
         f1 = F[:, 0]
@@ -106,7 +121,9 @@ def _bin(v: NDArray[np.float64], size: float) -> NDArray[np.float64]:
 
 
 @lru_cache(maxsize=64)
-def _spec_cached(priority: tuple, bins: tuple) -> RankingSpec:
+def _spec_cached(priority: tuple | None, bins: tuple, n_obj: int | None) -> RankingSpec:
+    if priority is None:  # the default: every column in order, at least the paper's five
+        priority = tuple(range(max(len(DEFAULT_PRIORITY), n_obj or 0)))
     if len(priority) == 0:
         raise RankPartitioningError("priority must name at least one objective")
     columns = tuple(_column(p) for p in priority)
@@ -128,26 +145,39 @@ def _spec_cached(priority: tuple, bins: tuple) -> RankingSpec:
     return RankingSpec(columns, tuple(size_by_col.get(c) for c in columns))
 
 
-def ranking_spec(priority: Priority = None, bins: Bins = None) -> RankingSpec:
+def ranking_spec(priority: Priority = None, bins: Bins = None,
+                 n_obj: int | None = None) -> RankingSpec:
     """Validate and freeze Rank Partitioning settings.
 
     Args:
-        priority: objectives (names from :data:`OBJECTIVES`, case-insensitive, or F columns),
-            most important first; default :data:`DEFAULT_PRIORITY`. Objectives left out
-            are not used for ranking.
+        priority: objectives (names from :data:`~pymoo_sgr.objectives.ALL_OBJECTIVES`:
+            IK, LtS, UND, LoS, LEN, TRAVEL, case-insensitive, or F columns), most
+            important first. Objectives left out are not used for ranking. Default: every
+            column of an F with ``n_obj`` columns in column order, at least the paper's
+            five (:data:`DEFAULT_PRIORITY`; ``n_obj=None``: just those) — so TRAVEL,
+            when the problem has it, comes after LEN.
         bins: bin size per objective, merged over :data:`DEFAULT_BINS`; ``None`` as a
             value switches binning off for that objective.
+        n_obj: how many columns F has (only the default priority depends on it).
     """
     if isinstance(priority, str):
         raise RankPartitioningError("priority must be a sequence of objectives, not a string")
-    pr = tuple(DEFAULT_PRIORITY if priority is None else priority)
+    if n_obj is not None and (isinstance(n_obj, bool) or not isinstance(n_obj, int | np.integer)
+                              or n_obj < 0):
+        raise RankPartitioningError(f"n_obj must be an integer >= 0, got {n_obj!r}")
+    pr = None if priority is None else tuple(priority)
     if bins is not None and not isinstance(bins, Mapping):
         raise RankPartitioningError("bins must be a mapping objective -> size (or None)")
     bn = tuple(sorted((bins or {}).items(), key=lambda kv: str(kv[0])))
     try:
-        return _spec_cached(pr, bn)
+        return _spec_cached(pr, bn, None if n_obj is None else int(n_obj))
     except TypeError:  # unhashable entries
         raise RankPartitioningError(f"invalid priority {priority!r} or bins {bins!r}") from None
+
+
+def _width(F: np.ndarray) -> int:
+    """The number of objective columns of F (N, k) or (k,)."""
+    return int(F.shape[-1]) if F.ndim else 0
 
 
 def rank_partitioning(
@@ -165,7 +195,8 @@ def rank_partitioning(
     feasibility-first order; Rank Partitioning then orders rows with equal CV).
     The SPEC's 1-based rank of row ``order[k]`` is ``k + 1``.
     """
-    K = ranking_spec(priority, bins).keys(F, penalty, cv)
+    F = np.asarray(F, dtype=float)
+    K = ranking_spec(priority, bins, _width(F)).keys(F, penalty, cv)
     if K.shape[0] == 0:
         return np.empty(0, dtype=np.intp)
     return np.lexsort(K.T[::-1])
@@ -190,7 +221,8 @@ def rank_partitioning_better(
     """
     if (cv_a is None) != (cv_b is None):
         raise RankPartitioningError("give both cv_a and cv_b, or neither")
-    spec = ranking_spec(priority, bins)
+    Fa, Fb = np.asarray(Fa, dtype=float), np.asarray(Fb, dtype=float)
+    spec = ranking_spec(priority, bins, max(_width(Fa), _width(Fb)))
     scalar = np.ndim(Fa) == 1 and np.ndim(Fb) == 1
     out = rows_better(spec.keys(Fa, penalty_a, cv_a), spec.keys(Fb, penalty_b, cv_b))
     return bool(out[0]) if scalar else out
@@ -224,5 +256,6 @@ def first_partition_size(
 ) -> int:
     """Number of rows sharing the best row's first key (the first IK partition by default;
     with ``cv`` given, its CV too)."""
-    K = ranking_spec(priority, bins).keys(F, penalty, cv)
+    F = np.asarray(F, dtype=float)
+    K = ranking_spec(priority, bins, _width(F)).keys(F, penalty, cv)
     return partition_size(K, 2 if cv is not None else 1)
