@@ -112,9 +112,9 @@ class BBBC(RankedAlgorithm):
         self.centre, self.rescale, self.noise = centre, rescale, noise
 
     def _setup(self, problem: Any, **kwargs: Any) -> None:
-        super()._setup(problem, **kwargs)
         if self.noise == "original":
             _length_genes(problem)  # refuse a problem it cannot scatter, before any work
+        super()._setup(problem, **kwargs)
 
     def big_crunch(self, pop: Population) -> NDArray[np.float64]:
         """The centre c of ``pop``."""

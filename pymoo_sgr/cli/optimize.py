@@ -89,6 +89,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="also write design.html, an interactive 3D view (needs plotly; "
                    "plotly.js is embedded, so the file, about 5 MB, works offline)")
     p.add_argument("--no-plot", action="store_true", help="do not draw design.png")
+    p.add_argument("--travel", action="store_true",
+                   help="add a sixth objective TRAVEL (cm): the visiting plan's total retract "
+                   "+ grow length, ranked after LEN (off by default: the paper's five)")
     g = p.add_argument_group("GA")
     g.add_argument("--alpha", type=float,
                    help=f"BLX-α, in {range_text('alpha')} (default 0.5)")
@@ -289,7 +292,7 @@ def run(args: argparse.Namespace) -> int:
     _check_out(args)
     task = resolve_task(args.task)
     algorithm, info = _algorithm(args)
-    problem = SGRProblem(task, threads=args.threads)
+    problem = SGRProblem(task, threads=args.threads, travel=args.travel)
     if args.pop * problem.n_var > limit("pop_genes"):
         args._parser.error(f"--pop {args.pop}: a population of {args.pop} × {problem.n_var} "
                            f"genes is more than {limit('pop_genes')} "
