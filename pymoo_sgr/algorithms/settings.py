@@ -11,9 +11,10 @@ from pymoo_sgr.algorithms.bbbc import BBBC
 from pymoo_sgr.algorithms.de import DE
 from pymoo_sgr.algorithms.ga import GA
 from pymoo_sgr.algorithms.pso import PSO
+from pymoo_sgr.names import ALGORITHM_NAMES
 
-#: The algorithms by name, in the paper's order (the one list of them).
-ALGORITHMS: dict[str, type] = {"GA": GA, "PSO": PSO, "DE": DE, "BBBC": BBBC}
+#: The algorithms by name, in the paper's order (names from ``names.ALGORITHM_NAMES``).
+ALGORITHMS: dict[str, type] = dict(zip(ALGORITHM_NAMES, (GA, PSO, DE, BBBC), strict=True))
 
 #: The paper's population size (N = 500); override with ``build(pop_size=...)``.
 PAPER_POP_SIZE = 500

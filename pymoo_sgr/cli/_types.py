@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import re
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -109,6 +108,3 @@ def save_figure(fig: Any, path: Path) -> Path:
     return path
 
 
-def slug(text: str) -> str:
-    """A file-name-safe lower-case version of ``text`` ("paper task 1" -> "paper-task-1")."""
-    return re.sub(r"[^A-Za-z0-9]+", "-", text).strip("-").lower() or "task"

@@ -26,8 +26,8 @@ from pymoo_sgr.cli._types import (
     non_negative_int,
     positive_int_or_auto,
     probability_or_dynamic,
-    slug,
 )
+from pymoo_sgr.names import slug
 from pymoo_sgr.options import range_text
 from pymoo_sgr.validation import escape, limit, limit_hint
 
@@ -196,7 +196,7 @@ def _check_out(args: argparse.Namespace) -> None:
 def _claim_default_dir(task_name: str, algorithm: str, seed: int) -> Path:
     """A new folder designs/<task>-<alg>-seed<S>[-k], created here (so that two runs never
     share one)."""
-    base = Path("designs") / f"{slug(task_name)}-{algorithm.lower()}-seed{seed}"
+    base = Path("designs") / f"{slug(task_name, lower=True)}-{algorithm.lower()}-seed{seed}"
     base.parent.mkdir(parents=True, exist_ok=True)
     out, k = base, 1
     while True:

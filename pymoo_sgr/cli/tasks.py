@@ -97,14 +97,15 @@ def _plot(args: argparse.Namespace) -> int:
 
     matplotlib.use("Agg")
 
-    from pymoo_sgr.cli._types import image_path, save_figure, slug
+    from pymoo_sgr.cli._types import image_path, save_figure
+    from pymoo_sgr.names import slug
     from pymoo_sgr.plot import plot_task
     from pymoo_sgr.task import resolve_task
 
     if args.out is not None:
         image_path(args._parser, args.out, "--out")
     task = resolve_task(args.task)
-    out = image_path(args._parser, args.out or Path(f"{slug(task.name)}.png"), "--out")
+    out = image_path(args._parser, args.out or Path(f"{slug(task.name, lower=True)}.png"), "--out")
     save_figure(plot_task(task), out)
     print(f"wrote {escape(str(out))}")
     return 0

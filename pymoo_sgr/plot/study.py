@@ -19,6 +19,7 @@ from matplotlib.patches import Patch
 from numpy.typing import ArrayLike
 
 from pymoo_sgr.errors import SGRError
+from pymoo_sgr.names import algorithm_order
 
 __all__ = [
     "ALGORITHM_COLORS",
@@ -34,7 +35,6 @@ ALGORITHM_COLORS: Mapping[str, str] = {
     "GA": "tab:blue", "PSO": "tab:orange", "DE": "tab:green", "BBBC": "tab:red",
 }
 _OTHER_COLORS = ("tab:purple", "tab:brown", "tab:pink", "tab:gray", "tab:olive", "tab:cyan")
-_PAPER_ORDER = ("GA", "PSO", "DE", "BBBC")
 
 
 class StudyPlotError(SGRError, ValueError):
@@ -48,11 +48,6 @@ def algorithm_color(name: str, others: Sequence[str] = ()) -> str:
     extra = [a for a in dict.fromkeys(others) if a not in ALGORITHM_COLORS]
     n = extra.index(name) if name in extra else 0
     return _OTHER_COLORS[n % len(_OTHER_COLORS)]
-
-
-def _algorithms(names: Sequence[str]) -> list[str]:
-    seen = list(dict.fromkeys(names))
-    return [a for a in _PAPER_ORDER if a in seen] + [a for a in seen if a not in _PAPER_ORDER]
 
 
 def _task_rows(ranks_table: Sequence[Mapping[str, Any]], task: str) -> list[Mapping[str, Any]]:
@@ -83,7 +78,7 @@ def rank_boxplot_by_algorithm(
     ``task``: a task key; y = global rank within the task, 1 = best at the top.
     """
     rows = _task_rows(ranks_table, task)
-    algs = _algorithms([r["algorithm"] for r in rows])
+    algs = algorithm_order([r["algorithm"] for r in rows])
     data = [[float(r["rank"]) for r in rows if r["algorithm"] == a] for a in algs]
     fig = Figure(figsize=(6.0, 4.5), layout="constrained")
     ax = fig.add_subplot()
@@ -102,7 +97,7 @@ def rank_boxplot_by_setting(
     rows = _task_rows(ranks_table, task)
     sids = sorted({int(r["setting_id"]) for r in rows})
     alg_of = {int(r["setting_id"]): r["algorithm"] for r in rows}
-    algs = _algorithms([alg_of[s] for s in sids])
+    algs = algorithm_order([alg_of[s] for s in sids])
     data = [[float(r["rank"]) for r in rows if int(r["setting_id"]) == s] for s in sids]
     fig = Figure(figsize=(max(6.0, 0.2 * len(sids) + 2.0), 4.5), layout="constrained")
     ax = fig.add_subplot()
@@ -253,7 +248,7 @@ def critical_difference_diagram(
     ax.text(0.5 * (lo + hi), y_bottom, "; ".join(notes), ha="center", va="bottom", fontsize=7,
             color="dimgray")
     if algs is not None:
-        handles = [Patch(color=algorithm_color(a, algs), label=a) for a in _algorithms(algs)]
+        handles = [Patch(color=algorithm_color(a, algs), label=a) for a in algorithm_order(algs)]
         fig.legend(handles=handles, loc="upper left", fontsize=8, frameon=False)
     if title:
         fig.suptitle(title, fontsize=10)

@@ -19,19 +19,24 @@ from typing import Any
 
 from pymoo_sgr.algorithms.settings import Setting, known_settings
 from pymoo_sgr.errors import SGRError, TaskError
+from pymoo_sgr.names import ALGORITHM_NAMES, SLUG_RULE
 from pymoo_sgr.objectives import OBJECTIVES
 from pymoo_sgr.task import task_from_dict
 from pymoo_sgr.validation import Problems, is_integer, is_real, show
 
 from .seeds import seed_from_hash, task_digest
 
-__all__ = ["ALGORITHMS", "RecordCheck", "SLUG_RULE", "check_manifest",
+#: The manifest's and each run record's schema version and the manifest's kind (the one
+#: home of these numbers: the spec writes them, the runner stamps records, the checks read).
+MANIFEST_SCHEMA = 1
+MANIFEST_KIND = "pymoo_sgr.study"
+RECORD_SCHEMA = 1
+
+__all__ = ["RecordCheck", "check_manifest",
            "setting_problem"]
 
 #: The algorithms a setting can name.
-ALGORITHMS = ("GA", "PSO", "DE", "BBBC")
 #: A task's folder name under runs/.
-SLUG_RULE = r"^[A-Za-z0-9][A-Za-z0-9._-]*$"
 #: The manifest's integer fields, their minimum and maximum (a limit name or None).
 MANIFEST_INTS = (("runs", 1, "runs"), ("pop_size", 1, "pop_size"), ("n_gen", 1, "n_gen"),
                  ("root_seed", 0, None))
@@ -56,8 +61,8 @@ def setting_problem(s: Setting, pop_size: int | None = None) -> str | None:
     """
     if not is_integer(s.id) or s.id < 1:
         return f"id: expected an integer >= 1, got {show(s.id)}"
-    if not isinstance(s.algorithm, str) or s.algorithm not in ALGORITHMS:
-        return f"algorithm: expected one of {list(ALGORITHMS)}, got {show(s.algorithm)}"
+    if not isinstance(s.algorithm, str) or s.algorithm not in ALGORITHM_NAMES:
+        return f"algorithm: expected one of {list(ALGORITHM_NAMES)}, got {show(s.algorithm)}"
     if not isinstance(s.name, str):
         return f"name: expected a string, got {show(s.name)}"
     if not isinstance(s.params, Mapping):
@@ -91,12 +96,12 @@ def check_manifest(manifest: Any, error: Callable[[str], Exception]) -> None:
     """Check a study manifest; raises ``error(message)`` at the first problem, the message
     naming the field (``runs: expected an integer >= 1, got '2'``)."""
     p = Problems(lambda probs: error(probs[0]), first=True)
-    if not isinstance(manifest, Mapping) or manifest.get("kind") != "pymoo_sgr.study":
+    if not isinstance(manifest, Mapping) or manifest.get("kind") != MANIFEST_KIND:
         p.add("", "not a pymoo_sgr study manifest")
     m = manifest
-    if m.get("schema") != 1:
+    if m.get("schema") != MANIFEST_SCHEMA:
         p.add("", f"unsupported manifest schema {show(m.get('schema'))} (this version reads "
-                  "schema 1)")
+                  f"schema {MANIFEST_SCHEMA})")
     for name, minimum, maximum in MANIFEST_INTS:
         if name not in m:
             p.add("", f"missing field {name!r}")
@@ -180,8 +185,8 @@ class RecordCheck:
     def _check(self, p: Problems, rec: Any, key: tuple[str, int, int], failed: bool) -> None:
         if not isinstance(rec, Mapping):
             p.add("", "not a JSON object")
-        if rec.get("schema") != 1:
-            p.add("schema", f"expected 1, got {show(rec.get('schema'))}")
+        if rec.get("schema") != RECORD_SCHEMA:
+            p.add("schema", f"expected {RECORD_SCHEMA}, got {show(rec.get('schema'))}")
         want = "failed" if failed else "ok"
         if rec.get("status") != want:
             p.add("status", f"expected {want!r} in a file of this name, got "

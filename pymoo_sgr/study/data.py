@@ -8,19 +8,18 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from pymoo_sgr.algorithms import ALGORITHMS
 from pymoo_sgr.errors import SGRError
+from pymoo_sgr.names import algorithm_order
 from pymoo_sgr.objectives import OBJECTIVES
 from pymoo_sgr.study import store
 
 __all__ = [
     "OBJECTIVE_COLUMNS",
-    "PAPER_ALGORITHMS",
     "StudyAnalysisError",
     "StudyData",
     "algorithm_order",
@@ -29,8 +28,6 @@ __all__ = [
 
 #: Objective columns of a record's F, in order (IK cm, LtS, UND %, LoS, LEN cm).
 OBJECTIVE_COLUMNS: tuple[str, ...] = OBJECTIVES
-#: The paper's algorithm order; other algorithms follow in order of appearance.
-PAPER_ALGORITHMS: tuple[str, ...] = tuple(ALGORITHMS)
 
 
 class StudyAnalysisError(SGRError, ValueError):
@@ -93,16 +90,6 @@ class StudyData:
                     "missing": None if exp is None else max(0, exp - n_ok - n_failed),
                 })
         return out
-
-
-def algorithm_order(names: Iterable[str]) -> list[str]:
-    """The distinct algorithms of ``names``: GA, PSO, DE, BBBC first, then the others."""
-    seen = list(dict.fromkeys(names))
-    return [a for a in PAPER_ALGORITHMS if a in seen] + [a for a in seen
-                                                         if a not in PAPER_ALGORITHMS]
-
-
-# ----------------------------------------------------------------------------- loading
 
 
 def _iter_raw_records(directory: Path) -> Iterator[tuple[str, dict[str, Any]]]:

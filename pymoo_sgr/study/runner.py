@@ -30,6 +30,7 @@ from pymoo_sgr.validation import Problems
 from pymoo_sgr.versions import versions
 
 from . import store
+from .checks import RECORD_SCHEMA
 from .cluster import connect
 from .progress import Progress
 from .spec import RunJob, StudySpec, manifest_differences, now_iso
@@ -102,9 +103,9 @@ def run_one(task: Mapping[str, Any], task_key: str, task_slug: str, task_name: s
     try:
         record = _run(task, setting, seed, pop_size, n_gen)
     except Exception as exc:  # noqa: BLE001 - reported to the driver, which retries
-        return {"schema": 1, "status": "error", **fields, "error": _error(exc),
+        return {"schema": RECORD_SCHEMA, "status": "error", **fields, "error": _error(exc),
                 "versions": _versions(), "finished": now_iso()}
-    return {"schema": 1, "status": "ok", **fields, **record, "versions": _versions(),
+    return {"schema": RECORD_SCHEMA, "status": "ok", **fields, **record, "versions": _versions(),
             "finished": now_iso()}
 
 
@@ -221,7 +222,8 @@ class _Writer:
                 ) -> None:
         keep = ("task_key", "task_slug", "task_name", "setting_id", "algorithm",
                 "setting_name", "params", "run", "seed", "pop_size", "n_gen")
-        failed = {"schema": 1, "status": "failed", **{k: result[k] for k in keep if k in result},
+        failed = {"schema": RECORD_SCHEMA, "status": "failed",
+                  **{k: result[k] for k in keep if k in result},
                   "attempts": len(errors), "errors": errors,
                   "versions": result.get("versions", _versions()), "finished": now_iso()}
         store.write_json_atomic(store.failed_path(self.directory, *job.key), failed)
@@ -236,7 +238,7 @@ def _error_result(job: RunJob, spec: StudySpec, exc: BaseException) -> dict[str,
     args = job_arguments(job, spec)
     fields = _spec_fields(args["task_key"], args["task_slug"], args["task_name"], job.setting,
                           job.run, job.seed, spec.pop_size, spec.n_gen)
-    return {"schema": 1, "status": "error", **fields, "error": _error(exc)}
+    return {"schema": RECORD_SCHEMA, "status": "error", **fields, "error": _error(exc)}
 
 
 def _run_serial(jobs: list[RunJob], spec: StudySpec, writer: _Writer) -> None:

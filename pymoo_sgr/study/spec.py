@@ -10,7 +10,6 @@ from __future__ import annotations
 import datetime as _dt
 import json
 import os
-import re
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,11 +17,20 @@ from typing import Any
 
 from pymoo_sgr.algorithms import Setting, known_settings, paper_settings
 from pymoo_sgr.errors import SGRError
-from pymoo_sgr.task import Task, paper_task, resolve_task, task_from_dict, task_to_dict
+from pymoo_sgr.names import slug
+from pymoo_sgr.task import (
+    Task,
+    is_paper_spec,
+    paper_task,
+    paper_task_id,
+    resolve_task,
+    task_from_dict,
+    task_to_dict,
+)
 from pymoo_sgr.validation import Problems, is_integer, show
 from pymoo_sgr.versions import versions
 
-from .checks import MANIFEST_INTS, setting_problem
+from .checks import MANIFEST_INTS, MANIFEST_KIND, MANIFEST_SCHEMA, setting_problem
 from .seeds import seed_from_hash, task_digest
 
 __all__ = [
@@ -39,9 +47,6 @@ __all__ = [
 PAPER_TASKS = ("paper:1", "paper:2", "paper:3")
 #: Manifest fields that define a study (a resume needs all of them identical).
 STUDY_FIELDS = ("schema", "kind", "tasks", "settings", "runs", "pop_size", "n_gen", "root_seed")
-MANIFEST_SCHEMA = 1
-MANIFEST_KIND = "pymoo_sgr.study"
-_PAPER_KEY = re.compile(r"^\s*paper(?:\s*:\s*|-task-)(\S+?)\s*$", re.IGNORECASE)
 
 
 class StudySpecError(SGRError, ValueError):
@@ -51,11 +56,6 @@ class StudySpecError(SGRError, ValueError):
 def now_iso() -> str:
     """The current time, ISO 8601 in UTC, seconds precision."""
     return _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
-
-
-def _slugify(text: str) -> str:
-    s = re.sub(r"[^A-Za-z0-9._-]+", "-", text).strip("-._")
-    return s or "task"
 
 
 @dataclass(frozen=True)
@@ -83,18 +83,17 @@ class StudyTask:
         """
         if isinstance(spec, StudyTask):
             return spec
-        m = _PAPER_KEY.match(spec) if isinstance(spec, str) else None
-        if m:
-            task = paper_task(spec)  # raises TaskError for an unknown number
-            k = int(m.group(1))
+        if is_paper_spec(spec):
+            k = paper_task_id(spec)  # raises TaskError for an unknown number
+            task = paper_task(k)
             return cls(f"paper:{k}", f"paper-{k}", task.name, task, task_digest(task))
         task = resolve_task(spec)
         digest = task_digest(task)
         if isinstance(spec, Task):
-            slug = f"{_slugify(task.name)}-{digest[:8]}"
-            return cls(f"task:{slug}", slug, task.name, task, digest)
+            name = f"{slug(task.name)}-{digest[:8]}"
+            return cls(f"task:{name}", name, task.name, task, digest)
         path = os.fspath(spec)
-        return cls(path, f"{_slugify(Path(path).stem)}-{digest[:8]}", task.name, task, digest)
+        return cls(path, f"{slug(Path(path).stem)}-{digest[:8]}", task.name, task, digest)
 
     def to_dict(self) -> dict[str, Any]:
         """The manifest entry: key, slug, name and the task in file-schema form."""

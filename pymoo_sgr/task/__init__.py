@@ -8,7 +8,14 @@ from ..errors import SGRError, TaskError
 from .builders import BOX_SIDES, box_around, wall, wall_with_hole
 from .io import dumps_task, load_task, loads_task, save_task, task_format
 from .model import Cylinder, HomeBase, Target, Task
-from .paper import PAPER_TASK_IDS, paper_task, paper_tasks, resolve_task
+from .paper import (
+    PAPER_TASK_IDS,
+    is_paper_spec,
+    paper_task,
+    paper_task_id,
+    paper_tasks,
+    resolve_task,
+)
 from .schema import SCHEMA_VERSION, task_from_dict, task_to_dict, validate_task
 
 __all__ = [
@@ -25,7 +32,9 @@ __all__ = [
     "dumps_task",
     "load_task",
     "loads_task",
+    "is_paper_spec",
     "paper_task",
+    "paper_task_id",
     "paper_tasks",
     "resolve_task",
     "save_task",
