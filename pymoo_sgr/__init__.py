@@ -17,6 +17,7 @@ from .export import load_design, save_design, write_cutlist  # noqa: E402
 from .objectives import OBJECTIVES  # noqa: E402
 from .output import SGROutput  # noqa: E402
 from .problem import SGRProblem  # noqa: E402
+from .search import SearchBudget, SearchResult, design_robot  # noqa: E402
 from .survival.rank_partitioning import (  # noqa: E402
     Ranking,
     RankPartitioning,
@@ -58,11 +59,14 @@ __all__ = [
     "SGROutput",
     "SGRError",
     "SGRProblem",
+    "SearchBudget",
+    "SearchResult",
     "Target",
     "Task",
     "TaskError",
     "__version__",
     "box_around",
+    "design_robot",
     "load_design",
     "load_task",
     "paper_settings",

@@ -30,7 +30,7 @@ def run(capsys, *argv: str) -> tuple[int, str, str]:
 def optimized(tmp_path_factory):
     """One small optimize run of paper Task 1 (written through the real CLI)."""
     out = tmp_path_factory.mktemp("opt") / "t1"
-    code = main(["optimize", "paper:1", "--pop", "30", "--gen", "6", "--seed", "4",
+    code = main(["optimize", "paper:1", "-a", "ga", "--pop", "30", "--gen", "6", "--seed", "4",
                  "--out", str(out), "--display", "none"])
     assert code == 0
     return out
@@ -60,9 +60,9 @@ def test_optimize_is_reproducible_and_matches_the_python_api(optimized, tmp_path
 
     from pymoo_sgr import GA
 
-    code, out, _ = run(capsys, "optimize", "paper:1", "--pop", "30", "--gen", "6", "--seed",
-                       "4", "--out", str(tmp_path / "again"), "--display", "none", "--no-plot",
-                       "--threads", "1")
+    code, out, _ = run(capsys, "optimize", "paper:1", "-a", "ga", "--pop", "30", "--gen", "6",
+                       "--seed", "4", "--out", str(tmp_path / "again"), "--display", "none",
+                       "--no-plot", "--threads", "1")
     assert code == 0 and "Design for paper-task-1" in out
     a = json.loads((optimized / "design.json").read_text())
     b = json.loads((tmp_path / "again" / "design.json").read_text())
@@ -106,14 +106,14 @@ def test_optimize_task_file_and_default_out_dir(tmp_path, capsys, monkeypatch):
     path.write_text(dumps_task(paper_task(1)).replace("paper-task-1", "my shelf"))
     monkeypatch.chdir(tmp_path)
     for expected in ("designs/my-shelf-ga-seed1", "designs/my-shelf-ga-seed1-2"):
-        code, out, _ = run(capsys, "optimize", str(path), "--pop", "10", "--gen", "2",
+        code, out, _ = run(capsys, "optimize", str(path), "-a", "ga", "--pop", "10", "--gen", "2",
                            "--display", "none", "--no-plot")
         assert code == 0 and f"wrote {expected}/design.json" in out
     assert (tmp_path / "designs/my-shelf-ga-seed1/design.json").exists()
 
 
 @pytest.mark.parametrize(("argv", "message"), [
-    (["--w", "0.5"], "--w does not apply to GA"),
+    (["-a", "ga", "--w", "0.5"], "--w does not apply to GA"),
     (["--setting", "99"], "--setting: expected an id in 1..58"),
     (["--setting", "3", "--alpha", "0.4"], "--setting fixes the algorithm's parameters"),
     (["--pop", "0"], "expected a positive integer"),
@@ -229,7 +229,7 @@ def test_out_that_is_a_file(tmp_path, capsys):
 
 def test_overwrite_replaces_every_earlier_result(tmp_path, capsys):
     out = tmp_path / "o"
-    args = ["optimize", "paper:1", "--pop", "10", "--gen", "2", "--out", str(out),
+    args = ["optimize", "paper:1", "-a", "ga", "--pop", "10", "--gen", "2", "--out", str(out),
             "--display", "none"]
     assert run(capsys, *args)[0] == 0 and (out / "design.png").exists()
     (out / "notes.txt").write_text("my notes")
@@ -250,20 +250,20 @@ def test_failed_run_leaves_no_output(tmp_path, capsys, monkeypatch):
 
     monkeypatch.setattr(pymoo.optimize, "minimize", boom)
     monkeypatch.chdir(tmp_path)
-    code, _, err = run(capsys, "optimize", "paper:1", "--display", "none")
+    code, _, err = run(capsys, "optimize", "paper:1", "-a", "ga", "--display", "none")
     assert code == 1 and "simulated failure" in err
     assert list((tmp_path / "designs").iterdir()) == []
     out = tmp_path / "kept"
     out.mkdir()
     (out / "design.json").write_text("{}")
-    code, _, _ = run(capsys, "optimize", "paper:1", "--out", str(out), "--overwrite")
+    code, _, _ = run(capsys, "optimize", "paper:1", "-a", "ga", "--out", str(out), "--overwrite")
     assert code == 1 and (out / "design.json").read_text() == "{}"  # the old result stays
     assert sorted(p.name for p in tmp_path.iterdir()) == ["designs", "kept"]
 
 
 def test_meta_records_the_command_given(optimized):
     meta = load_design(optimized / "design.json").meta
-    assert meta["command"].startswith("pymoo-sgr optimize paper:1 --pop 30 --gen 6")
+    assert meta["command"].startswith("pymoo-sgr optimize paper:1 -a ga --pop 30 --gen 6")
 
 
 def test_image_paths(optimized, tmp_path, capsys):

@@ -1,5 +1,5 @@
-"""``pymoo-sgr optimize TASK``: one optimisation run → design.json, cutlist.csv, design.png,
-log.csv in an output folder, and the design summary on stdout."""
+"""``pymoo-sgr optimize TASK``: the search (or one run of a paper algorithm) → design.json,
+cutlist.csv, design.png, log.csv in an output folder, and the design summary on stdout."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import argparse
 import os
 import shlex
 import shutil
+import sys
 import tempfile
 import time
 from dataclasses import replace
@@ -21,6 +22,7 @@ from pymoo_sgr.cli._types import (
     probability_or_dynamic,
     slug,
 )
+from pymoo_sgr.search.budget import BUDGETS
 
 #: Algorithm-specific options: flag dest -> algorithms that accept it.
 _ALGO_OPTIONS: dict[str, tuple[str, ...]] = {
@@ -39,20 +41,22 @@ def register(sub: argparse._SubParsersAction) -> None:
         "optimize", help="design a robot for a task (writes design.json, cutlist.csv, "
         "design.png, log.csv)",
         description="Optimise a robot design for TASK (a task file or paper:1|2|3). With no "
-        "options: the paper's GA (α = 0.5, dynamic mutation, μ+λ Rank Partitioning) at the "
-        "paper's budget N = 500, G = 500 (about 10–20 s). Lengths in cm, angles in degrees.",
+        "options: the package's search (independent runs on every core, each searching the "
+        "link lengths with the paper's GA and refining its best design; see docs/search.md), "
+        "about 10–30 s on two cores. --algorithm or --setting runs one paper algorithm "
+        "instead, exactly as in the paper's study. Lengths in cm, angles in degrees.",
     )
     p.add_argument("task", metavar="TASK", help="task file (.yaml/.json) or paper:1|2|3")
-    p.add_argument("--algorithm", "-a", type=str.upper, default="GA",
+    p.add_argument("--algorithm", "-a", type=str.upper, default=None,
                    choices=tuple(ALGORITHMS), metavar="{" + ",".join(ALGORITHMS).lower() + "}",
-                   help="algorithm (default ga)")
+                   help="run this paper algorithm once instead of the search")
     p.add_argument("--setting", type=int, metavar="ID",
                    help="use setting ID (1-58) of the paper's study (see `pymoo-sgr study`); "
                    "overrides --algorithm and its parameters")
-    p.add_argument("--pop", type=positive_int, default=500, metavar="N",
-                   help="population size (default 500)")
-    p.add_argument("--gen", type=positive_int, default=500, metavar="G",
-                   help="generations (default 500)")
+    p.add_argument("--pop", type=positive_int, default=None, metavar="N",
+                   help="population size of a paper algorithm (default 500)")
+    p.add_argument("--gen", type=positive_int, default=None, metavar="G",
+                   help="generations of a paper algorithm (default 500)")
     p.add_argument("--seed", type=non_negative_int, default=1,
                    help="random seed, an integer >= 0 (default 1)")
     p.add_argument("--out", type=Path, metavar="DIR",
@@ -60,14 +64,20 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--overwrite", action="store_true",
                    help="replace the results already in --out")
     p.add_argument("--threads", type=positive_int_or_auto, default="auto", metavar="K",
-                   help="numba threads for the evaluation: an integer or 'auto' (one per "
-                   "core, the default); results do not depend on it")
+                   help="numba threads for a paper algorithm's evaluation: an integer or "
+                   "'auto' (one per core, the default); results do not depend on it")
     p.add_argument("--display", choices=("table", "progress", "none"), default="table",
                    help="per-generation table (pymoo's verbose output), a progress bar, or "
                    "nothing (default table)")
     p.add_argument("--html", action="store_true",
                    help="also write design.html, an interactive 3D view (needs plotly)")
     p.add_argument("--no-plot", action="store_true", help="do not draw design.png")
+    g = p.add_argument_group("the search (the default)")
+    g.add_argument("--budget", choices=tuple(BUDGETS), default="default",
+                   help="the search's fixed amount of work: default, or tiny (a quick trial)")
+    g.add_argument("--workers", type=positive_int_or_auto, default="auto", metavar="K",
+                   help="processes for the search's runs: an integer or 'auto' (one per "
+                   "core, the default); the design does not depend on it")
     g = p.add_argument_group("GA")
     g.add_argument("--alpha", type=float, help="BLX-α (default 0.5)")
     g.add_argument("--prob-mut", type=probability_or_dynamic, dest="prob_mut",
@@ -96,6 +106,9 @@ def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
 
     parser: argparse.ArgumentParser = args._parser
     given = {k: getattr(args, k) for k in _ALGO_OPTIONS if getattr(args, k) is not None}
+    if args.setting is None and args.algorithm is None:
+        return _search_mode(args, given)
+    _paper_mode(args)
     if args.setting is not None:
         settings = paper_settings()
         if not 1 <= args.setting <= len(settings):
@@ -122,6 +135,31 @@ def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
         parser.error(f"{args.algorithm}: {exc}")
     return algorithm, {"algorithm": args.algorithm, "params": effective_params(cls, given),
                        "given": sorted(given)}
+
+
+def _search_mode(args: argparse.Namespace, given: dict[str, Any]) -> tuple[None, dict[str, Any]]:
+    """(None, provenance) for the search; options of the paper algorithms are usage errors."""
+    from pymoo_sgr.search import SEARCH_NAME
+
+    wrong = [f"--{k.replace('_', '-')}" for k in given]
+    wrong += [f"--{k}" for k in ("pop", "gen") if getattr(args, k) is not None]
+    if wrong:
+        args._parser.error(", ".join(wrong) + (" apply" if len(wrong) > 1 else " applies")
+                           + " to a paper algorithm (--algorithm or --setting); the search's "
+                           "work is set by --budget")
+    return None, {"algorithm": SEARCH_NAME}
+
+
+def _paper_mode(args: argparse.Namespace) -> None:
+    """Defaults of a paper algorithm run; the search's options are usage errors."""
+    wrong = [f"--{k}" for k, default in (("budget", "default"), ("workers", "auto"))
+             if getattr(args, k) != default]
+    if wrong:
+        args._parser.error(", ".join(wrong) + (" apply" if len(wrong) > 1 else " applies")
+                           + " to the search only, not with --algorithm or --setting")
+    args.algorithm = args.algorithm or "GA"
+    args.pop = 500 if args.pop is None else args.pop
+    args.gen = 500 if args.gen is None else args.gen
 
 
 #: Constructor arguments that are objects or the budget, not settings to record.
@@ -202,25 +240,31 @@ def run(args: argparse.Namespace) -> int:
     _check_out(args)
     task = resolve_task(args.task)
     algorithm, info = _algorithm(args)
-    problem = SGRProblem(task, threads=args.threads)
+    problem = SGRProblem(task, threads=args.threads if algorithm is not None else 1)
     claimed = args.out is None
     out = args.out or _claim_default_dir(task.name, info["algorithm"], args.seed)
     out.parent.mkdir(parents=True, exist_ok=True)
     stage = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".partial", dir=out.parent))
     written: list[Path] = []
     try:
-        log = _log_callback(stage / "log.csv", args.gen, args.display == "progress")
-        t0 = time.perf_counter()
-        res = minimize(problem, algorithm, ("n_gen", args.gen), seed=args.seed,
-                       verbose=args.display == "table", callback=log)
-        wall = time.perf_counter() - t0
         argv = getattr(args, "argv", None)
-        design = replace(problem.decode(res.X), meta={
-            **info, "task_spec": str(args.task), "pop_size": args.pop, "n_gen": args.gen,
-            "seed": args.seed, "n_eval": int(res.algorithm.evaluator.n_eval),
-            "wall_time_s": round(wall, 3), "versions": versions(),
-            "command": "pymoo-sgr " + shlex.join(argv) if argv else None,
-        })
+        command = "pymoo-sgr " + shlex.join(argv) if argv else None
+        if algorithm is None:
+            design, wall, done = _search(args, task, stage / "log.csv")
+            design = replace(design, meta={**design.meta, "task_spec": str(args.task),
+                                           "versions": versions(), "command": command})
+        else:
+            log = _log_callback(stage / "log.csv", args.gen, args.display == "progress")
+            t0 = time.perf_counter()
+            res = minimize(problem, algorithm, ("n_gen", args.gen), seed=args.seed,
+                           verbose=args.display == "table", callback=log)
+            wall = time.perf_counter() - t0
+            design = replace(problem.decode(res.X), meta={
+                **info, "task_spec": str(args.task), "pop_size": args.pop, "n_gen": args.gen,
+                "seed": args.seed, "n_eval": int(res.algorithm.evaluator.n_eval),
+                "wall_time_s": round(wall, 3), "versions": versions(), "command": command,
+            })
+            done = f"{args.gen} generations of {args.pop}, {info['algorithm']}"
         save_design(design, stage / "design.json")
         write_cutlist(design, stage / "cutlist.csv")
         if not args.no_plot:
@@ -235,10 +279,24 @@ def run(args: argparse.Namespace) -> int:
         if claimed and not written:
             shutil.rmtree(out, ignore_errors=True)  # the folder this run made, still empty
     print(design.summary())
-    print(f"({args.gen} generations of {args.pop}, {info['algorithm']}, seed {args.seed}, "
-          f"{wall:.1f} s)")
+    print(f"({done}, seed {args.seed}, {wall:.1f} s)")
     print("wrote " + ", ".join(str(p) for p in written))
     return 0
+
+
+def _search(args: argparse.Namespace, task: Any, log_path: Path) -> tuple[Any, float, str]:
+    """Run the search; (design with provenance, wall time, what was done in words)."""
+    from pymoo_sgr.search import ProgressPrinter, design_robot, write_log
+
+    progress = {"progress": ProgressPrinter(), "table": ProgressPrinter(stream=sys.stdout),
+                "none": None}[args.display]
+    result = design_robot(task, seed=args.seed, workers=args.workers, budget=args.budget,
+                          progress=progress)
+    write_log(result.log, log_path)
+    p = result.provenance
+    done = (f"the search: {len(p['runs'])} runs on {p['workers']} worker"
+            f"{'s' if p['workers'] != 1 else ''}, best run {p['best_run']}")
+    return result.design, p["wall_time_s"], done
 
 
 def _plot(design: Any, path: Path) -> Path:

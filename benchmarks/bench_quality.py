@@ -1,0 +1,104 @@
+"""The default search against the paper's best designs, and its cost in paper GA runs.
+
+    python benchmarks/bench_quality.py [--tasks 1 2 3] [--seeds 1 2 3] [--workers auto]
+        [--budget default] [--markdown]
+
+For each paper task: one paper GA run, ``pymoo-sgr optimize paper:K --setting 4`` (α =
+0.5, dynamic mutation, N = G = 500, seed 1), timed before and after the task's search
+rows; then, per seed, the default search, ``pymoo-sgr optimize paper:K --seed S``. Both
+are timed as the user runs them: the whole command in a new process (start-up, the work,
+writing design.json, cutlist.csv and log.csv; ``--no-plot`` leaves the picture out of
+both). Each row shows the design found (IK, LtS, UND, LoS, LEN; feasibility), whether
+Rank Partitioning ranks it at or above the paper's rank-1 design of the task (the
+paper's IK includes the penalty: its designs are feasible), the search's wall time and
+the ratio to the shorter of the task's two GA runs. Targets, on every row: at or above
+the paper, ratio ≤ 5. The machine's load average (1 min) is printed with every row:
+timings taken while other work runs are not comparable.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+
+from bench_run import PAPER  # noqa: E402
+
+from pymoo_sgr import OBJECTIVES, rank_partitioning_better  # noqa: E402
+
+#: The ratio the search must stay within: wall time over one paper GA run.
+MAX_RATIO = 5.0
+
+
+def timed_cli(*argv: str) -> tuple[float, dict]:
+    """(wall time, design.json) of ``pymoo-sgr optimize ...`` run in a new process."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "out"
+        cmd = [sys.executable, "-m", "pymoo_sgr.cli", "optimize", *argv, "--out", str(out),
+               "--no-plot", "--display", "none"]
+        t0 = time.perf_counter()
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+        wall = time.perf_counter() - t0
+        return wall, json.loads((out / "design.json").read_text())
+
+
+def at_or_above_paper(objectives: dict, penalty: float, paper: tuple) -> bool:
+    """Rank Partitioning does not rank the paper's row strictly above the design."""
+    ours = [objectives[k] for k in OBJECTIVES]
+    return not rank_partitioning_better(list(paper), ours, 0.0, penalty)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--tasks", type=int, nargs="+", default=[1, 2, 3])
+    ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
+    ap.add_argument("--workers", default="auto")
+    ap.add_argument("--budget", default="default")
+    args = ap.parse_args()
+
+    # compile / load the numba caches once, outside the timings
+    timed_cli("paper:1", "--budget", "tiny", "--workers", "1")
+    timed_cli("paper:1", "-a", "ga", "--pop", "10", "--gen", "2")
+
+    print(f"cores: {os.cpu_count()}, search: --workers {args.workers} --budget {args.budget}")
+    print("| task | seed | IK | LtS | UND | LoS | LEN | feasible | ≥ paper rank 1 | wall | "
+          "GA run | ratio | load |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    ok = True
+    for task in args.tasks:
+        ga_before, _ = timed_cli(f"paper:{task}", "--setting", "4", "--seed", "1")
+        rows = []
+        for seed in args.seeds:
+            load = os.getloadavg()[0]
+            wall, d = timed_cli(f"paper:{task}", "--seed", str(seed), "--workers",
+                                args.workers, "--budget", args.budget)
+            rows.append((seed, wall, d, load))
+        ga_after, _ = timed_cli(f"paper:{task}", "--setting", "4", "--seed", "1")
+        ga = min(ga_before, ga_after)
+        for seed, wall, d, load in rows:
+            o, pen = d["objectives"], float(d["penalty"])
+            feasible = bool(d["feasible"])
+            above = at_or_above_paper(o, pen, PAPER[task])
+            ratio = wall / ga
+            ok &= above and ratio <= MAX_RATIO
+            print(f"| {task} | {seed} | {o['IK']:.3f} | {o['LtS']:.0f} | {o['UND']:.0f} % | "
+                  f"{o['LoS']:.0f} | {o['LEN']:.2f} | {'yes' if feasible else 'no'} | "
+                  f"{'yes' if above else 'NO'} | {wall:.1f} s | {ga:.1f} s | {ratio:.2f} | "
+                  f"{load:.2f} |", flush=True)
+        print(f"|   | paper | {PAPER[task][0]:.2f} | {PAPER[task][1]} | {PAPER[task][2]} % | "
+              f"{PAPER[task][3]} | {PAPER[task][4]:.2f} | yes | rank 1 of 2 900 |  | "
+              f"{ga_before:.1f} / {ga_after:.1f} s |  |  |", flush=True)
+    print(f"load average at the end: {os.getloadavg()[0]:.2f}")
+    print("every row at or above the paper, ratio <= 5: " + ("yes" if ok else "NO"))
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

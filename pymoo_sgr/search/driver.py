@@ -1,0 +1,150 @@
+"""``design_robot``: the search from a task to a finished Design, with its provenance."""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+from pymoo.core.population import Population
+
+from pymoo_sgr.design import Design
+from pymoo_sgr.objectives import OBJECTIVES
+from pymoo_sgr.problem import SGRProblem
+from pymoo_sgr.search.budget import SearchBudget, SearchError, resolve_budget
+from pymoo_sgr.search.log import search_log
+from pymoo_sgr.search.parallel import run_all
+from pymoo_sgr.search.progress import ProgressPrinter, ProgressTracker, SearchProgress
+from pymoo_sgr.search.run import RunResult
+from pymoo_sgr.survival.rank_partitioning import PENALTY_KEY, Ranking
+from pymoo_sgr.task import Task, resolve_task
+
+#: The name of the search in provenance records and default folder names.
+SEARCH_NAME = "search"
+
+
+@dataclass(frozen=True)
+class SearchResult:
+    """The outcome of :func:`design_robot`.
+
+    design: the best design (its ``meta`` holds the provenance too); provenance: what
+    the search did (budget, seed, each run's seed, result and work, the winning run,
+    workers and wall time); log: the search's log rows (see
+    :mod:`pymoo_sgr.search.log`); runs: every run's result, in run order.
+    """
+
+    design: Design
+    provenance: dict[str, Any]
+    log: list[dict[str, Any]]
+    runs: tuple[RunResult, ...]
+
+
+def available_cores() -> int:
+    """Cores this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover - not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def _workers(workers: int | str, runs: int) -> int:
+    if workers == "auto":
+        return min(available_cores(), runs)
+    if isinstance(workers, bool) or not isinstance(workers, int | np.integer) or workers < 1:
+        raise SearchError(f"workers: expected an integer >= 1 or 'auto', got {workers!r}")
+    return min(int(workers), runs)
+
+
+def _progress(progress: bool | Callable[[SearchProgress], Any] | None
+              ) -> Callable[[SearchProgress], Any] | None:
+    if progress is None or progress is False:
+        return None
+    if progress is True:
+        return ProgressPrinter()
+    if callable(progress):
+        return progress
+    raise SearchError(f"progress: expected None, True/False or a callable, got {progress!r}")
+
+
+def best_run(runs: list[RunResult] | tuple[RunResult, ...], ranking: Ranking | None = None
+             ) -> int:
+    """Index of the best run by Rank Partitioning (the first of equals)."""
+    pop = Population.new(F=np.array([r.F for r in runs]))
+    pop.set(PENALTY_KEY, np.array([r.penalty for r in runs]))
+    return (ranking or Ranking()).best(None, pop)
+
+
+def design_robot(task: Task | str, seed: int = 1, workers: int | str = "auto",
+                 budget: str | SearchBudget = "default",
+                 progress: bool | Callable[[SearchProgress], Any] | None = None
+                 ) -> SearchResult:
+    """Design a robot for ``task`` with the package's strongest search.
+
+    The search runs ``budget.runs`` independent runs and returns the best design by Rank
+    Partitioning. Each run searches the link lengths with the paper's GA, where every
+    length vector is scored by the best design found for it — each target gets the
+    configuration that reaches its orientation segment with the fewest links (joint
+    angles sampled toward the joint bounds, the last joint turned so that the node lands
+    exactly on the segment) — and then refines its best design target by target and in
+    its lengths (see docs/search.md).
+
+    Args:
+        task: a Task, a task file or ``"paper:1|2|3"``.
+        seed: an integer >= 0. Each run's seed derives from it (numpy's SeedSequence), so
+            the design depends on the seed and the budget only — not on ``workers`` or
+            on timing.
+        workers: processes to run on: an integer or ``"auto"`` (one per core, at most one
+            per run).
+        budget: ``"default"``, ``"tiny"`` (a quick trial) or a :class:`SearchBudget`.
+        progress: None/False (quiet), True (a progress line on stderr) or a callable
+            receiving :class:`SearchProgress` snapshots.
+
+    Returns:
+        :class:`SearchResult`: ``.design`` (a :class:`~pymoo_sgr.Design`, provenance in
+        its ``meta``), ``.provenance``, ``.log``, ``.runs``.
+    """
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise SearchError(f"seed: expected an integer >= 0, got {seed!r}")
+    budget = resolve_budget(budget)
+    n_workers = _workers(workers, budget.runs)
+    show = _progress(progress)
+    task = resolve_task(task)
+    problem = SGRProblem(task)  # validates the task before any work
+    root = np.random.SeedSequence(int(seed))
+    seeds = [np.random.SeedSequence(root.entropy, spawn_key=(i,)) for i in range(budget.runs)]
+    tracker = None if show is None else ProgressTracker(budget.runs, budget.steps, show)
+
+    def on_report(index: int, stage: str, step: int, F: np.ndarray, pen: float) -> None:
+        if tracker is not None:
+            tracker.report(index, stage, step, F, pen)
+            if step >= budget.steps:
+                tracker.finished(index)
+
+    t0 = time.perf_counter()
+    runs = run_all(task, seeds, budget, n_workers, on_report)
+    wall = time.perf_counter() - t0
+    if tracker is not None:  # runs that stopped early
+        for r in runs:
+            tracker.finished(r.index)
+    win = best_run(runs)
+    log = search_log(runs, task.n_targets)
+    provenance = {
+        "algorithm": SEARCH_NAME, "seed": int(seed), "budget": budget.to_dict(),
+        "runs": [{"run": r.index + 1, "seed_spawn_key": [int(seed), r.index],
+                  "after_lengths": _objectives(r.lengths_F, r.lengths_penalty),
+                  "after_refine": _objectives(r.F, r.penalty),
+                  "refine_improvements": r.improvements,
+                  "configurations_evaluated": r.configurations} for r in runs],
+        "best_run": win + 1, "workers": n_workers, "wall_time_s": round(wall, 3),
+    }
+    design = problem.decode(runs[win].x)
+    design = replace(design, meta={**design.meta, **provenance})
+    return SearchResult(design=design, provenance=provenance, log=log, runs=tuple(runs))
+
+
+def _objectives(F: np.ndarray, penalty: float) -> dict[str, float]:
+    return {**{k: float(v) for k, v in zip(OBJECTIVES, F, strict=True)},
+            "penalty": float(penalty)}

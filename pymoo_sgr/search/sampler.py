@@ -1,0 +1,147 @@
+"""The inner solve of the link-length search: for given link lengths, a configuration
+for every target that reaches its segment with as few links as possible.
+
+For target t and node k, joint angles of the joints before joint k−1 come from a fixed
+set of samples; joint k−1 is then turned so that node k lands on the segment
+(:mod:`~pymoo_sgr.search.landing`); every landed sample is evaluated on the target's own
+problem and ranked there. Node k = 3, 4, … is tried in turn (from the first node the
+lengths can carry that far) until a feasible landing is found. The samples favour the
+joint bounds (a quarter of each angle's draws sit on a bound): the configurations that
+slip past an obstacle with the fewest links bend as far as the joints allow.
+
+The sample set of each node is drawn once per sampler from its seed, so the result is
+a deterministic function of the lengths (common random numbers for the outer search).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pymoo.core.evaluator import Evaluator
+from pymoo.core.population import Population
+
+from pymoo_sgr.search.budget import SamplerBudget
+from pymoo_sgr.search.landing import LANDED, land
+from pymoo_sgr.search.targets import TargetSplit
+from pymoo_sgr.survival.rank_partitioning import PENALTY_KEY, Ranking
+
+#: Angle draws are c + h·u with u uniform on ±BOUND_BIAS, clipped to ±1 (c, h: the
+#: centre and half-width of the joint's bounds): (BOUND_BIAS − 1) / BOUND_BIAS of them
+#: sit on a bound.
+BOUND_BIAS = 4.0 / 3.0
+
+
+def corner_biased(rng: np.random.Generator, lo: np.ndarray, hi: np.ndarray,
+                  shape: tuple[int, ...]) -> np.ndarray:
+    """Angles within [lo, hi] (broadcast over ``shape``), a quarter of them on a bound."""
+    u = np.clip(rng.uniform(-BOUND_BIAS, BOUND_BIAS, shape), -1.0, 1.0)
+    return 0.5 * (lo + hi) + 0.5 * (hi - lo) * u
+
+
+class ReachSampler:
+    """Per-target configurations for given link lengths (see the module docstring).
+
+    Args:
+        split: the task split into its targets.
+        ranking: how configurations are compared (the search's ranking).
+        seed: an integer or a numpy SeedSequence; the sample sets derive from it.
+        budget: sample counts (default :class:`SamplerBudget`'s).
+    """
+
+    def __init__(self, split: TargetSplit, ranking: Ranking,
+                 seed: int | np.random.SeedSequence, budget: SamplerBudget | None = None
+                 ) -> None:
+        self.split, self.ranking = split, ranking
+        self.budget = SamplerBudget() if budget is None else budget
+        self.seed = seed if isinstance(seed, np.random.SeedSequence) else \
+            np.random.SeedSequence(seed)
+        task = split.problem.task
+        n = task.n_links
+        lo = np.array([task.angle_bounds_x[0], task.angle_bounds_y[0]])[:, None]
+        hi = np.array([task.angle_bounds_x[1], task.angle_bounds_y[1]])[:, None]
+        self._lo, self._hi = np.broadcast_to(lo, (2, n)), np.broadcast_to(hi, (2, n))
+        self._rest = np.clip(0.0, self._lo, self._hi)  # joints after the landed one
+        self._fixed = task.first_joint_fixed
+        self._first = np.array(task.first_joint_angle, float)
+        self._k_min = 3 if self._fixed else 2
+        self._sets: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        home = np.asarray(task.home_base.position, float)
+        targets = np.array([t.position for t in task.targets], float).reshape(-1, 3)
+        self._reach_needed = np.array([
+            _point_segment_distance(home, a, b) for a, b in zip(targets, split.problem._ends,
+                                                                strict=True)])
+        #: configurations evaluated so far (one target each), by everything using it
+        self.configurations = 0
+
+    def samples(self, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """(angle rows (S, 2, n), crossing choices (S,)) for landing node k."""
+        if k not in self._sets:
+            free = 2 * (k - 2 - (1 if self._fixed else 0))
+            S = int(min(self.budget.cap, self.budget.per_dim * max(1, free)))
+            child = np.random.SeedSequence(self.seed.entropy,
+                                           spawn_key=(*self.seed.spawn_key, k))
+            rng = np.random.default_rng(child)
+            n = self.split.n_links
+            rows = np.broadcast_to(self._rest, (S, 2, n)).copy()
+            rows[:, :, :k - 2] = corner_biased(rng, self._lo[:, :k - 2], self._hi[:, :k - 2],
+                                               (S, 2, k - 2))
+            if self._fixed:
+                rows[:, :, 0] = self._first[None, :]
+            self._sets[k] = (rows, rng.random(S))
+        return self._sets[k]
+
+    def first_node(self, t: int, lengths: np.ndarray) -> int:
+        """The first node k that the links before it can carry as far as target t's
+        segment (its distance from the home base)."""
+        reach = np.concatenate([[0.0], np.cumsum(lengths)])  # reach[k−1]: node k
+        ok = np.flatnonzero(reach >= self._reach_needed[t] - 1e-9) + 1
+        k = int(ok[0]) if len(ok) else self.split.n_links + 1
+        return max(k, self._k_min)
+
+    def best_config(self, t: int, lengths: np.ndarray) -> Population:
+        """The best configuration of target t found for ``lengths``: a one-individual
+        population of target t's problem."""
+        sub = self.split.subs[t]
+        n = self.split.n_links
+        best: Population | None = None
+        k0 = self.first_node(t, lengths)
+        for k in range(k0, min(k0 + self.budget.span, n + 2)):
+            rows, pick = self.samples(k)
+            X = self.split.sub_x(t, rows, lengths)
+            X, status = land(sub, X, k, tau=pick[:, None])
+            X = X[status[:, 0] == LANDED]
+            if len(X) == 0:
+                continue
+            pop = evaluate(sub, X)
+            self.configurations += len(X)
+            cand = pop[[self.ranking.best(sub, pop)]]
+            best = self.ranking.best_so_far(sub, best, cand)
+            if best.get(PENALTY_KEY)[0] <= 0.0:
+                break
+        if best is None:  # nothing lands: the first samples as they are
+            rows, _ = self.samples(k0)
+            pop = evaluate(sub, self.split.sub_x(t, rows[:64], lengths))
+            self.configurations += len(pop)
+            best = pop[[self.ranking.best(sub, pop)]]
+        return best
+
+    def solve(self, lengths: np.ndarray) -> np.ndarray:
+        """x of the whole task: each target's best configuration with these lengths."""
+        lengths = np.asarray(lengths, float)
+        rows = np.stack([self.split.sub_rows(t, self.best_config(t, lengths).get("X"))[0]
+                         for t in range(self.split.n_targets)])
+        return self.split.assemble(rows, lengths)
+
+
+def evaluate(problem, X: np.ndarray) -> Population:
+    """A population of X evaluated on ``problem`` (F, G and the penalty, as an
+    optimisation stores them)."""
+    pop = Population.new(X=X)
+    Evaluator().eval(problem, pop)
+    return pop
+
+
+def _point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    d = b - a
+    dd = float(d @ d)
+    s = 0.0 if dd == 0.0 else min(max(float((p - a) @ d) / dd, 0.0), 1.0)
+    return float(np.linalg.norm(p - (a + s * d)))

@@ -1,0 +1,275 @@
+"""The search (pymoo_sgr.search): the landing move by hand, determinism for a seed (one
+worker or two), a refinement that never makes a design worse, and the command line's
+default path end to end with the tiny budget."""
+
+from __future__ import annotations
+
+import csv
+import math
+
+import numpy as np
+import pytest
+from pymoo.core.callback import Callback
+from pymoo.core.population import Population
+from pymoo.optimize import minimize
+
+from pymoo_sgr import Cylinder, Ranking, SGRProblem, Target, Task, load_design, paper_task
+from pymoo_sgr.cli import main
+from pymoo_sgr.search import (
+    LOG_FIELDS,
+    ReachSampler,
+    SamplerBudget,
+    SearchBudget,
+    SearchError,
+    TargetSplit,
+    TargetwiseRefinement,
+    design_robot,
+)
+from pymoo_sgr.search.landing import FIXED_JOINT, LANDED, NO_CROSSING, OUT_OF_BOUNDS, land
+from pymoo_sgr.search.sampler import evaluate
+from pymoo_sgr.survival.rank_partitioning import PENALTY_KEY
+
+
+def _line_task(bounds=(-60.0, 60.0), obstacles=()) -> Task:
+    """One target at (60, 0, 60) whose segment runs along x to (−60, 0, 60); 3 links."""
+    return Task(targets=(Target((60.0, 0.0, 60.0), (0.0, 90.0), (-60.0, 0.0, 60.0)),),
+                obstacles=tuple(obstacles), n_links=3, angle_bounds_x=bounds,
+                angle_bounds_y=bounds, name="line")
+
+
+def _x(problem, lengths, angles=None):
+    psi = np.zeros((3, 3))
+    psi[-1] = lengths
+    if angles is not None:
+        psi[:2] = angles
+    return problem.x_from_psi(psi)[None]
+
+
+def test_landing_by_hand():
+    # node 2 = (0, 0, 30); link 2 of 50 cm reaches the line z = 60 at x = ±40 (3-4-5):
+    # θy = ±atan(4/3), at τ = 1/6 (nearer the target) and 5/6 of the segment
+    problem = SGRProblem(_line_task())
+    x = _x(problem, [30.0, 50.0, 40.0])
+    for tau, sign in ((0.2, 1.0), (0.7, -1.0)):
+        X, status = land(problem, x, 3, tau=tau)
+        assert status[0, 0] == LANDED
+        psi = problem.psi_from_x(X[0])
+        assert psi[0, 1] == 0.0
+        assert psi[1, 1] == pytest.approx(sign * math.degrees(math.atan(4 / 3)), abs=1e-12)
+        ev = problem.evaluation(X)
+        assert ev.eps[0, 0] == 3 and ev.ik[0, 0] == 0.0
+        np.testing.assert_array_equal(np.delete(X[0], [0, 2]), np.delete(x[0], [0, 2]))
+    # within ±45° neither crossing is allowed; a 20 cm link does not reach the line
+    assert land(SGRProblem(_line_task((-45.0, 45.0))), x, 3)[1][0, 0] == OUT_OF_BOUNDS
+    assert land(problem, _x(problem, [30.0, 25.0, 40.0]), 3)[1][0, 0] == NO_CROSSING
+    # node 2 would need the fixed first joint; node 0 means "leave it"
+    X, status = land(problem, x, np.array([[2]]))
+    assert status[0, 0] == FIXED_JOINT and (X == x).all()
+    assert (land(problem, x, 0)[0] == x).all()
+
+
+def test_landing_off_the_segment_and_with_two_joints():
+    problem = SGRProblem(_line_task())
+    x = _x(problem, [30.0, 50.0, 40.0])
+    X, status = land(problem, x, 3, tau=0.2, offset=1.5, omega=0.3)
+    assert status[0, 0] == LANDED and problem.evaluation(X).ik[0, 0] == 1.5
+    # two joints: node 4 onto the segment point at τ = 0.5 (the origin's x), any φ
+    for phi in (0.0, 2.0, 4.0):
+        X, status = land(problem, x, 4, joints=2, tau=0.5, phi=phi)
+        if status[0, 0] == LANDED:
+            nodes = problem.decode(X[0]).configurations[0].nodes
+            np.testing.assert_allclose(nodes[3], [0.0, 0.0, 60.0], atol=1e-9)
+
+
+@pytest.mark.parametrize("task_id", [1, 3])
+def test_landing_random_designs_keeps_everything_else(task_id):
+    problem = SGRProblem(paper_task(task_id))
+    rng = np.random.default_rng(task_id)
+    X = problem.xl + (problem.xu - problem.xl) * rng.random((300, problem.n_var))
+    ev = problem.evaluation(X)
+    X2, status = land(problem, X, ev.eps)
+    ok = status == LANDED
+    assert ok.any()
+    ev2 = problem.evaluation(X2)
+    assert (ev2.ik[ok] == 0.0).all() and (ev2.eps[ok] == ev.eps[ok]).all()
+    split = TargetSplit(problem)
+    for i in range(0, 300, 37):  # only the two angles of joint ε−1 change, where landed
+        changed = split.rows(X2[i]) != split.rows(X[i])
+        for t in range(problem.n_targets):
+            cols = np.flatnonzero(changed[t].any(axis=0))
+            assert set(cols) <= ({ev.eps[i, t] - 2} if ok[i, t] else set())
+    np.testing.assert_array_equal(split.lengths(X2), split.lengths(X))
+
+
+def test_target_split_reproduces_each_configuration():
+    problem = SGRProblem(paper_task(2))
+    split = TargetSplit(problem)
+    rng = np.random.default_rng(0)
+    X = problem.xl + (problem.xu - problem.xl) * rng.random((20, problem.n_var))
+    full = problem.evaluation(X)
+    for t, sub in enumerate(split.subs):
+        rows = np.stack([split.rows(x)[t] for x in X])
+        one = sub.evaluation(split.sub_x(t, rows, split.lengths(X)))
+        np.testing.assert_array_equal(one.phenotype[:, 0], full.phenotype[:, t])
+        np.testing.assert_array_equal(one.g[:, 0], full.g[:, t])
+    np.testing.assert_array_equal(
+        split.assemble(np.stack([split.rows(x) for x in X]), split.lengths(X)), X)
+
+
+def test_sampler_is_a_function_of_the_lengths_and_its_seed():
+    problem = SGRProblem(paper_task(1))
+    budget = SamplerBudget(per_dim=50, cap=200, span=2)
+    L = np.full(problem.n_links, 40.0)
+    a = ReachSampler(TargetSplit(problem), Ranking(), 7, budget).solve(L)
+    b = ReachSampler(TargetSplit(problem), Ranking(), 7, budget).solve(L)
+    np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(TargetSplit(problem).lengths(a), L)
+
+
+class _Incumbents(Callback):
+    def __init__(self):
+        super().__init__()
+        self.pops = []
+
+    def notify(self, algorithm):
+        self.pops.append(algorithm.opt)
+
+
+@pytest.mark.parametrize(("task_id", "seed", "start"), [
+    (1, 1, "sampled"), (2, 2, "sampled"), (1, 3, "random"), (3, 4, "random")])
+def test_refinement_never_makes_a_design_worse(task_id, seed, start):
+    problem = SGRProblem(paper_task(task_id))
+    split = TargetSplit(problem)
+    ranking = Ranking()
+    sampler = ReachSampler(split, ranking, seed, SamplerBudget(per_dim=40, cap=160, span=2))
+    rng = np.random.default_rng(seed)
+    lo, hi = problem.task.length_bounds
+    if start == "sampled":
+        x0 = sampler.solve(rng.uniform(lo, hi, problem.n_links))
+    else:
+        x0 = problem.xl + (problem.xu - problem.xl) * rng.random(problem.n_var)
+    log = _Incumbents()
+    res = minimize(problem, TargetwiseRefinement(x0, sampler, per_target=24, length_moves=12),
+                   ("n_gen", 6), seed=seed, callback=log)
+    first = evaluate(problem, x0[None])
+    chain = [first, *log.pops]
+    for a, b in zip(chain, chain[1:], strict=False):
+        assert not ranking.better(problem, a, b)[0]  # never worse, generation by generation
+    assert not ranking.better(problem, first, res.opt)[0]
+    if start == "sampled":  # a landed design has every target on its segment to improve on
+        assert res.algorithm.improvements >= 1
+
+
+def _ranked(rows):
+    pop = Population.new(F=np.array([[r[k] for k in ("IK", "LtS", "UND", "LoS", "LEN")]
+                                     for r in rows]))
+    pop.set(PENALTY_KEY, np.array([r["penalty"] for r in rows]))
+    return pop
+
+
+def test_same_design_with_one_and_two_workers():
+    one = design_robot("paper:1", seed=5, workers=1, budget="tiny")
+    two = design_robot("paper:1", seed=5, workers=2, budget="tiny")
+    np.testing.assert_array_equal(one.design.x, two.design.x)
+    assert one.log == two.log
+    strip = {"workers", "wall_time_s"}
+    assert {k: v for k, v in one.provenance.items() if k not in strip} == \
+        {k: v for k, v in two.provenance.items() if k not in strip}
+    assert two.provenance["workers"] == 2
+    # the log is the best so far: it never gets worse
+    pop = _ranked(one.log)
+    ranking = Ranking()
+    for i in range(1, len(pop)):
+        assert not ranking.better(None, pop[[i - 1]], pop[[i]])[0]
+    assert one.design.objectives["LEN"] == pytest.approx(one.log[-1]["LEN"])
+    other = design_robot("paper:1", seed=6, workers=1, budget="tiny")
+    assert not np.array_equal(other.design.x, one.design.x)
+
+
+@pytest.mark.parametrize(("kwargs", "message"), [
+    ({"seed": -1}, "seed: expected an integer >= 0"),
+    ({"seed": True}, "seed: expected an integer >= 0"),
+    ({"seed": "1"}, "seed: expected an integer >= 0"),
+    ({"workers": 0}, "workers: expected an integer >= 1 or 'auto'"),
+    ({"workers": "two"}, "workers: expected an integer >= 1 or 'auto'"),
+    ({"budget": "huge"}, "budget: expected one of default, tiny"),
+    ({"progress": 3}, "progress: expected None, True/False or a callable"),
+])
+def test_bad_arguments_are_one_clear_error(kwargs, message):
+    with pytest.raises(SearchError, match=message):
+        design_robot("paper:1", **{"workers": 1, "budget": "tiny", **kwargs})
+
+
+@pytest.mark.parametrize(("kwargs", "message"), [
+    ({"runs": 0}, "budget.runs: expected an integer >= 1"),
+    ({"n_gen": 2.5}, "budget.n_gen: expected an integer >= 1"),
+    ({"prob_mut": 1.5}, "budget.prob_mut: expected a probability"),
+    ({"samples": SamplerBudget(per_dim=0)}, "budget.samples.per_dim"),
+    ({"samples": 5}, "budget.samples: expected a SamplerBudget"),
+])
+def test_bad_budgets(kwargs, message):
+    with pytest.raises(SearchError, match=message):
+        SearchBudget(**kwargs)
+
+
+def test_search_runs_on_a_task_of_ones_own():
+    task = Task(targets=(Target((80.0, 20.0, 100.0), (0.0, 60.0)),
+                         Target((60.0, -50.0, 110.0), (20.0, 40.0))),
+                obstacles=(Cylinder(40.0, 0.0, 150.0, 10.0, 150.0),), n_links=8, name="mine")
+    seen = []
+    res = design_robot(task, seed=2, workers=1, budget="tiny", progress=seen.append)
+    assert res.design.task.name == "mine" and len(res.design.configurations) == 2
+    assert seen and seen[-1].done == seen[-1].total and seen[-1].runs_done == 2
+    assert res.provenance["algorithm"] == "search" and res.design.meta["seed"] == 2
+
+
+def _run(capsys, *argv):
+    try:
+        code = main(list(argv))
+    except SystemExit as exc:
+        code = exc.code
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_cli_default_is_the_search_end_to_end(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, out, err = _run(capsys, "optimize", "paper:1", "--budget", "tiny", "--workers", "1",
+                          "--display", "progress")
+    assert code == 0, err
+    folder = tmp_path / "designs" / "paper-task-1-search-seed1"
+    assert "wrote designs/paper-task-1-search-seed1/design.json" in out
+    assert "the search: 2 runs on 1 worker" in out and "100 %" in err
+    for name in ("design.json", "cutlist.csv", "design.png", "log.csv"):
+        assert (folder / name).stat().st_size > 0, name
+    design = load_design(folder / "design.json", verify=True)
+    meta = design.meta
+    assert (meta["algorithm"], meta["seed"], meta["budget"]["runs"]) == ("search", 1, 2)
+    assert meta["command"] == "pymoo-sgr optimize paper:1 --budget tiny --workers 1 " \
+        "--display progress"
+    assert len(meta["runs"]) == 2 and meta["best_run"] in (1, 2)
+    with (folder / "log.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    assert tuple(rows[0]) == LOG_FIELDS
+    assert float(rows[-1]["LEN"]) == pytest.approx(design.objectives["LEN"])
+    # the same design from Python, and the log draws
+    again = design_robot("paper:1", seed=1, workers=1, budget="tiny")
+    np.testing.assert_array_equal(again.design.x, design.x)
+    code, out, _ = _run(capsys, "plot", str(folder / "design.json"), "--log",
+                        str(folder / "log.csv"), "--out", str(tmp_path / "d.png"))
+    assert code == 0 and (tmp_path / "d_convergence.png").exists()
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["--pop", "10"], "--pop applies to a paper algorithm"),
+    (["--gen", "3", "--alpha", "0.4"], "--alpha, --gen apply to a paper algorithm"),
+    (["-a", "ga", "--budget", "tiny"], "--budget applies to the search only"),
+    (["--setting", "3", "--workers", "2"], "--workers applies to the search only"),
+    (["--budget", "huge"], "invalid choice"),
+    (["--workers", "0"], "argument --workers: expected a positive integer"),
+])
+def test_cli_search_usage_errors_exit_2(argv, message, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = _run(capsys, "optimize", "paper:1", *argv)
+    assert code == 2 and message in err, err
+    assert not (tmp_path / "designs").exists()
