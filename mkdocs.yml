@@ -17,6 +17,7 @@ nav:
   - Task files: task_files.md
   - Rank Partitioning: rank_partitioning.md
   - Algorithms: algorithms.md
+  - The search: search.md
   - Study: study.md
   - Command line: cli.md
   - API reference: api.md

@@ -19,6 +19,7 @@ _KERNEL_MODULES = (
     "objectives.py",
     "constraints.py",
     "evaluate.py",
+    "search/landing.py",
 )
 
 
@@ -35,8 +36,8 @@ def ensure_consistent_cache() -> None:
         if marker.exists() and marker.read_text().strip() == stamp:
             return
         for name in _KERNEL_MODULES:
-            stem = name.removesuffix(".py")
-            for f in cache.glob(f"{stem}.*.nb[ic]"):
+            source = here / name  # numba caches next to the source, in its __pycache__
+            for f in (source.parent / "__pycache__").glob(f"{source.stem}.*.nb[ic]"):
                 f.unlink(missing_ok=True)
         cache.mkdir(exist_ok=True)
         marker.write_text(stamp)

@@ -214,6 +214,17 @@ class SGRProblem(Problem):
                            "positive")
 
     @property
+    def psi_columns(self) -> np.ndarray:
+        """(2|t|+1, n) integers: the column of x holding each entry of ψ, −1 where the entry
+        is a fixed first-joint angle left out of x (see :meth:`psi_from_x`)."""
+        return self._src_x.copy()
+
+    @property
+    def segment_ends(self) -> np.ndarray:
+        """(|t|, 3) cm: the far end of each target's orientation segment (SPEC §4)."""
+        return self._ends.copy()
+
+    @property
     def options(self) -> dict[str, Any]:
         """The constructor options that define the results (besides the task; ``threads``
         only changes the speed)."""

@@ -20,6 +20,7 @@ PACKAGE = Path(pymoo_sgr.__file__).parent
 def _guard_in(folder: Path):
     """The guard module loaded from ``folder`` (so it looks after that folder's cache)."""
     for name in (*_numba_cache._KERNEL_MODULES, "_numba_cache.py"):
+        (folder / name).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy(PACKAGE / name, folder / name)
     spec = importlib.util.spec_from_file_location("guard_copy", folder / "_numba_cache.py")
     module = importlib.util.module_from_spec(spec)
@@ -64,3 +65,16 @@ def test_every_kernel_module_is_watched():
     compiled = sorted(p.name for p in PACKAGE.glob("*.py")
                       if "@kernel" in p.read_text() or "@njit" in p.read_text())
     assert set(compiled) <= set(_numba_cache._KERNEL_MODULES)
+
+
+def test_kernels_in_a_subpackage_are_looked_after_too(tmp_path):
+    guard = _guard_in(tmp_path)
+    guard.ensure_consistent_cache()
+    sub = tmp_path / "search" / "__pycache__"
+    sub.mkdir(parents=True, exist_ok=True)
+    (sub / "landing._land_kernel-1.py311.nbi").write_bytes(b"cached")
+    (sub / "other.f-1.py311.nbi").write_bytes(b"cached")
+    with (tmp_path / "kinematics.py").open("a") as fh:  # a kernel it calls changes
+        fh.write("\n# edited\n")
+    guard.ensure_consistent_cache()
+    assert sorted(p.name for p in sub.iterdir()) == ["other.f-1.py311.nbi"]

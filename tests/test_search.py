@@ -263,6 +263,7 @@ def test_cli_default_is_the_search_end_to_end(tmp_path, capsys, monkeypatch):
 @pytest.mark.parametrize(("argv", "message"), [
     (["--pop", "10"], "--pop applies to a paper algorithm"),
     (["--gen", "3", "--alpha", "0.4"], "--alpha, --gen apply to a paper algorithm"),
+    (["--threads", "2"], "--threads applies to a paper algorithm"),
     (["-a", "ga", "--budget", "tiny"], "--budget applies to the search only"),
     (["--setting", "3", "--workers", "2"], "--workers applies to the search only"),
     (["--budget", "huge"], "invalid choice"),

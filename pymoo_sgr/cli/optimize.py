@@ -143,6 +143,7 @@ def _search_mode(args: argparse.Namespace, given: dict[str, Any]) -> tuple[None,
 
     wrong = [f"--{k.replace('_', '-')}" for k in given]
     wrong += [f"--{k}" for k in ("pop", "gen") if getattr(args, k) is not None]
+    wrong += ["--threads"] if args.threads != "auto" else []
     if wrong:
         args._parser.error(", ".join(wrong) + (" apply" if len(wrong) > 1 else " applies")
                            + " to a paper algorithm (--algorithm or --setting); the search's "

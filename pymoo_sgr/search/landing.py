@@ -29,6 +29,7 @@ ensure_consistent_cache()
 from pymoo_sgr.kinematics import (  # noqa: E402
     forward_kinematics,
     reaim,
+    rotation_xy,
     sincos_deg,
     sincos_deg_array,
 )
@@ -261,12 +262,14 @@ def land(problem, X: np.ndarray, nodes: np.ndarray, joints: np.ndarray | int = 1
     shape = (N, T)
     task = problem.task
     targets = np.array([tg.position for tg in task.targets], dtype=np.float64).reshape(-1, 3)
+    fixed = problem.psi_from_x(problem.xl)  # the fixed first-joint angles where ψ has them
     out = X.copy()
     status = np.empty(shape, dtype=np.int64)
-    _land_kernel(X, problem._src_x, problem._psi_lo, targets,
-                 np.ascontiguousarray(problem._ends, dtype=np.float64),
+    _land_kernel(X, np.ascontiguousarray(problem.psi_columns, dtype=np.int64), fixed, targets,
+                 np.ascontiguousarray(problem.segment_ends, dtype=np.float64),
                  np.asarray(task.home_base.position, dtype=np.float64),
-                 problem._scene.home_rotation, np.asarray(problem.xl, dtype=np.float64),
+                 rotation_xy(*task.home_base.orientation),
+                 np.asarray(problem.xl, dtype=np.float64),
                  np.asarray(problem.xu, dtype=np.float64),
                  _per_config(nodes, shape, np.int64, 0),
                  _per_config(joints, shape, np.int64, 1),

@@ -114,8 +114,7 @@ class TargetwiseRefinement(RankedMixin, Algorithm):
         kind = rng.choice(3, size=M, p=(0.5, 0.25, 0.25))  # turn, earlier node, fresh
         nodes = np.where((kind == 1) & (eps - 1 >= k_min), eps - 1, eps)
         R = np.repeat(rows[None], M, axis=0)
-        lo, hi = self.sampler._lo, self.sampler._hi
-        first = 1 if self.sampler._fixed else 0
+        lo, hi, first = self.sampler.lo, self.sampler.hi, self.sampler.first_free
         for c in range(M):
             k = int(nodes[c])
             free = slice(first, k - 2)
@@ -126,7 +125,7 @@ class TargetwiseRefinement(RankedMixin, Algorithm):
                 R[c, :, free] = corner_biased(rng, lo[:, free], hi[:, free],
                                               R[c, :, free].shape)
             if kind[c] != 0:
-                R[c, :, k - 1:] = self.sampler._rest[:, k - 1:]
+                R[c, :, k - 1:] = self.sampler.rest[:, k - 1:]
         R = np.clip(R, lo, hi)
         tau = np.where(rng.random(M) < 0.5, -1.0, rng.random(M))
         X, status = land(sub, self.split.sub_x(t, R, lengths), nodes[:, None],

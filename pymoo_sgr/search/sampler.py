@@ -58,33 +58,35 @@ class ReachSampler:
         n = task.n_links
         lo = np.array([task.angle_bounds_x[0], task.angle_bounds_y[0]])[:, None]
         hi = np.array([task.angle_bounds_x[1], task.angle_bounds_y[1]])[:, None]
-        self._lo, self._hi = np.broadcast_to(lo, (2, n)), np.broadcast_to(hi, (2, n))
-        self._rest = np.clip(0.0, self._lo, self._hi)  # joints after the landed one
-        self._fixed = task.first_joint_fixed
+        #: (2, n) the joint bounds (θx row, θy row), deg
+        self.lo, self.hi = np.broadcast_to(lo, (2, n)), np.broadcast_to(hi, (2, n))
+        #: (2, n) the angles given to the joints after the landed one (0 within bounds)
+        self.rest = np.clip(0.0, self.lo, self.hi)
+        #: 0-based column of the first joint that steers (1 when the first is fixed)
+        self.first_free = 1 if task.first_joint_fixed else 0
         self._first = np.array(task.first_joint_angle, float)
-        self._k_min = 3 if self._fixed else 2
         self._sets: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         home = np.asarray(task.home_base.position, float)
         targets = np.array([t.position for t in task.targets], float).reshape(-1, 3)
         self._reach_needed = np.array([
-            _point_segment_distance(home, a, b) for a, b in zip(targets, split.problem._ends,
-                                                                strict=True)])
+            _point_segment_distance(home, a, b) for a, b in zip(
+                targets, split.problem.segment_ends, strict=True)])
         #: configurations evaluated so far (one target each), by everything using it
         self.configurations = 0
 
     def samples(self, k: int) -> tuple[np.ndarray, np.ndarray]:
         """(angle rows (S, 2, n), crossing choices (S,)) for landing node k."""
         if k not in self._sets:
-            free = 2 * (k - 2 - (1 if self._fixed else 0))
+            free = 2 * (k - 2 - self.first_free)
             S = int(min(self.budget.cap, self.budget.per_dim * max(1, free)))
             child = np.random.SeedSequence(self.seed.entropy,
                                            spawn_key=(*self.seed.spawn_key, k))
             rng = np.random.default_rng(child)
             n = self.split.n_links
-            rows = np.broadcast_to(self._rest, (S, 2, n)).copy()
-            rows[:, :, :k - 2] = corner_biased(rng, self._lo[:, :k - 2], self._hi[:, :k - 2],
+            rows = np.broadcast_to(self.rest, (S, 2, n)).copy()
+            rows[:, :, :k - 2] = corner_biased(rng, self.lo[:, :k - 2], self.hi[:, :k - 2],
                                                (S, 2, k - 2))
-            if self._fixed:
+            if self.first_free:
                 rows[:, :, 0] = self._first[None, :]
             self._sets[k] = (rows, rng.random(S))
         return self._sets[k]
@@ -95,7 +97,7 @@ class ReachSampler:
         reach = np.concatenate([[0.0], np.cumsum(lengths)])  # reach[k−1]: node k
         ok = np.flatnonzero(reach >= self._reach_needed[t] - 1e-9) + 1
         k = int(ok[0]) if len(ok) else self.split.n_links + 1
-        return max(k, self._k_min)
+        return max(k, 2 + self.first_free)
 
     def best_config(self, t: int, lengths: np.ndarray) -> Population:
         """The best configuration of target t found for ``lengths``: a one-individual

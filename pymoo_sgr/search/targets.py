@@ -29,13 +29,13 @@ class TargetSplit:
     def __init__(self, problem: SGRProblem) -> None:
         self.problem = problem
         task = problem.task
-        opts = {k: v for k, v in problem.options.items() if k != "fixed_in_x"}
+        ends = problem.segment_ends
         self.subs = tuple(
             SGRProblem(replace(task, targets=(replace(tg, segment_end=tuple(
-                float(c) for c in problem._ends[i])),)), fixed_in_x=problem.fixed_in_x,
-                **opts)
+                float(c) for c in ends[i])),)), **problem.options)
             for i, tg in enumerate(task.targets))
         self.n_links, self.n_targets = problem.n_links, problem.n_targets
+        self._length_cols = problem.psi_columns[-1]
 
     def rows(self, x: np.ndarray) -> np.ndarray:
         """Angle rows of every configuration of one x: (|t|, 2, n), and nothing else."""
@@ -44,7 +44,7 @@ class TargetSplit:
 
     def lengths(self, x: np.ndarray) -> np.ndarray:
         """The link lengths (n,) of one x (or (N, n) of a stack)."""
-        return np.asarray(x)[..., self.problem._length_cols]
+        return np.asarray(x)[..., self._length_cols]
 
     def assemble(self, rows: np.ndarray, lengths: np.ndarray) -> np.ndarray:
         """x of the full problem from angle rows (|t|, 2, n) and lengths (n,); stacks of
