@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 from pymoo.core.callback import Callback
+from pymoo.core.evaluator import Evaluator
 from pymoo.core.population import Population
 from pymoo.optimize import minimize
 
@@ -26,7 +27,6 @@ from pymoo_sgr.search import (
     design_robot,
 )
 from pymoo_sgr.search.landing import FIXED_JOINT, LANDED, NO_CROSSING, OUT_OF_BOUNDS, land
-from pymoo_sgr.search.sampler import evaluate
 from pymoo_sgr.survival.rank_partitioning import PENALTY_KEY
 
 
@@ -109,7 +109,10 @@ def test_target_split_reproduces_each_configuration():
     full = problem.evaluation(X)
     for t, sub in enumerate(split.subs):
         rows = np.stack([split.rows(x)[t] for x in X])
-        one = sub.evaluation(split.sub_x(t, rows, split.lengths(X)))
+        sx = split.sub_x(t, rows, split.lengths(X))
+        L = np.broadcast_to(split.lengths(X)[:, None, :], (len(X), 1, problem.n_links))
+        np.testing.assert_array_equal(sx, sub.x_from_psi(np.concatenate([rows, L], axis=1)))
+        one = sub.evaluation(sx)
         np.testing.assert_array_equal(one.phenotype[:, 0], full.phenotype[:, t])
         np.testing.assert_array_equal(one.g[:, 0], full.g[:, t])
     np.testing.assert_array_equal(
@@ -120,8 +123,8 @@ def test_sampler_is_a_function_of_the_lengths_and_its_seed():
     problem = SGRProblem(paper_task(1))
     budget = SamplerBudget(per_dim=50, cap=200, span=2)
     L = np.full(problem.n_links, 40.0)
-    a = ReachSampler(TargetSplit(problem), Ranking(), 7, budget).solve(L)
-    b = ReachSampler(TargetSplit(problem), Ranking(), 7, budget).solve(L)
+    a = ReachSampler(TargetSplit(problem), 7, budget).solve(L)
+    b = ReachSampler(TargetSplit(problem), 7, budget).solve(L)
     np.testing.assert_array_equal(a, b)
     np.testing.assert_array_equal(TargetSplit(problem).lengths(a), L)
 
@@ -141,7 +144,7 @@ def test_refinement_never_makes_a_design_worse(task_id, seed, start):
     problem = SGRProblem(paper_task(task_id))
     split = TargetSplit(problem)
     ranking = Ranking()
-    sampler = ReachSampler(split, ranking, seed, SamplerBudget(per_dim=40, cap=160, span=2))
+    sampler = ReachSampler(split, seed, SamplerBudget(per_dim=40, cap=160, span=2))
     rng = np.random.default_rng(seed)
     lo, hi = problem.task.length_bounds
     if start == "sampled":
@@ -151,7 +154,8 @@ def test_refinement_never_makes_a_design_worse(task_id, seed, start):
     log = _Incumbents()
     res = minimize(problem, TargetwiseRefinement(x0, sampler, per_target=24, length_moves=12),
                    ("n_gen", 6), seed=seed, callback=log)
-    first = evaluate(problem, x0[None])
+    first = Population.new(X=x0[None])
+    Evaluator().eval(problem, first)
     chain = [first, *log.pops]
     for a, b in zip(chain, chain[1:], strict=False):
         assert not ranking.better(problem, a, b)[0]  # never worse, generation by generation

@@ -37,7 +37,7 @@ class SearchBudget:
         refinement generation (per target; length vectors).
     """
 
-    runs: int = 4
+    runs: int = 6
     pop_size: int = 24
     n_gen: int = 20
     prob_mut: float = 0.1

@@ -102,7 +102,6 @@ def _land_kernel(x, src, fixed, targets, ends, p0, R0, xl, xu, nodes, joints, ta
                     A[r, j] = v
                 else:
                     L[j] = v
-        sincos_deg_array(A, S, C)
         for t in range(T):
             k = nodes[i, t]
             nj = joints[i, t]
@@ -115,7 +114,10 @@ def _land_kernel(x, src, fixed, targets, ends, p0, R0, xl, xu, nodes, joints, ta
                                                  or src[2 * t + 1, j - 1] < 0)):
                 status[i, t] = FIXED_JOINT
                 continue
-            forward_kinematics(S, C, 2 * t, 2 * t + 1, L, p0, R0, P, R)
+            # nodes 1..k of this configuration (links 1..k−1) are all the landing needs
+            r0, nl = 2 * t, j + 1
+            sincos_deg_array(A[r0:r0 + 2, :nl], S[r0:r0 + 2, :nl], C[r0:r0 + 2, :nl])
+            forward_kinematics(S, C, r0, r0 + 1, L[:nl], p0, R0, P, R)
             ax, ay, az = targets[t, 0], targets[t, 1], targets[t, 2]
             dx, dy, dz = ends[t, 0] - ax, ends[t, 1] - ay, ends[t, 2] - az
             qa = dx * dx + dy * dy + dz * dz

@@ -24,7 +24,7 @@ from pymoo.core.population import Population
 from pymoo_sgr.algorithms._base import RankedMixin
 from pymoo_sgr.output import SGROutput
 from pymoo_sgr.search.landing import LANDED, land
-from pymoo_sgr.search.sampler import ReachSampler, corner_biased, evaluate
+from pymoo_sgr.search.sampler import ReachSampler, best_row, corner_biased
 from pymoo_sgr.survival.rank_partitioning import Ranking
 
 #: Standard deviations (deg) of the joint turns and (cm) of the length steps.
@@ -37,8 +37,8 @@ class TargetwiseRefinement(RankedMixin, Algorithm):
 
     Args:
         x0: the design to start from (the full problem's x).
-        sampler: the link-length search's sampler (its target split, ranking and the
-            first-node rule; its fresh samples are not reused).
+        sampler: the link-length search's sampler (its target split, joint bounds and
+            first-node rule; its sample sets are not reused).
         per_target: configurations proposed per target and generation.
         length_moves: length vectors proposed per generation.
         patience: stop after this many generations without improvement (None: never).
@@ -55,7 +55,8 @@ class TargetwiseRefinement(RankedMixin, Algorithm):
         self.x0 = np.asarray(x0, float)
         self.sampler = sampler
         self.split = sampler.split
-        self.ranking: Ranking = sampler.ranking
+        #: the paper's ranking, which every comparison of the refinement asks
+        self.ranking = Ranking()
         self.per_target, self.length_moves = int(per_target), int(length_moves)
         self.patience = patience
         self.improvements = 0
@@ -133,10 +134,11 @@ class TargetwiseRefinement(RankedMixin, Algorithm):
         X = X[status[:, 0] == LANDED]
         if len(X) == 0:
             return None
-        pop = evaluate(sub, np.concatenate([self.split.sub_x(t, rows[None], lengths), X]))
-        self.sampler.configurations += len(pop)
-        b = self.ranking.best(sub, pop)
-        return None if b == 0 else self.split.sub_rows(t, pop[b].X)[0]
+        X = np.concatenate([self.split.sub_x(t, rows[None], lengths), X])
+        ev = sub.evaluation(X)
+        self.sampler.configurations += len(X)
+        b = best_row(ev.F, ev.penalty)  # 0, the incumbent's, unless one ranks higher
+        return None if b == 0 else self.split.sub_rows(t, X[b])[0]
 
     def _length_moves(self, rows: np.ndarray, lengths: np.ndarray,
                       eps: np.ndarray) -> list[np.ndarray]:

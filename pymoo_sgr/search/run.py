@@ -90,7 +90,7 @@ def run_one(task: Task, index: int, seed: np.random.SeedSequence, budget: Search
     problem = SGRProblem(task)
     split = TargetSplit(problem)
     ranking = Ranking()
-    sampler = ReachSampler(split, ranking, child_seed(seed, 0), budget.samples)
+    sampler = ReachSampler(split, child_seed(seed, 0), budget.samples)
     rows: list[dict[str, Any]] = []
 
     def count() -> int:

@@ -16,13 +16,11 @@ a deterministic function of the lengths (common random numbers for the outer sea
 from __future__ import annotations
 
 import numpy as np
-from pymoo.core.evaluator import Evaluator
-from pymoo.core.population import Population
 
 from pymoo_sgr.search.budget import SamplerBudget
 from pymoo_sgr.search.landing import LANDED, land
 from pymoo_sgr.search.targets import TargetSplit
-from pymoo_sgr.survival.rank_partitioning import PENALTY_KEY, Ranking
+from pymoo_sgr.survival.rank_partitioning import rank_partitioning
 
 #: Angle draws are c + h·u with u uniform on ±BOUND_BIAS, clipped to ±1 (c, h: the
 #: centre and half-width of the joint's bounds): (BOUND_BIAS − 1) / BOUND_BIAS of them
@@ -42,15 +40,13 @@ class ReachSampler:
 
     Args:
         split: the task split into its targets.
-        ranking: how configurations are compared (the search's ranking).
         seed: an integer or a numpy SeedSequence; the sample sets derive from it.
         budget: sample counts (default :class:`SamplerBudget`'s).
     """
 
-    def __init__(self, split: TargetSplit, ranking: Ranking,
-                 seed: int | np.random.SeedSequence, budget: SamplerBudget | None = None
-                 ) -> None:
-        self.split, self.ranking = split, ranking
+    def __init__(self, split: TargetSplit, seed: int | np.random.SeedSequence,
+                 budget: SamplerBudget | None = None) -> None:
+        self.split = split
         self.budget = SamplerBudget() if budget is None else budget
         self.seed = seed if isinstance(seed, np.random.SeedSequence) else \
             np.random.SeedSequence(seed)
@@ -66,6 +62,8 @@ class ReachSampler:
         self.first_free = 1 if task.first_joint_fixed else 0
         self._first = np.array(task.first_joint_angle, float)
         self._sets: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._templates: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._length_cols = split.subs[0].psi_columns[-1]
         home = np.asarray(task.home_base.position, float)
         targets = np.array([t.position for t in task.targets], float).reshape(-1, 3)
         self._reach_needed = np.array([
@@ -91,6 +89,15 @@ class ReachSampler:
             self._sets[k] = (rows, rng.random(S))
         return self._sets[k]
 
+    def _template(self, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """(the samples for node k as x of a target's problem, lengths to be filled in;
+        crossing choices). Every target's problem has the same layout of x."""
+        if k not in self._templates:
+            rows, pick = self.samples(k)
+            self._templates[k] = (self.split.sub_x(0, rows, self.rest[0] * 0.0), pick)
+        X, pick = self._templates[k]
+        return X.copy(), pick
+
     def first_node(self, t: int, lengths: np.ndarray) -> int:
         """The first node k that the links before it can carry as far as target t's
         segment (its distance from the home base)."""
@@ -99,47 +106,50 @@ class ReachSampler:
         k = int(ok[0]) if len(ok) else self.split.n_links + 1
         return max(k, 2 + self.first_free)
 
-    def best_config(self, t: int, lengths: np.ndarray) -> Population:
-        """The best configuration of target t found for ``lengths``: a one-individual
-        population of target t's problem."""
+    def best_config(self, t: int, lengths: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+        """The best configuration of target t found for ``lengths``: (x of target t's
+        problem, its F (5,), its penalty)."""
         sub = self.split.subs[t]
         n = self.split.n_links
-        best: Population | None = None
+        best: tuple[np.ndarray, np.ndarray, float] | None = None
         k0 = self.first_node(t, lengths)
         for k in range(k0, min(k0 + self.budget.span, n + 2)):
-            rows, pick = self.samples(k)
-            X = self.split.sub_x(t, rows, lengths)
+            X, pick = self._template(k)
+            X[:, self._length_cols] = lengths
             X, status = land(sub, X, k, tau=pick[:, None])
             X = X[status[:, 0] == LANDED]
             if len(X) == 0:
                 continue
-            pop = evaluate(sub, X)
+            ev = sub.evaluation(X)
             self.configurations += len(X)
-            cand = pop[[self.ranking.best(sub, pop)]]
-            best = self.ranking.best_so_far(sub, best, cand)
-            if best.get(PENALTY_KEY)[0] <= 0.0:
+            i = best_row(ev.F, ev.penalty)
+            cand = (X[i], ev.F[i], float(ev.penalty[i]))
+            if best is None or best_row(np.stack([best[1], cand[1]]),
+                                        np.array([best[2], cand[2]])) == 1:
+                best = cand
+            if best[2] <= 0.0:
                 break
         if best is None:  # nothing lands: the first samples as they are
             rows, _ = self.samples(k0)
-            pop = evaluate(sub, self.split.sub_x(t, rows[:64], lengths))
-            self.configurations += len(pop)
-            best = pop[[self.ranking.best(sub, pop)]]
+            X = self.split.sub_x(t, rows[:64], lengths)
+            ev = sub.evaluation(X)
+            self.configurations += len(X)
+            i = best_row(ev.F, ev.penalty)
+            best = (X[i], ev.F[i], float(ev.penalty[i]))
         return best
 
     def solve(self, lengths: np.ndarray) -> np.ndarray:
         """x of the whole task: each target's best configuration with these lengths."""
         lengths = np.asarray(lengths, float)
-        rows = np.stack([self.split.sub_rows(t, self.best_config(t, lengths).get("X"))[0]
+        rows = np.stack([self.split.sub_rows(t, self.best_config(t, lengths)[0])[0]
                          for t in range(self.split.n_targets)])
         return self.split.assemble(rows, lengths)
 
 
-def evaluate(problem, X: np.ndarray) -> Population:
-    """A population of X evaluated on ``problem`` (F, G and the penalty, as an
-    optimisation stores them)."""
-    pop = Population.new(X=X)
-    Evaluator().eval(problem, pop)
-    return pop
+def best_row(F: np.ndarray, penalty: np.ndarray) -> int:
+    """Index of the best row of F (N, 5) with its penalties (N,) by Rank Partitioning
+    (the paper's ranking); the first of equals."""
+    return int(rank_partitioning(F, penalty)[0])
 
 
 def _point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:

@@ -36,6 +36,8 @@ class TargetSplit:
             for i, tg in enumerate(task.targets))
         self.n_links, self.n_targets = problem.n_links, problem.n_targets
         self._length_cols = problem.psi_columns[-1]
+        cols = self.subs[0].psi_columns  # the same layout for every target's problem
+        self._sub_cols = (cols, cols >= 0)
 
     def rows(self, x: np.ndarray) -> np.ndarray:
         """Angle rows of every configuration of one x: (|t|, 2, n), and nothing else."""
@@ -57,10 +59,15 @@ class TargetSplit:
 
     def sub_x(self, t: int, rows: np.ndarray, lengths: np.ndarray) -> np.ndarray:
         """x of target t's own problem from angle rows (S, 2, n) and lengths (n,) or
-        (S, n): (S, n_var_t)."""
+        (S, n): (S, n_var_t). The fixed first-joint angles in ``rows`` are not checked
+        (they are left out of x)."""
         rows = np.asarray(rows, float)
-        lengths = np.broadcast_to(np.asarray(lengths, float), (rows.shape[0], self.n_links))
-        return self.subs[t].x_from_psi(np.concatenate([rows, lengths[:, None, :]], axis=1))
+        S = rows.shape[0]
+        cols, mask = self._sub_cols
+        X = np.empty((S, self.subs[t].n_var))
+        X[:, cols[:2][mask[:2]]] = rows[:, mask[:2]]
+        X[:, cols[2]] = np.broadcast_to(np.asarray(lengths, float), (S, self.n_links))
+        return X
 
     def sub_rows(self, t: int, X: np.ndarray) -> np.ndarray:
         """Angle rows (S, 2, n) of target t's problem's X (S, n_var_t)."""
