@@ -42,8 +42,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         "design.png, log.csv)",
         description="Optimise a robot design for TASK (a task file or paper:1|2|3). With no "
         "options: the package's search (independent runs on every core, each searching the "
-        "link lengths with the paper's GA and refining its best design; see docs/search.md), "
-        "about 10–30 s on two cores. --algorithm or --setting runs one paper algorithm "
+        "link lengths with the paper's GA and refining its best design; see the docs' page "
+        "'The search'), one to four times as long as one paper GA run on two cores. "
+        "--algorithm or --setting runs one paper algorithm "
         "instead, exactly as in the paper's study. Lengths in cm, angles in degrees.",
     )
     p.add_argument("task", metavar="TASK", help="task file (.yaml/.json) or paper:1|2|3")

@@ -94,14 +94,10 @@ def _land_kernel(x, src, fixed, targets, ends, p0, R0, xl, xu, nodes, joints, ta
     ang = np.empty((2, 2))
     e = np.empty((2, 3))
     f = np.empty((2, 3))
+    rl = 2 * T  # the row of ψ holding the link lengths
     for i in range(N):
-        for r in range(2 * T + 1):
-            for j in range(n):
-                v = x[i, src[r, j]] if src[r, j] >= 0 else fixed[r, j]
-                if r < 2 * T:
-                    A[r, j] = v
-                else:
-                    L[j] = v
+        for j in range(n):
+            L[j] = x[i, src[rl, j]] if src[rl, j] >= 0 else fixed[rl, j]
         for t in range(T):
             k = nodes[i, t]
             nj = joints[i, t]
@@ -116,6 +112,9 @@ def _land_kernel(x, src, fixed, targets, ends, p0, R0, xl, xu, nodes, joints, ta
                 continue
             # nodes 1..k of this configuration (links 1..k−1) are all the landing needs
             r0, nl = 2 * t, j + 1
+            for r in range(r0, r0 + 2):
+                for jj in range(nl):
+                    A[r, jj] = x[i, src[r, jj]] if src[r, jj] >= 0 else fixed[r, jj]
             sincos_deg_array(A[r0:r0 + 2, :nl], S[r0:r0 + 2, :nl], C[r0:r0 + 2, :nl])
             forward_kinematics(S, C, r0, r0 + 1, L[:nl], p0, R0, P, R)
             ax, ay, az = targets[t, 0], targets[t, 1], targets[t, 2]
