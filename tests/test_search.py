@@ -164,6 +164,16 @@ def test_refinement_never_makes_a_design_worse(task_id, seed, start):
         assert res.algorithm.improvements >= 1
 
 
+def test_refinement_with_nothing_to_propose_stops_after_its_patience():
+    problem = SGRProblem(paper_task(1))
+    sampler = ReachSampler(TargetSplit(problem), 1, SamplerBudget(per_dim=8, cap=8, span=1))
+    x0 = problem.xl.copy()  # every joint at its lower bound: node ε is node 2, fixed
+    algo = TargetwiseRefinement(x0, sampler, per_target=4, length_moves=0, patience=2)
+    res = minimize(problem, algo, ("n_gen", 50), seed=1)
+    assert res.algorithm.n_gen <= 4 and res.algorithm.improvements == 0  # not 50
+    np.testing.assert_array_equal(res.X, x0)
+
+
 def _ranked(rows):
     pop = Population.new(F=np.array([[r[k] for k in ("IK", "LtS", "UND", "LoS", "LEN")]
                                      for r in rows]))

@@ -90,6 +90,8 @@ class TargetwiseRefinement(RankedMixin, Algorithm):
                 rr[t] = r
             cands.append(self.split.assemble(rr, lengths))
         cands.extend(self._length_moves(rows, lengths, eps))
+        if not cands:  # nothing to propose: the incumbent again (no improvement)
+            cands.append(x)
         return Population.new(X=np.asarray(cands))
 
     def _advance(self, infills: Population | None = None, **kwargs: Any) -> None:
