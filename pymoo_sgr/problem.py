@@ -221,7 +221,8 @@ class SGRProblem(Problem):
 
     @property
     def segment_ends(self) -> np.ndarray:
-        """(|t|, 3) cm: the far end of each target's orientation segment (SPEC §4)."""
+        """(|t|, 3) cm: the far end of each target's orientation segment (its
+        ``segment_end``, or the one computed from the task)."""
         return self._ends.copy()
 
     @property
