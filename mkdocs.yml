@@ -23,6 +23,7 @@ nav:
   - Material lost in bends: material_loss.md
   - Rank Partitioning: rank_partitioning.md
   - Algorithms: algorithms.md
+  - The search: search.md
   - From a design to a robot: building.md
   - For pymoo users: pymoo.md
   - Study: study.md

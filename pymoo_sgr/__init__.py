@@ -38,6 +38,7 @@ _EXPORTS: dict[str, str] = {
     "VisitingPlan": "plan",
     "SGRProblem": "problem",
     **dict.fromkeys(("Tolerance", "tolerance"), "robustness"),
+    **dict.fromkeys(("SearchBudget", "SearchResult", "design_robot"), "search"),
     **dict.fromkeys(("Ranking", "RankPartitioning", "rank_partitioning",
                      "rank_partitioning_better"), "survival.rank_partitioning"),
     **dict.fromkeys(("Cylinder", "HomeBase", "Target", "Task", "box_around", "load_task",
@@ -63,6 +64,8 @@ __all__ = [
     "SGROutput",
     "SGRError",
     "SGRProblem",
+    "SearchBudget",
+    "SearchResult",
     "Target",
     "Task",
     "TaskError",
@@ -71,6 +74,7 @@ __all__ = [
     "__version__",
     "approach_direction",
     "box_around",
+    "design_robot",
     "load_design",
     "load_task",
     "orientation_from_direction",
@@ -129,6 +133,7 @@ if TYPE_CHECKING:  # the names as static tools see them
     from .plan import VisitingPlan
     from .problem import SGRProblem
     from .robustness import Tolerance, tolerance
+    from .search import SearchBudget, SearchResult, design_robot
     from .survival.rank_partitioning import (
         Ranking,
         RankPartitioning,

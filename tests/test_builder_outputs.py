@@ -58,7 +58,8 @@ def cli_run(tmp_path_factory):
 
     err = io.StringIO()
     with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()) as so:
-        code = main(["optimize", "paper:3", "--pop", "12", "--gen", "3", "--out", str(out),
+        code = main(["optimize", "paper:3", "-a", "ga",
+                     "--pop", "12", "--gen", "3", "--out", str(out),
                      "--display", "none", "--no-plot"])
     assert code == 0
     return out, so.getvalue(), err.getvalue()
@@ -187,14 +188,16 @@ def _table_rows(text):
     ("none", []),
 ])
 def test_display_fits_a_screen_by_default(display, rows, tmp_path, capsys):
-    code, out, _ = run(capsys, "optimize", "paper:1", "--pop", "8", "--gen", "25", "--out",
+    code, out, _ = run(capsys, "optimize", "paper:1", "-a", "ga",
+                       "--pop", "8", "--gen", "25", "--out",
                        str(tmp_path / "o"), "--display", display, "--no-plot")
     assert code == 0 and _table_rows(out) == rows
     assert ("n_gen" in out) == bool(rows)
 
 
 def test_display_progress_is_pymoos_bar(tmp_path, capsys):
-    code, out, _ = run(capsys, "optimize", "paper:1", "--pop", "8", "--gen", "4", "--out",
+    code, out, _ = run(capsys, "optimize", "paper:1", "-a", "ga",
+                       "--pop", "8", "--gen", "4", "--out",
                        str(tmp_path / "o"), "--display", "progress", "--no-plot")
     assert code == 0 and "100%" in out and _table_rows(out) == []
 
@@ -205,7 +208,8 @@ def test_optimize_says_when_the_silence_is_the_kernels_compiling(ready, tmp_path
     import pymoo_sgr.evaluate
 
     monkeypatch.setattr(pymoo_sgr.evaluate, "kernels_ready", lambda threads: ready)
-    code, _, err = run(capsys, "optimize", "paper:1", "--pop", "8", "--gen", "2", "--out",
+    code, _, err = run(capsys, "optimize", "paper:1", "-a", "ga",
+                       "--pop", "8", "--gen", "2", "--out",
                        str(tmp_path / "o"), "--display", "none", "--no-plot")
     assert code == 0 and ("compiling the kernels (first run only" in err) == (not ready)
 

@@ -22,7 +22,7 @@ from pymoo_sgr.cli import main
 
 pytestmark = pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
 
-LONG_RUN = ["optimize", "paper:1", "--gen", "100000", "--pop", "20", "--no-plot",
+LONG_RUN = ["optimize", "paper:1", "-a", "ga", "--gen", "100000", "--pop", "20", "--no-plot",
             "--display", "none", "--threads", "1"]
 
 
@@ -39,7 +39,7 @@ def old_design(tmp_path) -> Path:
     """An output folder holding the results of an earlier (tiny) run, and a file of the
     user's."""
     out = tmp_path / "out"
-    assert main(["optimize", "paper:1", "--gen", "1", "--pop", "4", "--no-plot",
+    assert main(["optimize", "paper:1", "-a", "ga", "--gen", "1", "--pop", "4", "--no-plot",
                  "--display", "none", "--out", str(out)]) == 0
     (out / "notes.txt").write_text("mine")
     return out
@@ -77,7 +77,7 @@ def test_a_sigkilled_runs_staging_folder_is_removed_by_the_next_run(old_design, 
     left = stages(old_design)
     assert len(left) == 1 and (left[0] / ".lock").exists()  # what SIGKILL leaves
     assert snapshot(old_design) == before  # the old design is intact
-    assert main(["optimize", "paper:1", "--gen", "1", "--pop", "4", "--no-plot",
+    assert main(["optimize", "paper:1", "-a", "ga", "--gen", "1", "--pop", "4", "--no-plot",
                  "--display", "none", "--out", str(old_design), "--overwrite"]) == 0
     assert stages(old_design) == []
     after = snapshot(old_design)
@@ -85,10 +85,10 @@ def test_a_sigkilled_runs_staging_folder_is_removed_by_the_next_run(old_design, 
 
 
 def test_a_live_runs_staging_folder_is_left_alone(tmp_path):
-    from pymoo_sgr.cli.optimize import _remove_stale_stages, _staging
+    from pymoo_sgr.cli._staging import _remove_stale_stages, staging
 
     out = tmp_path / "out"
-    with _staging(out) as stage:
+    with staging(out) as stage:
         _remove_stale_stages(out)
         assert stage.is_dir()  # its lock is held
         fresh = tmp_path / ".out.abc.partial"
@@ -104,7 +104,7 @@ def test_a_live_runs_staging_folder_is_left_alone(tmp_path):
 
 def test_publishing_replaces_each_file_by_a_rename(tmp_path, monkeypatch):
     """The old design file is never removed before the new one takes its place."""
-    from pymoo_sgr.cli import optimize
+    from pymoo_sgr.cli import _staging
 
     out, stage = tmp_path / "out", tmp_path / "stage"
     out.mkdir()
@@ -120,8 +120,8 @@ def test_publishing_replaces_each_file_by_a_rename(tmp_path, monkeypatch):
         seen.append((Path(dst).name, (out / "design.json").read_text()))
         real_replace(src, dst)
 
-    monkeypatch.setattr(optimize.os, "replace", replace)
-    written = optimize._publish(stage, out)
+    monkeypatch.setattr(_staging.os, "replace", replace)
+    written = _staging.publish(stage, out)
     assert [p.name for p in written] == ["design.json", "cutlist.csv", "log.csv"]
     assert seen[-1] == ("design.json", "old design.json")  # the design file goes last
     assert all(text == "old design.json" for _, text in seen)  # never a missing design

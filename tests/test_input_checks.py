@@ -89,7 +89,7 @@ def test_optimize_overwrite_with_a_tip_design(tmp_path, capsys):
     from pymoo_sgr.task import save_task
 
     task = save_task(_far_task(), tmp_path / "far.yaml")
-    argv = ["optimize", str(task), "--gen", "2", "--pop", "6", "--no-plot", "--display",
+    argv = ["optimize", str(task), "-a", "ga", "--gen", "2", "--pop", "6", "--no-plot", "--display",
             "none", "--out", str(tmp_path / "out")]
     assert main(argv) == 0
     assert main([*argv, "--overwrite"]) == 0

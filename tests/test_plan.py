@@ -329,7 +329,8 @@ def test_optimize_prints_and_stores_the_plan(tmp_path, capsys):
     from pymoo_sgr.cli import main
 
     out_dir = tmp_path / "run"
-    code = main(["optimize", "paper:2", "--pop", "10", "--gen", "2", "--out", str(out_dir),
+    code = main(["optimize", "paper:2", "-a", "ga",
+                 "--pop", "10", "--gen", "2", "--out", str(out_dir),
                  "--display", "none", "--no-plot", "--threads", "1"])
     out = capsys.readouterr().out
     assert code == 0

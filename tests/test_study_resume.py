@@ -1,4 +1,9 @@
-"""SIGKILL the driver of a study on a LocalCluster mid-way, resume it, and check the records."""
+"""SIGKILL the driver of a study on a LocalCluster mid-way, resume it, and check the records.
+
+The kill is deterministic: the driver runs with its record writer wrapped so that, when it
+writes the 7th record, it leaves half of the temp file on disk and SIGKILLs its own process
+— the worst moment for a crash, and no race with the study finishing first.
+"""
 
 from __future__ import annotations
 
@@ -35,6 +40,29 @@ def command(directory: Path) -> list[str]:
             "--no-progress"]
 
 
+#: The driver, dying while it writes its KILL_AT-th run record (half a temp file on disk).
+KILL_AT = 7
+DYING_DRIVER = f"""
+import os, signal, sys
+from pathlib import Path
+from pymoo_sgr.study import store
+written = []
+atomic = store.write_json_atomic
+def write(path, obj):
+    path = Path(path)
+    if path.parent.parent.parent.name != "runs":  # the manifest
+        return atomic(path, obj)
+    written.append(path)
+    if len(written) == {KILL_AT}:
+        (path.parent / ("." + path.name + ".dying" + store.TMP_SUFFIX)).write_text('{{"sch')
+        os.kill(os.getpid(), signal.SIGKILL)
+    return atomic(path, obj)
+store.write_json_atomic = write
+from pymoo_sgr.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
 def record_files(directory: Path) -> list[Path]:
     runs = directory / "runs"
     return sorted(p for p in runs.rglob("*") if p.is_file()) if runs.is_dir() else []
@@ -61,29 +89,24 @@ def kill_group(pgid: int) -> None:
 
 def test_sigkill_mid_study_then_resume(tmp_path):
     study = tmp_path / "study"
-    proc = subprocess.Popen(command(study), start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    proc = subprocess.Popen([sys.executable, "-c", DYING_DRIVER, *command(study)[3:]],
+                            start_new_session=True, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE)
     try:
-        deadline = time.monotonic() + 60
-        while time.monotonic() < deadline and proc.poll() is None:
-            if sum(not p.name.startswith(".") for p in record_files(study)) >= 6:
-                break
-            time.sleep(0.02)
-        assert proc.poll() is None, "the study finished (or died) before it could be killed: " \
-            + proc.stderr.read().decode(errors="replace")
-        os.kill(proc.pid, signal.SIGKILL)
-        proc.wait(timeout=10)
+        proc.wait(timeout=120)
     finally:
         kill_group(proc.pid)  # the orphaned workers of the killed driver
+        err = proc.stderr.read().decode(errors="replace")
         proc.stderr.close()
+    assert proc.returncode == -signal.SIGKILL, err
 
-    # what the killed driver left: only complete records (atomic writes), a quarter or so
+    # what the killed driver left: the complete records (atomic writes) and a torn temp file
     before = {p.relative_to(study).as_posix() for p in record_files(study)
               if not p.name.startswith(".")}
-    print(f"records before the kill: {len(before)}/24")
-    assert before and before < expected_names()
+    assert len(before) == KILL_AT - 1 and before < expected_names()
     for name in before:
         assert json.loads((study / name).read_text())["status"] == "ok"
+    assert len(scan(study).temp) == 1
     assert study_status(study)["totals"]["done"] == len(before)
 
     resumed = subprocess.run(command(study), capture_output=True, text=True, timeout=120)

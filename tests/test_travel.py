@@ -220,7 +220,8 @@ def test_convergence_plot_draws_travel_when_logged():
 
 
 def test_cli_optimize_travel(tmp_path, capsys):
-    code = main(["optimize", "paper:1", "--travel", "--pop", "16", "--gen", "3", "--seed",
+    code = main(["optimize", "paper:1", "-a", "ga",
+                 "--travel", "--pop", "16", "--gen", "3", "--seed",
                  "2", "--out", str(tmp_path / "t"), "--display", "none", "--no-plot"])
     out = capsys.readouterr().out
     assert code == 0

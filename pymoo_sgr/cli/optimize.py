@@ -1,34 +1,30 @@
-"""``pymoo-sgr optimize TASK``: one optimisation run → design.json, cutlist.csv,
-build_sheet.csv, drawing.svg, design.png, log.csv in an output folder, and the design
-summary on stdout."""
+"""``pymoo-sgr optimize TASK``: the search (or one run of a paper algorithm) → design.json,
+cutlist.csv, build_sheet.csv, drawing.svg, design.png, log.csv in an output folder, and
+the design summary and its visiting plan on stdout."""
 
 from __future__ import annotations
 
 import argparse
-import contextlib
-import glob
-import os
 import shlex
 import shutil
 import sys
-import tempfile
 import time
-from collections.abc import Iterator
 from dataclasses import replace
 from pathlib import Path
-from typing import IO, Any
+from typing import Any
 
 from pymoo_sgr.algorithms import ALGORITHMS
 from pymoo_sgr.algorithms.bbbc import NOISES
 from pymoo_sgr.cli._display import DISPLAYS, minimize_options
+from pymoo_sgr.cli._staging import OUTPUTS, claim_default_dir, publish, staging
 from pymoo_sgr.cli._types import (
     bounded_int,
     non_negative_int,
     positive_int_or_auto,
     probability_or_dynamic,
 )
-from pymoo_sgr.names import slug
 from pymoo_sgr.options import range_text
+from pymoo_sgr.search.budget import BUDGETS
 from pymoo_sgr.validation import escape, limit, limit_hint
 
 #: Algorithm-specific options: flag dest -> algorithms that accept it.
@@ -39,15 +35,6 @@ _ALGO_OPTIONS: dict[str, tuple[str, ...]] = {
     "centre": ("BBBC",), "noise": ("BBBC",),
     "elitist": ("PSO", "DE", "BBBC"),
 }
-_OUTPUTS = ("design.json", "cutlist.csv", "build_sheet.csv", "drawing.svg", "design.png",
-            "log.csv", "design.html")
-#: The order in which finished files replace the old ones: the design file last, so a
-#: design.json is never newer than the files made from it.
-_PUBLISH_ORDER = (*_OUTPUTS[1:], _OUTPUTS[0])
-#: The staging folder beside --out: ``.<out name>.<random>.partial``, holding ``.lock``.
-_STAGE_SUFFIX, _STAGE_LOCK = ".partial", ".lock"
-#: Seconds after which a staging folder without a lock file counts as left behind.
-_STAGE_GRACE = 3600.0
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -56,21 +43,24 @@ def register(sub: argparse._SubParsersAction) -> None:
         "optimize", help="design a robot for a task (writes design.json, cutlist.csv, "
         "build_sheet.csv, drawing.svg, design.png, log.csv)",
         description="Optimise a robot design for TASK (a task file or paper:1|2|3). With no "
-        "options: the paper's GA (α = 0.5, dynamic mutation, μ+λ Rank Partitioning) at the "
-        "paper's budget N = 500, G = 500 (about 10–20 s). Lengths in cm, angles in degrees.",
+        "options: the package's search (independent runs on every core, each searching the "
+        "link lengths with the paper's GA and refining its best design; see the docs' page "
+        "'The search'), one to four times as long as one paper GA run on two cores. "
+        "--algorithm or --setting runs one paper algorithm instead, exactly as in the "
+        "paper's study. Lengths in cm, angles in degrees.",
     )
     p.add_argument("task", metavar="TASK", help="task file (.yaml/.json) or paper:1|2|3")
-    p.add_argument("--algorithm", "-a", type=str.upper, default="GA",
+    p.add_argument("--algorithm", "-a", type=str.upper, default=None,
                    choices=tuple(ALGORITHMS), metavar="{" + ",".join(ALGORITHMS).lower() + "}",
-                   help="algorithm (default ga)")
+                   help="run this paper algorithm once instead of the search")
     p.add_argument("--setting", type=int, metavar="ID",
                    help="use setting ID of the paper's study (1-58, see `pymoo-sgr study`) or "
                    "59 (BBBC with the original code's big bang); overrides --algorithm and "
                    "its parameters")
-    p.add_argument("--pop", type=bounded_int("pop_size"), default=500, metavar="N",
-                   help="population size (default 500)")
-    p.add_argument("--gen", type=bounded_int("n_gen"), default=500, metavar="G",
-                   help="generations (default 500)")
+    p.add_argument("--pop", type=bounded_int("pop_size"), default=None, metavar="N",
+                   help="population size of a paper algorithm (default 500)")
+    p.add_argument("--gen", type=bounded_int("n_gen"), default=None, metavar="G",
+                   help="generations of a paper algorithm (default 500)")
     p.add_argument("--seed", type=non_negative_int, default=1,
                    help="random seed, an integer >= 0 (default 1)")
     p.add_argument("--out", type=Path, metavar="DIR",
@@ -78,20 +68,28 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--overwrite", action="store_true",
                    help="replace the results already in --out")
     p.add_argument("--threads", type=positive_int_or_auto, default="auto", metavar="K",
-                   help="numba threads for the evaluation: an integer or 'auto' (one per "
-                   "core, the default); results do not depend on it")
+                   help="numba threads for a paper algorithm's evaluation: an integer or "
+                   "'auto' (one per core, the default); results do not depend on it")
     p.add_argument("--display", choices=DISPLAYS, default="auto",
-                   help="what to show while running: 'progress' (pymoo's progress bar), "
-                   "'lines' (the best design every G/10 generations), 'table' (pymoo's "
-                   "table, every generation) or 'none'; 'auto' (the default) is progress "
-                   "on a terminal, else lines")
+                   help="what to show while running a paper algorithm: 'progress' (pymoo's "
+                   "progress bar), 'lines' (the best design every G/10 generations), 'table' "
+                   "(pymoo's table, every generation) or 'none'; 'auto' (the default) is "
+                   "progress on a terminal, else lines. The search prints a line per tenth "
+                   "of its work (on stdout with 'table'; nothing with 'none')")
     p.add_argument("--html", action="store_true",
                    help="also write design.html, an interactive 3D view (needs plotly; "
                    "plotly.js is embedded, so the file, about 5 MB, works offline)")
     p.add_argument("--no-plot", action="store_true", help="do not draw design.png")
     p.add_argument("--travel", action="store_true",
                    help="add a sixth objective TRAVEL (cm): the visiting plan's total retract "
-                   "+ grow length, ranked after LEN (off by default: the paper's five)")
+                   "+ grow length, ranked after LEN (off by default: the paper's five; with "
+                   "a paper algorithm)")
+    g = p.add_argument_group("the search (the default)")
+    g.add_argument("--budget", choices=tuple(BUDGETS), default="default",
+                   help="the search's fixed amount of work: default, or tiny (a quick trial)")
+    g.add_argument("--workers", type=positive_int_or_auto, default="auto", metavar="K",
+                   help="processes for the search's runs: an integer or 'auto' (one per "
+                   "core, the default); the design does not depend on it")
     g = p.add_argument_group("GA")
     g.add_argument("--alpha", type=float,
                    help=f"BLX-α, in {range_text('alpha')} (default 0.5)")
@@ -128,6 +126,9 @@ def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
 
     parser: argparse.ArgumentParser = args._parser
     given = {k: getattr(args, k) for k in _ALGO_OPTIONS if getattr(args, k) is not None}
+    if args.setting is None and args.algorithm is None:
+        return _search_mode(args, given)
+    _paper_mode(args)
     if args.setting is not None:
         settings = known_settings()
         if args.setting not in settings:
@@ -160,6 +161,33 @@ def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
                        "given": sorted(given)}
 
 
+def _search_mode(args: argparse.Namespace, given: dict[str, Any]) -> tuple[None, dict[str, Any]]:
+    """(None, provenance) for the search; options of the paper algorithms are usage errors."""
+    from pymoo_sgr.search import SEARCH_NAME
+
+    wrong = [f"--{k.replace('_', '-')}" for k in given]
+    wrong += [f"--{k}" for k in ("pop", "gen") if getattr(args, k) is not None]
+    wrong += ["--threads"] if args.threads != "auto" else []
+    wrong += ["--travel"] if args.travel else []
+    if wrong:
+        args._parser.error(", ".join(wrong) + (" apply" if len(wrong) > 1 else " applies")
+                           + " to a paper algorithm (--algorithm or --setting); the search's "
+                           "work is set by --budget")
+    return None, {"algorithm": SEARCH_NAME}
+
+
+def _paper_mode(args: argparse.Namespace) -> None:
+    """Defaults of a paper algorithm run; the search's options are usage errors."""
+    wrong = [f"--{k}" for k, default in (("budget", "default"), ("workers", "auto"))
+             if getattr(args, k) != default]
+    if wrong:
+        args._parser.error(", ".join(wrong) + (" apply" if len(wrong) > 1 else " applies")
+                           + " to the search only, not with --algorithm or --setting")
+    args.algorithm = args.algorithm or "GA"
+    args.pop = 500 if args.pop is None else args.pop
+    args.gen = 500 if args.gen is None else args.gen
+
+
 #: Constructor arguments that are objects or the budget, not settings to record.
 _NOT_SETTINGS = {"self", "pop_size", "sampling", "selection", "crossover", "mutation",
                  "survival", "output", "eliminate_duplicates", "n_offsprings", "kwargs"}
@@ -187,92 +215,10 @@ def _check_out(args: argparse.Namespace) -> None:
         return
     if out.exists() and not out.is_dir():
         args._parser.error(f"--out {out}: exists and is not a folder")
-    taken = [n for n in _OUTPUTS if (out / n).exists()]
+    taken = [n for n in OUTPUTS if (out / n).exists()]
     if taken and not args.overwrite:
         args._parser.error(f"--out {out}: already holds {', '.join(taken)}; "
                            "choose another folder or pass --overwrite")
-
-
-def _claim_default_dir(task_name: str, algorithm: str, seed: int) -> Path:
-    """A new folder designs/<task>-<alg>-seed<S>[-k], created here (so that two runs never
-    share one)."""
-    base = Path("designs") / f"{slug(task_name, lower=True)}-{algorithm.lower()}-seed{seed}"
-    base.parent.mkdir(parents=True, exist_ok=True)
-    out, k = base, 1
-    while True:
-        try:
-            out.mkdir()
-            return out
-        except FileExistsError:
-            k += 1
-            out = base.with_name(f"{base.name}-{k}")
-
-
-def _publish(stage: Path, out: Path) -> list[Path]:
-    """Move the finished files from ``stage`` into ``out``, each by one rename over the old
-    one (so there is never a moment without a design), the design file last; then remove
-    earlier results of ours (``_OUTPUTS``) that this run did not make, so no stale picture
-    or log stays behind."""
-    out.mkdir(parents=True, exist_ok=True)
-    written = []
-    for name in _PUBLISH_ORDER:
-        if (stage / name).exists():
-            os.replace(stage / name, out / name)
-            written.append(out / name)
-    for name in _OUTPUTS:
-        if out / name not in written:
-            (out / name).unlink(missing_ok=True)
-    return sorted(written, key=lambda p: _OUTPUTS.index(p.name))
-
-
-def _lock(path: Path) -> IO[str] | None:
-    """``path`` opened and locked (flock, exclusive, non-blocking); None if it is locked
-    by a live process. The lock goes with the process, however it ends."""
-    try:
-        import fcntl
-    except ImportError:  # pragma: no cover - Windows: no stale-folder detection
-        return open(path, "a")
-    fh = open(path, "a")  # held for the process's lifetime
-    try:
-        fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except BlockingIOError:
-        fh.close()
-        return None
-    return fh
-
-
-def _remove_stale_stages(out: Path) -> None:
-    """Remove staging folders of earlier runs for ``out`` that were killed (SIGKILL, a
-    power cut): their lock is free. A live run's folder is left alone."""
-    pattern = f".{glob.escape(out.name)}.*{_STAGE_SUFFIX}"
-    for folder in out.parent.glob(pattern):
-        if not folder.is_dir() or folder.is_symlink():
-            continue
-        lock_file = folder / _STAGE_LOCK
-        if lock_file.exists():
-            fh = _lock(lock_file)
-            if fh is None:
-                continue  # in use
-            fh.close()
-        elif time.time() - folder.stat().st_mtime < _STAGE_GRACE:
-            continue  # being set up right now
-        shutil.rmtree(folder, ignore_errors=True)
-
-
-@contextlib.contextmanager
-def _staging(out: Path) -> Iterator[Path]:
-    """A hidden staging folder beside ``out``, locked while this run lives and removed
-    when it ends (also on Ctrl-C or SIGTERM); one left by a killed run is removed by the
-    next run for the same ``out``."""
-    _remove_stale_stages(out)
-    stage = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=_STAGE_SUFFIX, dir=out.parent))
-    fh = _lock(stage / _STAGE_LOCK)
-    try:
-        yield stage
-    finally:
-        shutil.rmtree(stage, ignore_errors=True)
-        if fh is not None:
-            fh.close()
 
 
 def run(args: argparse.Namespace) -> int:
@@ -292,30 +238,41 @@ def run(args: argparse.Namespace) -> int:
     _check_out(args)
     task = resolve_task(args.task)
     algorithm, info = _algorithm(args)
-    problem = SGRProblem(task, threads=args.threads, travel=args.travel)
-    if args.pop * problem.n_var > limit("pop_genes"):
-        args._parser.error(f"--pop {args.pop}: a population of {args.pop} × {problem.n_var} "
-                           f"genes is more than {limit('pop_genes')} "
-                           f"({limit_hint('pop_genes')})")
+    if algorithm is None:  # the search: its own problems, one thread each, in its workers
+        problem = SGRProblem(task)
+    else:
+        problem = SGRProblem(task, threads=args.threads, travel=args.travel)
+        if args.pop * problem.n_var > limit("pop_genes"):
+            args._parser.error(f"--pop {args.pop}: a population of {args.pop} × "
+                               f"{problem.n_var} genes is more than {limit('pop_genes')} "
+                               f"({limit_hint('pop_genes')})")
     _say_if_compiling(problem.threads)
     claimed = args.out is None
-    out = args.out or _claim_default_dir(task.name, info["algorithm"], args.seed)
+    out = args.out or claim_default_dir(task.name, info["algorithm"], args.seed)
     out.parent.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
+    argv = getattr(args, "argv", None)
+    command = "pymoo-sgr " + shlex.join(argv) if argv else None
     try:
-        with _staging(out) as stage:
-            log = ConvergenceCallback(stage / "log.csv", fmt="csv")
-            t0 = time.perf_counter()
-            res = minimize(problem, algorithm, ("n_gen", args.gen), seed=args.seed,
-                           callback=log, **minimize_options(args.display, algorithm, args.gen))
-            wall = time.perf_counter() - t0
-            argv = getattr(args, "argv", None)
-            design = replace(problem.decode(res.X), meta={
-                **info, "task_spec": str(args.task), "pop_size": args.pop, "n_gen": args.gen,
-                "seed": args.seed, "n_eval": int(res.algorithm.evaluator.n_eval),
-                "wall_time_s": round(wall, 3), "versions": versions(),
-                "command": "pymoo-sgr " + shlex.join(argv) if argv else None,
-            })
+        with staging(out) as stage:
+            if algorithm is None:
+                design, wall, done = _search(args, task, stage / "log.csv")
+                design = replace(design, meta={**design.meta, "task_spec": str(args.task),
+                                               "versions": versions(), "command": command})
+            else:
+                log = ConvergenceCallback(stage / "log.csv", fmt="csv")
+                t0 = time.perf_counter()
+                res = minimize(problem, algorithm, ("n_gen", args.gen), seed=args.seed,
+                               callback=log,
+                               **minimize_options(args.display, algorithm, args.gen))
+                wall = time.perf_counter() - t0
+                design = replace(problem.decode(res.X), meta={
+                    **info, "task_spec": str(args.task), "pop_size": args.pop,
+                    "n_gen": args.gen, "seed": args.seed,
+                    "n_eval": int(res.algorithm.evaluator.n_eval),
+                    "wall_time_s": round(wall, 3), "versions": versions(), "command": command,
+                })
+                done = f"{args.gen} generations of {args.pop}, {info['algorithm']}"
             summary, plan = design.summary(), design.visiting_plan()  # before publishing
             save_design(design, stage / "design.json")
             write_cutlist(design, stage / "cutlist.csv")
@@ -327,19 +284,34 @@ def run(args: argparse.Namespace) -> int:
                 from pymoo_sgr.plot import design_html
 
                 design_html(design, stage / "design.html")
-            written = _publish(stage, out)
+            written = publish(stage, out)
     finally:
         if claimed and not written:
             shutil.rmtree(out, ignore_errors=True)  # the folder this run made, still empty
     print(summary)
     print(plan)
-    print(f"({args.gen} generations of {args.pop}, {info['algorithm']}, seed {args.seed}, "
-          f"{wall:.1f} s)")
+    print(f"({done}, seed {args.seed}, {wall:.1f} s)")
     print(escape("wrote " + ", ".join(str(p) for p in written)))
     if not design.feasible:
         print("pymoo-sgr optimize: warning: the design is INFEASIBLE (do not build it as is): "
               + "; ".join(design.violations), file=sys.stderr)
     return 0
+
+
+def _search(args: argparse.Namespace, task: Any, log_path: Path) -> tuple[Any, float, str]:
+    """Run the search; (design with provenance, wall time, what was done in words)."""
+    from pymoo_sgr.search import ProgressPrinter, design_robot, write_log
+
+    progress = (None if args.display == "none" else
+                ProgressPrinter(stream=sys.stdout) if args.display == "table" else
+                ProgressPrinter())
+    result = design_robot(task, seed=args.seed, workers=args.workers, budget=args.budget,
+                          progress=progress)
+    write_log(result.log, log_path)
+    p = result.provenance
+    done = (f"the search: {len(p['runs'])} runs on {p['workers']} worker"
+            f"{'s' if p['workers'] != 1 else ''}, best run {p['best_run']}")
+    return result.design, p["wall_time_s"], done
 
 
 def _say_if_compiling(threads: int) -> None:
