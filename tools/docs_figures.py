@@ -1,10 +1,12 @@
 """The pictures of the documentation, drawn by the package when the docs build (a MkDocs
 hook: ``hooks:`` in mkdocs.yml), so they always show what the code draws now.
 
-From a stored run of ``pymoo-sgr optimize paper:1`` (``docs/data/paper-task-1/``: its
-design file and convergence log) and the paper's tasks: the design, its drawing, the
+From a stored run of ``pymoo-sgr optimize paper:1 -a ga`` (``docs/data/paper-task-1/``:
+its design file and convergence log) and the paper's tasks: the design, its drawing, the
 convergence, the three tasks, and the concepts page's figure. ``python
-tools/docs_figures.py`` also writes the README's picture (``docs/images/task1_design.png``).
+tools/docs_figures.py`` also writes the README's picture (``docs/images/task1_design.png``)
+from a stored run of the default, ``pymoo-sgr optimize paper:1`` (the search:
+``docs/data/paper-task-1-search/``).
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from matplotlib.figure import Figure  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 RUN = ROOT / "docs" / "data" / "paper-task-1"
+SEARCH_RUN = ROOT / "docs" / "data" / "paper-task-1-search"
 
 
 def _png(fig: Figure, dpi: int = 100) -> bytes:
@@ -31,11 +34,11 @@ def _png(fig: Figure, dpi: int = 100) -> bytes:
     return buf.getvalue()
 
 
-def design_png() -> bytes:
+def design_png(run: Path = RUN) -> bytes:
     from pymoo_sgr import load_design
     from pymoo_sgr.plot import plot_design
 
-    return _png(plot_design(load_design(RUN / "design.json")), dpi=90)
+    return _png(plot_design(load_design(run / "design.json"), visit_order=True), dpi=90)
 
 
 def drawing_svg() -> bytes:
@@ -142,5 +145,5 @@ def on_files(files, config):  # MkDocs hook: add the drawn figures to the site
 
 if __name__ == "__main__":
     out = ROOT / "docs" / "images" / "task1_design.png"
-    out.write_bytes(design_png())
+    out.write_bytes(design_png(SEARCH_RUN))
     print(f"wrote {out}", file=sys.stderr)
