@@ -29,6 +29,7 @@ nav:
   - Study: study.md
   - Replication: replication.md
   - Command line: cli.md
+  - How the package is built: architecture.md
   - API reference: api.md
 # the pictures are drawn by the package when the site builds (tools/docs_figures.py)
 hooks:
