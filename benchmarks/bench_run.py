@@ -1,4 +1,5 @@
-"""One paper-scale run per algorithm and task (SPEC §10), against a zero-cost problem.
+"""One paper-scale run per algorithm and task (N = G = 500, as in the paper's study), against
+a zero-cost problem.
 
     python benchmarks/bench_run.py [--algorithms GA PSO DE BBBC] [--tasks 1 2 3]
         [--pop 500] [--gen 500] [--seed 1] [--threads 1] [--repeat 3]

@@ -15,7 +15,7 @@ import numpy as np
 
 from ._jit import kernel
 from .errors import SGRError
-from .task.model import Task, approach_direction, in_closed_cylinder
+from .task.model import Task, approach_direction
 from .validation import Problems
 
 #: Column layout of the obstacle array used by the kernels.
@@ -137,13 +137,6 @@ def orientation_from_direction(direction: Sequence[float]) -> tuple[float, float
     if rx <= -180.0:
         rx += 360.0  # (−180, 180]
     return (0.0 if rx == 0.0 else rx, 0.0 if ry == 0.0 else ry)  # no −0.0
-
-
-def point_in_cylinder(p: np.ndarray, cyl: np.ndarray) -> bool:
-    """True if point p lies in the closed cylinder row ``cyl`` (the task model's rule,
-    :func:`~pymoo_sgr.task.model.in_closed_cylinder`, which the task validation uses)."""
-    return in_closed_cylinder(p, cyl[CYL_X], cyl[CYL_Y], cyl[CYL_ZTOP], cyl[CYL_ZBOT],
-                              cyl[CYL_R])
 
 
 def first_contact(a: np.ndarray, b: np.ndarray, cyl: np.ndarray) -> float:

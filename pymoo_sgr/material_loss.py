@@ -38,13 +38,18 @@ import numpy as np
 from numba import njit
 
 from ._jit import kernel
+from .errors import SGRError
 from .kinematics import forward_kinematics, rotation_xy, sincos_deg, sincos_deg_array
 
 __all__ = [
-    "body_radius_problem", "bend_length", "built_nodes", "effective_length", "effective_lengths",
-    "effective_lengths_row", "largest_body_radius", "material_length", "material_lengths",
-    "unbend_length",
+    "MaterialLossError", "body_radius_problem", "bend_length", "built_nodes",
+    "effective_length", "effective_lengths", "effective_lengths_row", "largest_body_radius",
+    "material_length", "material_lengths", "unbend_length",
 ]
+
+
+class MaterialLossError(SGRError, ValueError):
+    """Bad input to the material-loss model (the message names it)."""
 
 
 def _bend(s, c, w, r):
@@ -109,11 +114,11 @@ def _lengths(angles: np.ndarray, lengths: np.ndarray, radius: float,
     angles = np.asarray(angles, dtype=np.float64)
     lengths = np.asarray(lengths, dtype=np.float64)
     if angles.shape[-1:] != (2,):
-        raise ValueError(f"angles: expected shape (..., 2) (θx, θy in degrees), "
+        raise MaterialLossError(f"angles: expected shape (..., 2) (θx, θy in degrees), "
                          f"got {angles.shape}")
     radius = float(radius)
     if not (math.isfinite(radius) and radius >= 0.0):
-        raise ValueError(f"radius: expected a finite number >= 0 (cm), got {radius!r}")
+        raise MaterialLossError(f"radius: expected a finite number >= 0 (cm), got {radius!r}")
     shape = np.broadcast_shapes(angles.shape[:-1], lengths.shape)
     if radius == 0.0:
         return np.array(np.broadcast_to(lengths, shape))
@@ -179,14 +184,14 @@ def built_nodes(angles: np.ndarray, material: np.ndarray, radius: float,
     angles = np.asarray(angles, dtype=np.float64)
     material = np.asarray(material, dtype=np.float64)
     if angles.shape[-1:] != (2,) or angles.ndim < 2:
-        raise ValueError(f"angles: expected shape (..., n, 2), got {angles.shape}")
+        raise MaterialLossError(f"angles: expected shape (..., n, 2), got {angles.shape}")
     shape = np.broadcast_shapes(angles.shape[:-1], material.shape)
     n = shape[-1]
     a = np.broadcast_to(angles, (*shape, 2)).reshape(-1, n, 2)
     w = np.ascontiguousarray(np.broadcast_to(material, shape).reshape(-1, n))
     radius = float(radius)
     if not (math.isfinite(radius) and radius >= 0.0):
-        raise ValueError(f"radius: expected a finite number >= 0 (cm), got {radius!r}")
+        raise MaterialLossError(f"radius: expected a finite number >= 0 (cm), got {radius!r}")
     out = np.empty((w.shape[0], n + 1, 3))
     _built_nodes(np.ascontiguousarray(a[..., 0]), np.ascontiguousarray(a[..., 1]), w,
                  radius, np.ascontiguousarray(home_position, dtype=np.float64),

@@ -16,7 +16,7 @@ from typing import Any
 from pymoo_sgr.errors import SGRError
 from pymoo_sgr.validation import Problems, is_real, show
 
-__all__ = ["RANGES", "AlgorithmSettingsError", "check_options", "range_text"]
+__all__ = ["RANGES", "AlgorithmSettingsError", "check_choice", "check_options", "range_text"]
 
 
 class AlgorithmSettingsError(SGRError, ValueError):
@@ -31,11 +31,20 @@ RANGES: dict[str, tuple[float, float, bool]] = {
     "R": (0.0, 1e12, False), "sweep_step": (0.01, 90.0, False), "round_decimals": (0, 15, False),
     "alpha": (0.0, 10.0, False), "w": (0.0, 10.0, False), "c1": (0.0, 10.0, False),
     "c2": (0.0, 10.0, False), "F": (0.0, 2.0, True), "CR": (0.0, 1.0, False),
-    "max_velocity_rate": (0.0, 10.0, True),
+    "max_velocity_rate": (0.0, 10.0, True), "K": (0.0, 2.0, False),
     "prob_mut": (0.0, 1.0, False),  # when a number ("dynamic" and schedules: the operator)
 }
 #: The options that must be True or False.
 FLAGS = ("elitist", "adaptive")
+
+
+def check_choice(name: str, value: Any, choices: Any) -> str:
+    """``value`` if it is one of the strings ``choices``; else an AlgorithmSettingsError
+    naming the option, e.g. ``centre: expected one of 'best', 'mass', got 'x'``."""
+    if isinstance(value, str) and value in tuple(choices):
+        return value
+    raise AlgorithmSettingsError(f"{name}: expected one of "
+                                 f"{', '.join(repr(c) for c in choices)}, got {show(value)}")
 
 
 def range_text(name: str) -> str:
@@ -56,6 +65,9 @@ def check_options(**options: Any) -> None:
     for name, v in options.items():
         if name == "pop_size":
             p.integer(name, v, 1, "pop_size")
+        elif name == "n_offsprings":
+            if v is not None:
+                p.integer(name, v, 1, "pop_size")
         elif name in FLAGS:
             p.boolean(name, v)
         elif name == "prob_mut" and not (isinstance(v, bool) or is_real(v)):

@@ -9,8 +9,9 @@ Problems raise :class:`InputError` (one line, no file name: callers add theirs).
 
 YAML is read as YAML 1.2 reads numbers: ``1e-5`` is a float; ``1:30`` (a YAML 1.1
 sexagesimal 90), ``0o17``/``017``, ``0x1f`` and ``1_000`` are not numbers (they stay
-strings, which validation then reports); ``2024-01-01`` stays a string too. Duplicate keys
-are an error.
+strings, which validation then reports); ``2024-01-01`` stays a string too; only
+``true``/``false`` are booleans (``yes``, ``no``, ``on`` and ``off``, YAML 1.1's, stay
+strings). Duplicate keys are an error.
 """
 
 from __future__ import annotations
@@ -152,12 +153,16 @@ YAML_FLOAT = re.compile(r"""^(?:[-+]?(?:[0-9]+\.[0-9]*|\.[0-9]+)(?:[eE][-+]?[0-9
                         |[-+]?[0-9]+[eE][-+]?[0-9]+
                         |[-+]?\.(?:inf|Inf|INF)
                         |\.(?:nan|NaN|NAN))$""", re.VERBOSE)
+#: YAML 1.2's booleans: ``yes``, ``no``, ``on`` and ``off`` (YAML 1.1 booleans) stay strings.
+YAML_BOOL = re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$")
 _INT_TAG, _FLOAT_TAG = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
-_DROPPED_TAGS = (_INT_TAG, _FLOAT_TAG, "tag:yaml.org,2002:timestamp")
+_BOOL_TAG = "tag:yaml.org,2002:bool"
+_DROPPED_TAGS = (_INT_TAG, _FLOAT_TAG, _BOOL_TAG, "tag:yaml.org,2002:timestamp")
 
 
 class YamlLoader(yaml.SafeLoader):
-    """SafeLoader with YAML 1.2 numbers, no duplicate keys and bounded aliases / depth."""
+    """SafeLoader with YAML 1.2 numbers and booleans, no duplicate keys and bounded
+    aliases / depth."""
 
     yaml_implicit_resolvers = {
         first: [(tag, rx) for tag, rx in resolvers if tag not in _DROPPED_TAGS]
@@ -230,6 +235,7 @@ class YamlLoader(yaml.SafeLoader):
         return super().construct_yaml_float(node)
 
 
+YamlLoader.add_implicit_resolver(_BOOL_TAG, YAML_BOOL, list("tTfF"))
 YamlLoader.add_implicit_resolver(_INT_TAG, YAML_INT, list("-+0123456789"))
 YamlLoader.add_implicit_resolver(_FLOAT_TAG, YAML_FLOAT, list("-+0123456789."))
 YamlLoader.add_constructor(_INT_TAG, YamlLoader.construct_yaml_int)

@@ -132,11 +132,13 @@ def _checks() -> Problems:
     return Problems(lambda probs: ToleranceError(probs[0]), first=True)
 
 
-def _non_negative(v: Any, name: str) -> float:
+def _non_negative(v: Any, name: str, magnitude: str | None = None) -> float:
+    """A finite number >= 0 (within the package's limit ``magnitude``, "length": cm or
+    "angle": degrees, when given), or one ToleranceError naming ``name``."""
     p = _checks()
     if not is_real(v):
         p.add(name, f"expected a number, got {type(v).__name__} {show(v)}")
-    got = p.number(name, v, what="a finite number >= 0")
+    got = p.number(name, v, what="a finite number >= 0", magnitude=magnitude)
     if got is not None and got < 0:
         p.add(name, f"expected a finite number >= 0, got {show(v)}")
     return got  # type: ignore[return-value]
@@ -237,8 +239,8 @@ def tolerance(design: Design, samples: int = DEFAULT_SAMPLES,
         raise ToleranceError(f"design: expected a pymoo_sgr Design, got "
                              f"{type(design).__name__}")
     samples = _integer(samples, "samples", 1, "samples")
-    sigma_length = _non_negative(sigma_length, "sigma_length")
-    sigma_angle = _non_negative(sigma_angle, "sigma_angle")
+    sigma_length = _non_negative(sigma_length, "sigma_length", "length")
+    sigma_angle = _non_negative(sigma_angle, "sigma_angle", "angle")
     tau = _non_negative(tau, "tau")
     seed = _integer(seed, "seed", 0)
     task = design.task

@@ -12,7 +12,12 @@ from pymoo_sgr import SGRProblem, paper_task
 from pymoo_sgr.algorithms import BBBC, DE, DE_VARIANTS, PSO, de_mutant, paper_settings
 from pymoo_sgr.algorithms.bbbc import rescaled_noise
 from pymoo_sgr.algorithms.de import distinct_partners
-from pymoo_sgr.survival import rank_partitioning, rank_partitioning_better, static_penalty
+from pymoo_sgr.survival import (
+    RankPartitioning,
+    rank_partitioning,
+    rank_partitioning_better,
+    static_penalty,
+)
 
 SETTINGS = paper_settings()
 
@@ -259,3 +264,46 @@ def test_penalty_modes_with_every_algorithm(cls, mode):
 def test_pso_rejects_bad_coefficients(kw):
     with pytest.raises(ValueError, match=next(iter(kw))):
         PSO(pop_size=10, **kw)
+
+
+@pytest.mark.parametrize("make, name", [
+    (lambda: DE(variant="current-to-rand/1", K=float("nan")), "K"),
+    (lambda: DE(variant="current-to-rand/1", K=1e308), "K"),
+    (lambda: DE(variant="current-to-rand/1", K=True), "K"),
+    (lambda: DE(K="1"), "K"),
+    (lambda: DE(variant="foo"), "variant"),
+    (lambda: DE(pop_size=2, variant="rand/2"), "pop_size"),
+    (lambda: BBBC(centre="x"), "centre"),
+    (lambda: BBBC(noise=None), "noise"),
+    (lambda: PSO(initial_velocity="fast"), "initial_velocity"),
+    (lambda: PSO(survival=RankPartitioning()), "survival"),
+])
+def test_bad_algorithm_options_are_one_error_naming_the_option(make, name):
+    """A package error (SGRError and ValueError) whose message starts with the option."""
+    from pymoo_sgr.errors import SGRError
+
+    with pytest.raises(SGRError) as info:
+        make()
+    assert isinstance(info.value, ValueError) and str(info.value).startswith(f"{name}: ")
+
+
+@pytest.mark.parametrize("n_offsprings", [0, -3, 2.5, "10"])
+def test_ga_refuses_a_bad_number_of_offspring(n_offsprings):
+    from pymoo_sgr import GA
+    from pymoo_sgr.errors import SGRError
+
+    with pytest.raises(SGRError, match="n_offsprings"):
+        GA(pop_size=10, n_offsprings=n_offsprings)
+
+
+def test_an_elitist_pso_chooses_its_swarm_with_the_given_survival(task2):
+    """The (μ+λ) survival of an elitist PSO is the one it is given (not a copy of it)."""
+    calls = []
+
+    class Counting(RankPartitioning):
+        def _do(self, problem, pop, *args, **kwargs):
+            calls.append(len(pop))
+            return super()._do(problem, pop, *args, **kwargs)
+
+    run(task2, PSO(pop_size=12, elitist=True, survival=Counting()), n_gen=4)
+    assert calls == [24, 24, 24]  # generations 2..4: old and moved particles together

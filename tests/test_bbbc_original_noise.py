@@ -45,7 +45,7 @@ def test_original_noise_in_a_run_and_its_errors():
     np.testing.assert_array_equal(res.X, other.X)  # a fixed seed repeats the run
     assert not np.array_equal(res.pop.get("X"), textbook.pop.get("X"))
     assert np.abs(res.pop.get("X")).max() > 45.0  # the last big bang left the joint bounds
-    with pytest.raises(ValueError, match="noise must be one of"):
+    with pytest.raises(ValueError, match="noise: expected one of"):
         BBBC(noise="wide")
     with pytest.raises(ValueError, match="needs an SGRProblem"):
         minimize(get_problem("sphere", n_var=3), BBBC(pop_size=10, noise="original"),

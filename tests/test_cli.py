@@ -210,7 +210,7 @@ def test_console_script_entry_point():
 
 @pytest.mark.parametrize(("argv", "message"), [
     (["--seed", "-1"], "expected an integer >= 0"),
-    (["--setting", "45", "--pop", "2"], "--setting 45 (DE best/1 F=1.00): best/1 needs"),
+    (["--setting", "45", "--pop", "2"], "--setting 45 (DE best/1 F=1.00): pop_size: best/1 needs"),
     (["-a", "pso", "--w", "-3"], "PSO: w"),
     (["-a", "pso", "--c1", "nan"], "PSO: c1"),
 ])

@@ -107,3 +107,36 @@ def test_no_import_cycles():
 def test_the_cycle_finder_finds_cycles():
     assert _cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
     assert _cycles({"a": {"b"}, "b": set()}) == []
+
+
+#: The package's rooms, bottom to top (docs/architecture.md): a module may import its own
+#: room and the rooms below it, never one above.
+LAYERS: tuple[tuple[str, ...], ...] = (
+    ("errors", "limits", "validation", "readers", "options", "names", "versions", "_jit",
+     "_malloc", "_numba_cache"),
+    ("kinematics", "material_loss", "objectives", "ordering"),
+    ("task",),
+    ("geometry", "constraints", "phenotype", "evaluate", "plan"),
+    ("survival",),
+    ("design", "problem", "robustness"),
+    ("operators", "output", "callbacks"),
+    ("algorithms",),
+    ("search",),
+    ("export", "plot"),
+    ("study",),
+    ("cli", "_notebook"),
+)
+
+
+def _layer(module: str) -> int:
+    room = module.split(".")[1]
+    for k, rooms in enumerate(LAYERS):
+        if room in rooms:
+            return k
+    raise AssertionError(f"{module} is in no layer of LAYERS (add its room)")
+
+
+def test_every_import_goes_down_the_layers():
+    upward = sorted(f"{a} -> {b}" for a, bs in import_graph().items() for b in bs
+                    if _layer(b) > _layer(a))
+    assert upward == []

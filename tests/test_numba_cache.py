@@ -62,7 +62,7 @@ def test_the_guard_never_raises(tmp_path):
 def test_every_kernel_module_is_watched():
     """Every module compiled with numba is in the guard's list (else its edits would not
     reach the cached callers)."""
-    compiled = sorted(p.name for p in PACKAGE.glob("*.py")
+    compiled = sorted(p.relative_to(PACKAGE).as_posix() for p in PACKAGE.rglob("*.py")
                       if "@kernel" in p.read_text() or "@njit" in p.read_text())
     assert set(compiled) <= set(_numba_cache._KERNEL_MODULES)
 

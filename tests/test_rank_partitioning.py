@@ -319,7 +319,7 @@ def test_ranking_is_shared_by_survival_and_algorithm():
     # a third-party algorithm: the survival's ranking, else the paper's
     assert ranking_of(SimpleNamespace(survival=RankPartitioning(r))) is r
     assert ranking_of(SimpleNamespace()) is PAPER_RANKING
-    with pytest.raises(TypeError, match="not both"):
+    with pytest.raises(RankPartitioningError, match="not both"):
         RankPartitioning(r, penalty="static")
 
 

@@ -285,3 +285,12 @@ def test_cli_bad_design_file(tmp_path, capsys):
     code, _, err = _run(capsys, "tolerance", str(bad))
     assert code == 1 and "bad.json: not valid JSON" in err
     assert len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("kwargs, name", [({"sigma_length": 1e300}, "sigma_length"),
+                                          ({"sigma_angle": 1e9}, "sigma_angle")])
+def test_huge_sigmas_are_refused_not_turned_into_nonsense(kwargs, name):
+    """An error naming the option, not overflowing samples (a negative IK 'within τ')."""
+    d = _random_design(1, 0)
+    with pytest.raises(ToleranceError, match=f"^{name}: "):
+        tolerance(d, samples=5, **kwargs)

@@ -228,9 +228,9 @@ def test_brackets_inside_strings_do_not_count():
 @pytest.mark.parametrize(("text", "value"), [
     ("1:30", "1:30"), ("020", "020"), ("0x14", "0x14"), ("0o17", "0o17"), ("1_000", "1_000"),
     ("2024-01-01", "2024-01-01"), ("1e5", 1e5), ("-1.5E-3", -1.5e-3), (".5", 0.5),
-    ("20", 20), ("-0", 0), ("yes", True), ("null", None), (".inf", math.inf),
+    ("20", 20), ("-0", 0), ("yes", "yes"), ("true", True), ("null", None), (".inf", math.inf),
 ])
-def test_yaml_reads_numbers_as_yaml_1_2(text, value):
+def test_yaml_reads_numbers_and_booleans_as_yaml_1_2(text, value):
     assert parse_yaml(f"v: {text}\n")["v"] == value
 
 
@@ -273,3 +273,16 @@ def test_read_text_refuses_what_would_block_or_is_not_text(tmp_path):
         read_text(tmp_path / "b")
     with pytest.raises(InputError, match="No such file"):
         read_text(tmp_path / "none")
+
+
+@pytest.mark.parametrize("word", ["yes", "no", "on", "off", "Yes", "NO"])
+def test_yaml_1_1_booleans_stay_strings(word):
+    """Only true/false are booleans (YAML 1.2): `first_joint_fixed: yes` is an error, not
+    True, and a name `NO` is the string "NO"."""
+    from pymoo_sgr.readers import parse_yaml
+
+    assert parse_yaml(f"a: {word}\n") == {"a": word}
+    d = {"version": 1, "targets": [{"position": [10, 0, 100]}]}
+    text = yaml.safe_dump(d) + f"first_joint_fixed: {word}\nname: {word}\n"
+    with pytest.raises(TaskError, match=f"first_joint_fixed: expected true or false, got '{word}'"):
+        loads_task(text)

@@ -13,7 +13,7 @@ from pymoo.core.population import Population
 from pymoo.core.result import Result
 from pymoo.operators.sampling.rnd import FloatRandomSampling
 
-from pymoo_sgr.options import check_options
+from pymoo_sgr.options import AlgorithmSettingsError, check_options
 from pymoo_sgr.output import SGROutput
 from pymoo_sgr.survival.rank_partitioning import Ranking, RankPartitioning
 
@@ -24,9 +24,11 @@ def algorithm_ranking(ranking: Ranking | None, survival: Any) -> Ranking:
     own = getattr(survival, "ranking", None) if isinstance(survival, RankPartitioning) else None
     if ranking is not None:
         if not isinstance(ranking, Ranking):
-            raise TypeError(f"ranking must be a Ranking, got {type(ranking).__name__}")
+            raise AlgorithmSettingsError(f"ranking: expected a Ranking, got "
+                                         f"{type(ranking).__name__}")
         if own is not None and own is not ranking:
-            raise ValueError("the survival's ranking differs from `ranking`: give one of them")
+            raise AlgorithmSettingsError("ranking: the survival's ranking differs from "
+                                         "`ranking`: give one of them")
         return ranking
     return own if own is not None else Ranking()
 
@@ -101,9 +103,11 @@ class RankedAlgorithm(RankedMixin, Algorithm):
         self.survival = RankPartitioning(self.ranking) if survival is None else survival
         self.elitist = elitist
 
-    def _survive(self, pop: Population, n_survive: int | None = None) -> Population:
+    def _survive(self, pop: Population, n_survive: int | None = None, **kwargs: Any) -> Any:
+        """The survival's choice of ``pop`` (a Population, or indices with
+        ``return_indices=True``)."""
         return self.survival.do(self.problem, pop, n_survive=n_survive, algorithm=self,
-                                random_state=self.random_state)
+                                random_state=self.random_state, **kwargs)
 
     def _initialize_infill(self) -> Population:
         return self.initialization.do(

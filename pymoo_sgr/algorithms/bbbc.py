@@ -9,6 +9,7 @@ from numpy.typing import NDArray
 from pymoo.core.population import Population
 
 from pymoo_sgr.algorithms._base import RankedAlgorithm
+from pymoo_sgr.options import AlgorithmSettingsError, check_choice
 from pymoo_sgr.survival.rank_partitioning import Ranking
 
 CENTRES = ("best", "mass")
@@ -26,8 +27,7 @@ def rescaled_noise(
     """Standard normal noise min–max rescaled to [−1, 1] over the whole matrix (``"all"``,
     like MATLAB's ``rescale(randn(N, n), -1, 1)``), per variable (column) or per individual
     (row)."""
-    if rescale not in RESCALES:
-        raise ValueError(f"rescale must be one of {RESCALES}, got {rescale!r}")
+    check_choice("rescale", rescale, RESCALES)
     z = random_state.standard_normal(shape)
     axis = {"all": None, "variable": 0, "individual": 1}[rescale]
     lo, hi = z.min(axis=axis, keepdims=True), z.max(axis=axis, keepdims=True)
@@ -38,8 +38,9 @@ def rescaled_noise(
 def _length_genes(problem: Any) -> NDArray[np.bool_]:
     """Which genes of x are link lengths (the others are joint angles)."""
     if not hasattr(problem, "psi_from_x"):
-        raise ValueError("noise='original' needs an SGRProblem: it scatters the joint "
-                         "angles and the link lengths of a design differently")
+        raise AlgorithmSettingsError("noise: 'original' needs an SGRProblem: it scatters the "
+                                     "joint angles and the link lengths of a design "
+                                     "differently")
     is_length = np.zeros(problem.n_var, dtype=bool)
     # the last row of ψ holds the link lengths: map x's column numbers through ψ
     is_length[problem.psi_from_x(np.arange(problem.n_var, dtype=float))[-1].astype(int)] = True
@@ -103,13 +104,9 @@ class BBBC(RankedAlgorithm):
         **kwargs: Any,
     ) -> None:
         super().__init__(pop_size, sampling, survival, elitist, output, ranking, **kwargs)
-        if centre not in CENTRES:
-            raise ValueError(f"centre must be one of {CENTRES}, got {centre!r}")
-        if rescale not in RESCALES:
-            raise ValueError(f"rescale must be one of {RESCALES}, got {rescale!r}")
-        if noise not in NOISES:
-            raise ValueError(f"noise must be one of {NOISES}, got {noise!r}")
-        self.centre, self.rescale, self.noise = centre, rescale, noise
+        self.centre = check_choice("centre", centre, CENTRES)
+        self.rescale = check_choice("rescale", rescale, RESCALES)
+        self.noise = check_choice("noise", noise, NOISES)
 
     def _setup(self, problem: Any, **kwargs: Any) -> None:
         if self.noise == "original":

@@ -10,7 +10,7 @@ from numpy.typing import NDArray
 from pymoo.core.population import Population
 
 from pymoo_sgr.algorithms._base import RankedAlgorithm
-from pymoo_sgr.options import check_options
+from pymoo_sgr.options import AlgorithmSettingsError, check_choice, check_options
 from pymoo_sgr.survival.rank_partitioning import Ranking
 
 #: The paper's variants and how many distinct random partners r1, r2, ... each needs.
@@ -29,14 +29,16 @@ def normalize_variant(variant: str) -> str:
     v = str(variant).strip().lower()
     v = v.removeprefix("de/").removesuffix("/bin")
     if v not in DE_VARIANTS:
-        raise ValueError(f"unknown DE variant {variant!r}; use one of {tuple(DE_VARIANTS)}")
+        raise AlgorithmSettingsError(f"variant: unknown DE variant {variant!r}; use one of "
+                                     f"{tuple(DE_VARIANTS)}")
     return v
 
 
 def distinct_partners(n: int, k: int, random_state: np.random.Generator) -> NDArray[np.intp]:
     """(n, k) indices: row i holds k distinct individuals drawn uniformly, none equal to i."""
     if n < k + 1:
-        raise ValueError(f"need a population of at least {k + 1} for {k} partners, got {n}")
+        raise AlgorithmSettingsError(f"pop_size: need a population of at least {k + 1} for "
+                                     f"{k} partners, got {n}")
     keys = random_state.random((n, n))
     keys[np.arange(n), np.arange(n)] = np.inf
     return np.argsort(keys, axis=1)[:, :k]
@@ -109,13 +111,15 @@ class DE(RankedAlgorithm):
         **kwargs: Any,
     ) -> None:
         check_options(F=F, CR=CR)
+        if isinstance(K, str):
+            check_choice("K", K, ("random", "F"))
+        else:
+            check_options(K=K)
         super().__init__(pop_size, sampling, survival, elitist, output, ranking, **kwargs)
         self.variant = normalize_variant(variant)
-        if isinstance(K, str) and K not in ("random", "F"):
-            raise ValueError(f"K must be 'random', 'F' or a number, got {K!r}")
         if self.pop_size < DE_VARIANTS[self.variant] + 1:
-            raise ValueError(
-                f"{self.variant} needs pop_size >= {DE_VARIANTS[self.variant] + 1}"
+            raise AlgorithmSettingsError(
+                f"pop_size: {self.variant} needs pop_size >= {DE_VARIANTS[self.variant] + 1}"
             )
         self.F, self.CR, self.K = float(F), float(CR), K
 

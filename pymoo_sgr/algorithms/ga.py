@@ -55,7 +55,8 @@ class GA(RankedMixin, PymooGA):
         ranking: Ranking | None = None,
         **kwargs: Any,
     ) -> None:
-        check_options(pop_size=pop_size, alpha=alpha, prob_mut=prob_mut)
+        check_options(pop_size=pop_size, alpha=alpha, prob_mut=prob_mut,
+                      n_offsprings=n_offsprings)
         kwargs.setdefault("return_least_infeasible", True)
         termination = kwargs.pop("termination", None)
         ranking = algorithm_ranking(ranking, survival)

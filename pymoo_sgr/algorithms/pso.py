@@ -10,7 +10,7 @@ from pymoo.algorithms.soo.nonconvex.pso import pso_equation
 from pymoo.core.population import Population
 
 from pymoo_sgr.algorithms._base import RankedAlgorithm
-from pymoo_sgr.options import check_options
+from pymoo_sgr.options import AlgorithmSettingsError, check_choice, check_options
 from pymoo_sgr.survival.rank_partitioning import Ranking
 
 
@@ -37,8 +37,9 @@ class PSO(RankedAlgorithm):
     instead of ``FitnessSurvival``/``ImprovementReplacement``; uniform random sampling.
 
     ``elitist=False`` (the paper's): the moved swarm replaces the old. ``elitist=True``:
-    (μ+λ) Rank Partitioning survival of old and moved particles; each survivor keeps its
-    velocity and its particle's personal best.
+    (μ+λ) survival of old and moved particles (``survival``, by default Rank Partitioning
+    with the algorithm's ranking); each survivor keeps its velocity and its particle's
+    personal best. A survival has no role without ``elitist=True``: giving one is an error.
     """
 
     def __init__(
@@ -59,12 +60,13 @@ class PSO(RankedAlgorithm):
     ) -> None:
         check_options(w=w, c1=c1, c2=c2, max_velocity_rate=max_velocity_rate,
                       adaptive=adaptive)
+        if survival is not None and elitist is False:
+            raise AlgorithmSettingsError("survival: PSO uses a survival only with "
+                                         "elitist=True (the swarm then keeps the best of old "
+                                         "and moved particles)")
         super().__init__(pop_size, sampling, survival, elitist, output, ranking, **kwargs)
         self.w, self.c1, self.c2 = float(w), float(c1), float(c2)
-        if initial_velocity not in ("zero", "random"):
-            raise ValueError(
-                f"initial_velocity must be 'zero' or 'random', got {initial_velocity!r}"
-            )
+        check_choice("initial_velocity", initial_velocity, ("zero", "random"))
         self.adaptive = adaptive
         self.initial_velocity = initial_velocity
         self.max_velocity_rate = max_velocity_rate
@@ -79,15 +81,10 @@ class PSO(RankedAlgorithm):
         self._V0_max = 0.2 * span if rate is None else self.V_max
         self.f, self.strategy = None, None  # pymoo's adaptation state
 
-    def _rank_swarm(self, swarm: Population, n_survive: int | None = None) -> np.ndarray:
-        """Rank the (candidate) swarm: its survivors' indices, best first; sets ``rank``
-        and reports the generation's best to the ranking."""
-        order = self.ranking.order(self.problem, swarm)
-        rank = np.empty(len(swarm), dtype=int)
-        rank[order] = np.arange(len(swarm))
-        swarm.set("rank", rank)
-        self.ranking.observe(self.problem, swarm[order[0]], self.n_gen)
-        return order[:n_survive]
+    def _observe(self, swarm: Population) -> None:
+        """Report the moved swarm's best to the ranking (the adaptive penalty's window)."""
+        self.ranking.observe(self.problem, swarm[self.ranking.best(self.problem, swarm)],
+                             self.n_gen)
 
     def _initialize_advance(self, infills: Population | None = None, **kwargs: Any) -> None:
         n, n_var = len(infills), self.problem.n_var
@@ -96,7 +93,7 @@ class PSO(RankedAlgorithm):
         else:
             V = np.zeros((n, n_var))
         infills.set("V", V)
-        self._rank_swarm(infills)
+        self._observe(infills)
         self.particles = infills
         self.pop = Population.create(*infills)
 
@@ -113,12 +110,12 @@ class PSO(RankedAlgorithm):
         if infills is None:
             raise ValueError("PSO uses ask-and-tell: tell it the evaluated offspring")
         n = len(self.particles)
-        if self.elitist:
+        if self.elitist:  # the survival chooses the swarm (and reports its best)
             merged = Population.merge(self.particles, infills)
-            idx = self._rank_swarm(merged, n)
+            idx = np.asarray(self._survive(merged, n, return_indices=True))
             swarm, origin = merged[idx], idx % n
         else:
-            self._rank_swarm(infills)
+            self._observe(infills)
             swarm, origin = infills, np.arange(n)
         pbest = self.pop[origin]
         improved = self.ranking.better(self.problem, swarm, pbest)

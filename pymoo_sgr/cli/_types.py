@@ -6,7 +6,6 @@ import argparse
 import math
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 from pymoo_sgr.readers import is_regular_file_or_absent
 from pymoo_sgr.validation import limit, limit_hint
@@ -87,7 +86,7 @@ def probability_or_dynamic(text: str) -> float | str:
 
 def image_path(parser: argparse.ArgumentParser, path: Path, option: str) -> Path:
     """``path`` if its suffix is an image format and it is not a folder, FIFO or device
-    (else a usage error). Nothing is made yet: see :func:`save_figure`."""
+    (else a usage error). Nothing is made yet: see :func:`pymoo_sgr.plot.save.save_figure`."""
     if path.suffix.lower() not in IMAGE_SUFFIXES:
         parser.error(f"{option} {path}: unknown image format {path.suffix or '(no suffix)'!r}; "
                      f"use one of {', '.join(IMAGE_SUFFIXES)}")
@@ -96,15 +95,3 @@ def image_path(parser: argparse.ArgumentParser, path: Path, option: str) -> Path
     if not is_regular_file_or_absent(path):
         parser.error(f"{option} {path}: exists and is not a regular file")
     return path
-
-
-def save_figure(fig: Any, path: Path) -> Path:
-    """Save ``fig`` to ``path`` (its folder made if needed) and close it."""
-    import matplotlib.pyplot as plt
-
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120, bbox_inches="tight")
-    plt.close(fig)
-    return path
-
-

@@ -327,11 +327,7 @@ def _plot(design: Any, path: Path) -> Path:
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     from pymoo_sgr.plot import plot_design
+    from pymoo_sgr.plot.save import save_figure
 
-    fig = plot_design(design, visit_order=True)
-    fig.savefig(path, dpi=120, bbox_inches="tight")
-    plt.close(fig)
-    return path
+    return save_figure(plot_design(design, visit_order=True), path)

@@ -35,10 +35,11 @@ def run(args: argparse.Namespace) -> int:
 
     matplotlib.use("Agg")
 
-    from pymoo_sgr.cli._types import image_path, save_figure
+    from pymoo_sgr.cli._types import image_path
     from pymoo_sgr.export import load_design
     from pymoo_sgr.plot import plot_convergence, plot_design
     from pymoo_sgr.plot.convergence import read_log
+    from pymoo_sgr.plot.save import save_figure
 
     out = image_path(args._parser, args.out or args.design.with_suffix(".png"), "--out")
     log = None if args.log is None else read_log(args.log)  # every input read before drawing

@@ -97,9 +97,10 @@ def _plot(args: argparse.Namespace) -> int:
 
     matplotlib.use("Agg")
 
-    from pymoo_sgr.cli._types import image_path, save_figure
+    from pymoo_sgr.cli._types import image_path
     from pymoo_sgr.names import slug
     from pymoo_sgr.plot import plot_task
+    from pymoo_sgr.plot.save import save_figure
     from pymoo_sgr.task import resolve_task
 
     if args.out is not None:

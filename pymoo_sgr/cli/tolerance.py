@@ -48,6 +48,7 @@ def run(args: argparse.Namespace) -> int:
     from pymoo_sgr.cli._types import image_path
     from pymoo_sgr.export import load_design
     from pymoo_sgr.plot import plot_tolerance
+    from pymoo_sgr.plot.save import save_figure
     from pymoo_sgr.robustness import tolerance
 
     default = args.design.with_name(f"{args.design.stem}_tolerance.png")
@@ -56,7 +57,6 @@ def run(args: argparse.Namespace) -> int:
     result = tolerance(design, samples=args.samples, sigma_length=args.sigma_length,
                        sigma_angle=args.sigma_angle, tau=args.tau, seed=args.seed)
     print(result.summary())
-    fig = plot_tolerance(result)
-    fig.savefig(out, dpi=120)
+    save_figure(plot_tolerance(result), out, tight=False)
     print(f"wrote {out}")
     return 0

@@ -3,10 +3,11 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from pymoo_sgr.errors import SGRError
+from pymoo_sgr.validation import Problems, show
 
 
 class SearchError(SGRError, ValueError):
@@ -48,25 +49,25 @@ class SearchBudget:
     length_moves: int = 64
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            v = getattr(self, f.name)
-            if f.name == "samples":
-                if not isinstance(v, SamplerBudget):
-                    raise SearchError(f"budget.samples: expected a SamplerBudget, got {v!r}")
-                for g in fields(v):
-                    w = getattr(v, g.name)
-                    if isinstance(w, bool) or not isinstance(w, int) or w < 1:
-                        raise SearchError(f"budget.samples.{g.name}: expected an integer "
-                                          f">= 1, got {w!r}")
-            elif f.name == "prob_mut":
-                if isinstance(v, bool) or not isinstance(v, int | float) or not 0 <= v <= 1:
-                    raise SearchError(f"budget.prob_mut: expected a probability in [0, 1], "
-                                      f"got {v!r}")
-            else:
-                least = 0 if f.name in ("refine_gen", "length_moves") else 1
-                if isinstance(v, bool) or not isinstance(v, int) or v < least:
-                    raise SearchError(f"budget.{f.name}: expected an integer >= {least}, "
-                                      f"got {v!r}")
+        """Every field checked, each bounded by the package's limits (``limits.py``: the
+        same ceilings as a study's runs, a GA's population and generations), so that a
+        slip such as ``runs=10**8`` is one error, not a search that never ends."""
+        p = Problems(lambda probs: SearchError(probs[0]), first=True)
+        s = self.samples
+        if not isinstance(s, SamplerBudget):
+            p.add("budget.samples", f"expected a SamplerBudget, got {show(s)}")
+        else:
+            for name, cap in (("per_dim", "samples"), ("cap", "samples"), ("span", "links")):
+                p.integer(f"budget.samples.{name}", getattr(s, name), 1, cap)
+        pm = p.number("budget.prob_mut", self.prob_mut, what="a probability in [0, 1]")
+        if pm is not None and not 0.0 <= pm <= 1.0:
+            p.add("budget.prob_mut", f"expected a probability in [0, 1], got {show(pm)}")
+        for name, least, cap in (("runs", 1, "runs"), ("pop_size", 1, "pop_size"),
+                                 ("n_gen", 1, "n_gen"), ("refine_gen", 0, "n_gen"),
+                                 ("refine_patience", 1, "n_gen"),
+                                 ("per_target", 1, "pop_size"),
+                                 ("length_moves", 0, "pop_size")):
+            p.integer(f"budget.{name}", getattr(self, name), least, cap)
 
     @property
     def steps(self) -> int:

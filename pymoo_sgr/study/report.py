@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from pymoo_sgr.export._atomic import write_text_atomic
+from pymoo_sgr.plot.save import save_figure as plot_save_figure
 from pymoo_sgr.plot.study import (
     critical_difference_diagram,
     rank_boxplot_by_algorithm,
@@ -98,9 +99,8 @@ def _friedman_row(tf: TaskFriedman) -> dict[str, Any]:
 
 
 def save_figure(fig: Any, path: Path) -> Path:
-    """Save a matplotlib figure as the report does (PNG at 110 dpi); returns ``path``."""
-    fig.savefig(path, dpi=110)
-    return path
+    """Save a figure as the report does (PNG at 110 dpi, as drawn); returns ``path``."""
+    return plot_save_figure(fig, path, dpi=110, tight=False)
 
 
 #: Names of the files :func:`analyze` writes (a re-analysis removes the ones it did not

@@ -39,7 +39,7 @@ def check_segment_ends(p: Problems, targets: Sequence[Target | None],
         d = np.asarray(t.segment_end, dtype=float) - a
         length = float(np.linalg.norm(d))
         if length == 0.0:
-            continue  # a target inside an obstacle: the segment is the target itself
+            continue  # a point target (segment_end = position): no approach line to lie on
         u = approach_direction(t.orientation)
         behind = float(-d @ u)  # how far the end lies behind the target along −u
         off = float(np.linalg.norm(d + behind * u))

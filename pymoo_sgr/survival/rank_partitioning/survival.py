@@ -32,9 +32,11 @@ class RankPartitioning(Survival):
     def __init__(self, ranking: Ranking | None = None, **kwargs: Any) -> None:
         super().__init__(filter_infeasible=False)
         if ranking is not None and kwargs:
-            raise TypeError("give either a ranking or its keywords, not both")
+            raise RankPartitioningError("ranking: give either a ranking or its keywords, "
+                                        "not both")
         if ranking is not None and not isinstance(ranking, Ranking):
-            raise TypeError(f"ranking must be a Ranking, got {type(ranking).__name__}")
+            raise RankPartitioningError(f"ranking: expected a Ranking, got "
+                                        f"{type(ranking).__name__}")
         self.ranking = Ranking(**kwargs) if ranking is None else ranking
 
     def _do(self, problem: Any, pop: Population, *args: Any, n_survive: int | None = None,

@@ -1,0 +1,21 @@
+"""Writing a figure to a file: the one way the command line and the study report do it."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+__all__ = ["save_figure"]
+
+
+def save_figure(fig: Any, path: str | Path, *, dpi: int = 120, tight: bool = True) -> Path:
+    """Save the matplotlib figure ``fig`` to ``path`` (format by suffix; its folder made
+    if needed) at ``dpi``, cropped to its content unless ``tight=False``, and release it
+    (the package's figures are not managed by pyplot; a pyplot one is closed)."""
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=dpi, **({"bbox_inches": "tight"} if tight else {}))
+    plt.close(fig)
+    return path
