@@ -7,8 +7,8 @@ present, by the slow full replay. Each function returns {field: (agree, compared
 from __future__ import annotations
 
 import numpy as np
-from conftest import all_outputs
 
+from conftest import all_outputs
 from pymoo_sgr import SGRProblem
 
 IK_TOL = 1.5e-3  # cm: the original rounds distances (and IK) to 3 decimals

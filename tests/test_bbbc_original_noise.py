@@ -82,3 +82,18 @@ def test_setting_59_through_the_cli(tmp_path, capsys):
                  "58-59", "--runs", "1", "--pop", "12", "--gen", "3", "--serial",
                  "--no-progress"]) == 0
     assert (tmp_path / "s" / "runs" / "paper-1" / "s059" / "r001.json").is_file()
+
+
+def test_the_report_and_the_comparison_keep_the_two_bbbc_apart(tmp_path):
+    """Settings 58 (textbook BBBC) and 59 (the original's big bang) are two algorithms in
+    the study's report as in ``study compare``."""
+    import csv
+
+    from pymoo_sgr.study import StudySpec, analyze, run_study
+
+    spec = StudySpec(tasks=["paper:1"], settings=[1, 58, 59], runs=2, pop_size=10, n_gen=3)
+    assert run_study(tmp_path / "s", spec, serial=True, progress=False).ok
+    report = analyze(tmp_path / "s")
+    with (report.parent / "top_share.csv").open() as fh:
+        algorithms = [r["algorithm"] for r in csv.DictReader(fh)]
+    assert algorithms == ["GA", "BBBC", "BBBC (original noise)"]

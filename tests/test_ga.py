@@ -6,7 +6,6 @@ import json
 
 import numpy as np
 import pytest
-from conftest import all_outputs
 from pymoo.algorithms.soo.nonconvex.ga import GA as PymooGA
 from pymoo.core.callback import Callback
 from pymoo.core.population import Population
@@ -14,6 +13,7 @@ from pymoo.core.problem import Problem
 from pymoo.core.survival import Survival
 from pymoo.optimize import minimize
 
+from conftest import all_outputs
 from pymoo_sgr.algorithms import GA
 from pymoo_sgr.callbacks import FIELDS, ConvergenceCallback
 from pymoo_sgr.errors import SGRError

@@ -30,7 +30,7 @@ def short_link_designs(draw):
     targets = []
     for _ in range(draw(st.integers(1, 3))):
         d = np.array([draw(st.floats(-1, 1)), draw(st.floats(-1, 1)), draw(st.floats(0.2, 1))])
-        d *= n * lmax * draw(st.floats(0.8, 1.0)) / np.linalg.norm(d)
+        d *= n * lmax * draw(st.floats(0.8, 0.999)) / np.linalg.norm(d)
         targets.append(Target(tuple(d.tolist()),
                               (draw(st.floats(-60, 60)), draw(st.floats(-60, 60)))))
     task = Task(targets=tuple(targets), n_links=n, length_bounds=(lmin, lmax),
@@ -238,7 +238,7 @@ def test_a_null_objective_is_kept(mini_study, tmp_path):
     d = shutil.copytree(mini_study, tmp_path / "s")
     rec = d / "runs" / "paper-1" / "s001" / "r001.json"
     data = json.loads(rec.read_text())
-    data["F"][0] = None
+    data["F"][0] = data["objectives"]["IK"] = None  # as the runner writes a NaN IK
     rec.write_text(json.dumps(data))
     assert study_status(d)["totals"]["done"] == 2
 
@@ -290,3 +290,29 @@ def test_tolerance_samples_are_bounded_before_any_allocation(problem):
         tolerance(design, samples=10**12)
     with pytest.raises(ToleranceError, match="sigma_angle: expected a number, got str '1'"):
         tolerance(design, sigma_angle="1")
+
+
+@pytest.mark.parametrize("edit, field", [
+    (lambda r: r.update(penalty=-1000.0), "penalty"),
+    (lambda r: r.update(feasible=not r["feasible"]), "feasible"),
+    (lambda r: r.update(x=r["x"][:5]), "x"),
+    (lambda r: r.update(G=r["G"] + [0.0]), "G"),
+    (lambda r: r["objectives"].update(IK=r["F"][0] + 1.0), "objectives"),
+])
+def test_a_record_whose_numbers_contradict_themselves_is_redone(mini_study, tmp_path, edit,
+                                                                field):
+    """A record is checked for what its numbers mean, not only their types: a negative
+    penalty, a feasibility that does not fit the penalty, a design of the wrong size, or
+    objectives other than F make it a corrupt record (redone on resume, never ranked)."""
+    d = shutil.copytree(mini_study, tmp_path / "s")
+    rec = d / "runs" / "paper-1" / "s001" / "r001.json"
+    data = json.loads(rec.read_text())
+    edit(data)
+    rec.write_text(json.dumps(data))
+    assert study_status(d)["totals"]["done"] == 1  # the other run only
+    from pymoo_sgr.study.checks import RecordCheck
+    from pymoo_sgr.study.store import read_manifest, scan
+
+    assert ("paper-1", 1, 1) in scan(d).corrupt
+    why = RecordCheck(read_manifest(d)).problem(data, ("paper-1", 1, 1), False)
+    assert why.startswith(f"{field}: "), why

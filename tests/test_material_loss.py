@@ -11,7 +11,6 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from test_properties import tasks
 
 from pymoo_sgr import SGRProblem, Target, Task, TaskError, paper_task, validate_task
 from pymoo_sgr.material_loss import (
@@ -24,6 +23,7 @@ from pymoo_sgr.material_loss import (
     unbend_length,
 )
 from pymoo_sgr.task import dumps_task, loads_task, task_from_dict, task_to_dict
+from test_properties import tasks
 
 S3 = math.sqrt(3.0)
 

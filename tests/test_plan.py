@@ -8,10 +8,10 @@ import json
 
 import numpy as np
 import pytest
-from hand_designs import LINKS, THETA_A, hand_design
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from hand_designs import LINKS, THETA_A, hand_design
 from pymoo_sgr import SGRProblem, load_design, paper_task, save_design
 from pymoo_sgr.phenotype import as_built
 from pymoo_sgr.plan import (

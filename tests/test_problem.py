@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import DATA, all_outputs, load_npz
 from pymoo.core.evaluator import Evaluator
 from pymoo.core.population import Population
 
+from conftest import DATA, all_outputs, load_npz
 from pymoo_sgr import CONSTRAINTS, OBJECTIVES, SGRError, SGRProblem, paper_task
 
 

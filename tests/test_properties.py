@@ -6,10 +6,10 @@ import math
 
 import numpy as np
 import pytest
-from conftest import all_outputs
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
+from conftest import all_outputs
 from pymoo_sgr import Cylinder, SGRProblem, Target, Task, TaskError, validate_task
 
 coord = st.floats(-150, 150, allow_nan=False)

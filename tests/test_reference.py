@@ -11,10 +11,10 @@ import json
 
 import numpy as np
 import pytest
-from conftest import DATA, SHARED_REFERENCE, all_outputs, load_npz
-from reference import compare_oracle, compare_stored, min_rate
 
+from conftest import DATA, SHARED_REFERENCE, all_outputs, load_npz
 from pymoo_sgr import SGRProblem, paper_task
+from reference import compare_oracle, compare_stored, min_rate
 
 
 def _assert_rates(res: dict[str, tuple[int, int]], label: str) -> None:

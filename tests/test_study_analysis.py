@@ -25,6 +25,7 @@ from pymoo_sgr.plot.study import (
     rank_boxplot_by_setting,
 )
 from pymoo_sgr.study.analysis import best_designs, friedman_per_task, global_ranks, top_share
+from pymoo_sgr.study.checks import _design_sizes
 from pymoo_sgr.study.data import StudyAnalysisError, load_study
 from pymoo_sgr.study.report import analyze
 from pymoo_sgr.study.seeds import run_seed
@@ -69,8 +70,10 @@ def _path(d: Path, task: dict, sid: int, run: int, failed: bool = False) -> Path
 
 def write_ok(d: Path, task: dict, setting: dict, run: int, F, penalty: float = 0.0,
              **extra: Any) -> None:
+    n_var, n_g = _design_sizes(task_to_dict(paper_task(task["key"])))  # as a run writes
     rec = {**_spec(task, setting, run), "status": "ok", "n_eval": 30, "wall_time": 0.5,
-           "attempts": 1, "x": [0.0], "F": list(F), "G": [0.0] * 9, "penalty": penalty,
+           "attempts": 1, "x": [0.0] * n_var, "F": list(F), "G": [0.0] * n_g,
+           "penalty": penalty,
            "feasible": penalty == 0.0,
            "objectives": dict(zip(("IK", "LtS", "UND", "LoS", "LEN"), F, strict=False)),
            "versions": {}, "finished": "2025-01-01T00:00:00", **extra}

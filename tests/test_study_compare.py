@@ -136,7 +136,7 @@ def write_study(d: Path, records: list[tuple[int, int, list[float], float]], pop
                "task_name": "paper-task-1", "setting_id": sid, "algorithm": a,
                "setting_name": name, "params": params, "run": r,
                "seed": run_seed(0, paper_task(1), sid, r),  # the seed the manifest implies
-               "pop_size": pop, "n_gen": gen, "x": [0.0], "F": F, "G": [0.0] * 18,
+               "pop_size": pop, "n_gen": gen, "x": [0.0] * 96, "F": F, "G": [0.0] * 18,
                "penalty": pen, "feasible": pen == 0.0,
                "objectives": dict(zip(("IK", "LtS", "UND", "LoS", "LEN"), F, strict=True)),
                "wall_time": 1.0}

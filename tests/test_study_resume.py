@@ -53,7 +53,8 @@ def write(path, obj):
     if path.parent.parent.parent.name != "runs":  # the manifest
         return atomic(path, obj)
     written.append(path)
-    if len(written) == {KILL_AT}:
+    if len(written) == {KILL_AT}:  # (its folder may be new: the first run of a setting)
+        path.parent.mkdir(parents=True, exist_ok=True)
         (path.parent / ("." + path.name + ".dying" + store.TMP_SUFFIX)).write_text('{{"sch')
         os.kill(os.getpid(), signal.SIGKILL)
     return atomic(path, obj)

@@ -5,10 +5,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hand_designs import POST_TOP, hand_design
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from hand_designs import POST_TOP, hand_design
 from pymoo_sgr import SGRProblem, Tolerance, paper_task, save_design, tolerance
 from pymoo_sgr.cli import main
 from pymoo_sgr.robustness import ToleranceError

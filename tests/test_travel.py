@@ -9,12 +9,12 @@ import json
 
 import numpy as np
 import pytest
-from hand_designs import hand_design, hand_task
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from pymoo.core.population import Population
 from pymoo.optimize import minimize
 
+from hand_designs import hand_design, hand_task
 from pymoo_sgr import (
     BBBC,
     DE,

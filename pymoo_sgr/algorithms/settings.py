@@ -89,5 +89,15 @@ def algorithm_label(algorithm: str, params: Mapping[str, Any]) -> str:
     ``algorithm``, or "BBBC (original noise)" for BBBC with the original's big bang
     (setting 59) — the two BBBC scatters are different algorithms."""
     if algorithm == "BBBC" and params.get("noise") == "original":
-        return "BBBC (original noise)"
+        return ORIGINAL_BBBC_LABEL
     return algorithm
+
+
+#: The label of BBBC with the original's big bang (setting 59) in study reports.
+ORIGINAL_BBBC_LABEL = "BBBC (original noise)"
+
+
+def algorithm_family(label: str) -> str:
+    """The algorithm a label of :func:`algorithm_label` belongs to ("BBBC (original
+    noise)" → "BBBC")."""
+    return "BBBC" if label == ORIGINAL_BBBC_LABEL else label

@@ -18,6 +18,7 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 from pymoo_sgr.algorithms.settings import Setting, known_settings
+from pymoo_sgr.constraints import N_G
 from pymoo_sgr.errors import SGRError, TaskError
 from pymoo_sgr.names import ALGORITHM_NAMES, SLUG_RULE
 from pymoo_sgr.objectives import OBJECTIVES
@@ -173,6 +174,7 @@ class RecordCheck:
         self.settings = {s["id"]: s for s in manifest["settings"]} if manifest else {}
         self._hash = {slug: int(task_digest(t["task"])[:8], 16)
                       for slug, t in self.tasks.items()}
+        self._sizes = {slug: _design_sizes(t["task"]) for slug, t in self.tasks.items()}
 
     def problem(self, rec: Any, key: tuple[str, int, int], failed: bool) -> str | None:
         p = Problems(lambda probs: SGRError(probs[0]), first=True)
@@ -221,8 +223,18 @@ class RecordCheck:
                 p.add("", f"{name} must be a list of numbers, got {show(vals)}")
         _number_or_null(p, "penalty", rec["penalty"])
         _number_or_null(p, "wall_time", rec.get("wall_time"))
-        p.boolean("feasible", rec["feasible"])
+        feasible = p.boolean("feasible", rec["feasible"])
         p.mapping("objectives", rec["objectives"], "an object")
+        # what the numbers mean: a penalty R·Σ terms is never negative, it is 0 exactly
+        # for a feasible design, and the objectives repeat F
+        pen = rec["penalty"]
+        if pen is not None and pen < 0:
+            p.add("penalty", f"a penalty is never negative, got {show(pen)}")
+        if pen is not None and feasible is not None and feasible != (pen == 0):
+            p.add("feasible", f"{show(feasible)} does not fit the penalty {show(pen)} (a design "
+                              "is feasible exactly when its penalty is 0)")
+        if dict(rec["objectives"]) != dict(zip(OBJECTIVES, F, strict=True)):
+            p.add("objectives", f"{show(rec['objectives'])} differ from F {show(F)}")
 
     def _against_manifest(self, p: Problems, rec: Mapping[str, Any], slug: str, sid: int,
                           run: int, failed: bool) -> None:
@@ -243,6 +255,20 @@ class RecordCheck:
                 rec["params"], setting.get("params", {}))):
             p.add("params", f"{show(rec['params'])} differs from the manifest's "
                             f"{show(setting.get('params', {}))}")
+        if not failed:  # the sizes of this task's design: x (SGRProblem's n_var) and G
+            n_var, n_g = self._sizes[slug]
+            for name, size in (("x", n_var), ("G", n_g)):
+                if len(rec[name]) != size:
+                    p.add(name, f"has {len(rec[name])} values, the task's design has {size}")
+
+
+def _design_sizes(task: Mapping[str, Any]) -> tuple[int, int]:
+    """(n_var, number of constraints) of a study run's design of ``task`` (a checked
+    manifest's task dict): SGRProblem's defaults, the fixed first joint left out of x."""
+    t = task_from_dict(task)
+    n, T = t.n_links, t.n_targets
+    n_var = (2 * T + 1) * n - (2 * T if t.first_joint_fixed else 0)
+    return n_var, N_G * T
 
 
 def _number_or_null(p: Problems, name: str, v: Any) -> None:

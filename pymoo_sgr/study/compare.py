@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from pymoo_sgr.algorithms import algorithm_label
+from pymoo_sgr.algorithms.settings import algorithm_family
 from pymoo_sgr.export._atomic import write_text_atomic
 from pymoo_sgr.plot.compare import comparison_boxplot
 from pymoo_sgr.study.analysis import rank_rows, top_cut
@@ -82,7 +82,7 @@ class OriginalComparison:
     def family(self, label: str) -> str:
         """The algorithm a compared label belongs to ("BBBC (original noise)" -> "BBBC"):
         the original's runs of it are what the label is compared with."""
-        return next((r["algorithm"] for r in self.pooled if r["label"] == label), label)
+        return algorithm_family(label)
 
     def row(self, task: str, label: str, side: str) -> dict[str, Any] | None:
         """The summary row of ``task``, algorithm ``label`` and ``side`` (None if absent)."""
@@ -152,8 +152,6 @@ def compare_runs(
 
 
 def _study_runs(data: StudyData) -> tuple[dict[str, tuple[int, list[dict[str, Any]]]], list[str]]:
-    params = {s.get("id"): s.get("params") or {} for s in data.manifest.get("settings", [])
-              if isinstance(s, Mapping)}
     entries = {t.get("key"): t for t in data.manifest.get("tasks", []) if isinstance(t, Mapping)}
     out, skipped = {}, []
     for t in data.tasks:
@@ -163,7 +161,7 @@ def _study_runs(data: StudyData) -> tuple[dict[str, tuple[int, list[dict[str, An
         if number is None:
             skipped.append(t["key"])
             continue
-        runs = [{**r, "label": algorithm_label(r["algorithm"], params.get(r["setting_id"], {}))}
+        runs = [{**r, "label": r["algorithm"]}  # the study's rows carry the label
                 for r in data.rows_of(t["key"])]
         out[t["key"]] = (number, runs)
     return out, skipped

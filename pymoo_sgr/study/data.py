@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from pymoo_sgr.algorithms.settings import algorithm_label
 from pymoo_sgr.errors import SGRError
 from pymoo_sgr.names import algorithm_order
 from pymoo_sgr.objectives import OBJECTIVES
@@ -36,7 +37,9 @@ class StudyAnalysisError(SGRError, ValueError):
 
 @dataclass
 class StudyData:
-    """A study's manifest and its finished runs as a tidy table.
+    """A study's manifest and its finished runs as a tidy table. An algorithm is named as
+    the comparison of algorithms groups it (:func:`~pymoo_sgr.algorithms.algorithm_label`:
+    BBBC with the original's big bang, setting 59, is "BBBC (original noise)").
 
     tasks: dicts (key, slug, name, position: 1-based in the manifest); settings: dicts (id,
     algorithm, name); runs_expected: runs per cell (task × setting) from the manifest;
@@ -106,8 +109,9 @@ def _row(where: str, rec: Mapping[str, Any]) -> dict[str, Any]:
     def num(v: Any) -> float:
         return math.nan if v is None else float(v)
 
-    row: dict[str, Any] = {k: rec[k] for k in ("task_key", "setting_id", "algorithm",
-                                                "setting_name", "run")}
+    row: dict[str, Any] = {k: rec[k] for k in ("task_key", "setting_id", "setting_name",
+                                                "run")}
+    row["algorithm"] = algorithm_label(rec["algorithm"], rec.get("params") or {})
     for name, v in zip(OBJECTIVE_COLUMNS, rec["F"], strict=True):
         row[name] = num(v)
     row["penalty"] = num(rec["penalty"])
@@ -122,8 +126,9 @@ def _manifest_lists(
     """The tasks and settings of a manifest checked by :func:`store.read_manifest`."""
     tasks = [{"key": t["key"], "slug": t["slug"], "name": t["name"], "position": n}
              for n, t in enumerate(manifest["tasks"], 1)]
-    settings = [{"id": s["id"], "algorithm": s["algorithm"], "name": s["name"]}
-                for s in manifest["settings"]]
+    settings = [{"id": s["id"], "algorithm": algorithm_label(s["algorithm"],
+                                                             s.get("params") or {}),
+                 "name": s["name"]} for s in manifest["settings"]]
     return tasks, settings, manifest["runs"]
 
 
