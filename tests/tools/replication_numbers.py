@@ -310,6 +310,19 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
                   f"the 12 GA settings (paper: none); against {', '.join(bb_o)}")
     v["claim3"] = "\n".join(f"* {x}" for x in c3)
     cds = [tf.task_key for tf in tests if tf.ok]
+    ok = [tf for tf in tests if tf.ok]
+    v["power"] = ("With too few complete blocks there is no test yet." if not ok else
+                  f"With {min(len(tf.blocks) for tf in ok)}–{max(len(tf.blocks) for tf in ok)}"
+                  f" complete blocks the critical difference is "
+                  f"{min(tf.critical_difference for tf in ok):.0f}–"
+                  f"{max(tf.critical_difference for tf in ok):.0f} in mean rank (which runs "
+                  "from 1 to 58): only settings from opposite ends of the ranking can differ "
+                  "significantly, so \"no significant difference\" is weak evidence here "
+                  "(the paper's 50 blocks give about "
+                  f"{ok[0].critical_difference * (len(ok[0].blocks) / 50) ** 0.5:.0f}). "
+                  + ("Friedman's test itself finds the settings different on every task "
+                     "tested." if all(tf.result.p_value < ALPHA for tf in ok) else
+                     "Friedman's test does not find the settings different on every task."))
     v["cd_figure"] = "\n\n".join(
         f"![critical-difference diagram of the 58 settings, {k}: settings joined by a bar "
         f"do not differ significantly](images/replication/cd_{k.replace(':', '-')}.png)"
@@ -363,13 +376,22 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
         if all(spread.values()):
             consistent.append(spread["BBBC"][0] < min(statistics.median(spread["PSO"]),
                                                       statistics.median(spread["DE"])))
-        c7.append(f"`{k}`: interquartile range of a setting's global ranks over its runs — "
-                  + ", ".join(f"{a} {statistics.median(x):.0f}" + (" (median of its settings)"
-                              if a != "BBBC" else "") for a, x in spread.items() if x))
+        if not all(spread.values()):
+            c7.append(f"`{k}`: fewer than 4 runs of some setting so far")
+            continue
+        c7.append(f"`{k}`: median over an algorithm's settings — GA "
+                  f"{statistics.median(spread['GA']):.0f}, PSO "
+                  f"{statistics.median(spread['PSO']):.0f}, DE "
+                  f"{statistics.median(spread['DE']):.0f}; BBBC (one setting) "
+                  f"{spread['BBBC'][0]:.0f}")
     v["claim7"] = "\n".join(f"* {x}" for x in c7)
+    where = "" if len(consistent) == len(tasks) else (
+        f" (on the {len(consistent)} of {len(tasks)} tasks with 4 runs of every setting)")
     v["claim7_verdict"] = ("**Not tested yet** (fewer than 4 runs per setting)" if not
-                           consistent else "**Holds**" if all(consistent) else
-                           f"**Holds on {sum(consistent)} of {len(consistent)} tasks**")
+                           consistent else ("**Holds**" if all(consistent) else
+                                            "**Does not hold**" if not any(consistent) else
+                                            f"**Holds on {sum(consistent)} of "
+                                            f"{len(consistent)} tasks**") + where)
     label_rows = []
     for k in tasks:
         stored = [r for r in original_runs(int(k[-1])) if r["algorithm"] == "BBBC"]
