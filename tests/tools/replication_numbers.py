@@ -149,9 +149,10 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
                if b["side"] == "study" else f"the original's {b['label']} (stored run "
                                             f"{b['index']})")
         ours_best = min((r for r in pool if r["side"] == "study"), key=lambda r: r["rank"])
-        best_pool.append(f"`{k}`: rank 1 of {_n(len(pool))} is {who}; our best is rank "
-                         f"{ours_best['rank']} ({ours_best['label']}, setting "
-                         f"{ours_best['setting_id']})")
+        best_pool.append(f"`{k}`: rank 1 of {_n(len(pool))} is {who}" + (
+            "" if b["side"] == "study" else
+            f"; our best is rank {ours_best['rank']} ({ours_best['label']}, setting "
+            f"{ours_best['setting_id']})"))
     v["best_of_pool"] = "\n".join(f"* {b}" for b in best_pool)
     head_rows = []
     for label in cmp.labels:
@@ -171,14 +172,16 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
         + ", ".join(f"{_f(a['median_percentile'])} vs {_f(b['median_percentile'])}"
                     for a, b in ga if a) + " (ours vs the original's, tasks 1–3; 0 = best).")
     same_order, bbbc_worst_orig, bbbc_worst_ours, bbbc_worst_noise = [], [], [], []
+    orders: set[str] = set()
     for k in tasks:
         med = {(side, a): (cmp.row(k, a, side) or {}).get("median_percentile")
                for side in ("study", "original") for a in ("GA", "PSO", "DE", "BBBC")}
         ours = [med[("study", a)] for a in ("GA", "PSO", "DE")]
         theirs = [med[("original", a)] for a in ("GA", "PSO", "DE")]
         if None not in ours:
-            same_order.append(sorted(range(3), key=ours.__getitem__) ==
-                              sorted(range(3), key=theirs.__getitem__))
+            mine_order = sorted(range(3), key=ours.__getitem__)
+            same_order.append(mine_order == sorted(range(3), key=theirs.__getitem__))
+            orders.add(" < ".join(("GA", "PSO", "DE")[i] for i in mine_order))
         if med[("study", "BBBC")] is not None:
             bbbc_worst_orig.append(med[("original", "BBBC")] > max(theirs))
             bbbc_worst_ours.append(med[("study", "BBBC")] > max(ours))
@@ -187,7 +190,7 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
             bbbc_worst_noise.append(noisy["median_percentile"] > max(ours))
     v["ordering"] = (
         "GA, PSO and DE rank in the same order as the original's runs of the same algorithm "
-        "on every task" + (" (GA best, DE worst)" if all(same_order) else "")
+        "on every task" + (f" (median percentile {orders.pop()})" if len(orders) == 1 else "")
         + ": the ordering of these three algorithms does not depend on whose implementation "
           "ran them" if same_order and all(same_order) else
         f"GA, PSO and DE rank in the original's order on {sum(same_order)} of "
@@ -438,4 +441,15 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
                   f"{statistics.median(r15):.0f}; Bonferroni–Dunn p (adjusted) = "
                   f"{pr[(DE6, DE15)]['p_adjusted']:.2g}")
     v["claim8"] = "\n".join(f"* {x}" for x in c8)
+    v["blocks"] = (f"{min(len(tf.blocks) for tf in ok)}–{max(len(tf.blocks) for tf in ok)}"
+                   if ok else "fewer than 2")
+    names = {1: "GA's best runs on every task", 2: "the top 15 % of Task 3 all GA",
+             3: "no difference among the GA settings", 5: "BBBC apart from every GA setting",
+             6: "DE worst on Task 3", 7: "BBBC more consistent than PSO and DE"}
+    differ = [f"{n} ({names[n]}: {v[f'claim{n}_verdict'].replace('**', '').lower()})"
+              for n in names
+              if not v[f"claim{n}_verdict"].startswith("**Holds**")]
+    v["differ_claims"] = ("* **Claims**: every claim checked above holds here." if not differ
+                          else "* **Claims** that do not hold here, or not fully: "
+                          + "; ".join(differ) + ". Each is discussed with its numbers above.")
     return v
