@@ -244,9 +244,10 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
                       if alg == cmp.family(alg) else "– | – | – | – | – | –")
             table.append(f"| `{k}` | {alg} | {ours} | {theirs} |")
     v["best_table"] = "\n".join([
-        "| task | algorithm | IK (cm) | LtS | UND (%) | LoS | LEN (cm) | rank of "
-        f"{_n(len(paper_rows) // len(tasks))} | paper: IK | LtS | UND | LoS | LEN | rank of "
-        "2 900 |", "|" + "---|" * 14, *table])
+        "| task | algorithm | IK (cm) | LtS | UND (%) | LoS | LEN (cm) | rank | paper: IK | "
+        "LtS | UND | LoS | LEN | rank of 2 900 |", "|" + "---|" * 14, *table])
+    v["runs_of_task"] = ", ".join(
+        f"`{k}` {_n(sum(r['task_key'] == k for r in paper_rows))}" for k in tasks)
 
     # claim 1: GA retrieves the best designs on all tasks
     c1 = []
@@ -256,8 +257,11 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
         algs = [b["algorithm"] for b in first]
         ga_first &= "GA" in algs
         ga_top = [r for r in ranks if r["task_key"] == k and r["rank"] <= 10]
+        theirs = [n.rstrip("*") for n in paper["best_per_algorithm"][f"task{k[-1]}"]
+                  if n.endswith("*")]
         c1.append(f"`{k}`: the best run is {' and '.join(algs)} "
-                  f"({first[0]['setting_name']}, run {first[0]['run']}); "
+                  f"({first[0]['setting_name']}, run {first[0]['run']}; in the paper's table: "
+                  f"{' and '.join(theirs)}); "
                   f"{sum(r['algorithm'] == 'GA' for r in ga_top)} of the 10 best runs are GA")
     v["claim1"] = "\n".join(f"* {x}" for x in c1)
     v["claim1_verdict"] = "**Holds**" if ga_first else "**Does not hold on every task**"
