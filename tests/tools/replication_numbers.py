@@ -149,9 +149,10 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
                if b["side"] == "study" else f"the original's {b['label']} (stored run "
                                             f"{b['index']})")
         ours_best = min((r for r in pool if r["side"] == "study"), key=lambda r: r["rank"])
-        best_pool.append(f"`{k}`: rank 1 of {_n(len(pool))} is {who}; our best is rank "
-                         f"{ours_best['rank']} ({ours_best['label']}, setting "
-                         f"{ours_best['setting_id']})")
+        best_pool.append(f"`{k}`: rank 1 of {_n(len(pool))} is {who}" + (
+            "" if b["side"] == "study" else
+            f"; our best is rank {ours_best['rank']} ({ours_best['label']}, setting "
+            f"{ours_best['setting_id']})"))
     v["best_of_pool"] = "\n".join(f"* {b}" for b in best_pool)
     head_rows = []
     for label in cmp.labels:
@@ -171,14 +172,16 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
         + ", ".join(f"{_f(a['median_percentile'])} vs {_f(b['median_percentile'])}"
                     for a, b in ga if a) + " (ours vs the original's, tasks 1–3; 0 = best).")
     same_order, bbbc_worst_orig, bbbc_worst_ours, bbbc_worst_noise = [], [], [], []
+    orders: set[str] = set()
     for k in tasks:
         med = {(side, a): (cmp.row(k, a, side) or {}).get("median_percentile")
                for side in ("study", "original") for a in ("GA", "PSO", "DE", "BBBC")}
         ours = [med[("study", a)] for a in ("GA", "PSO", "DE")]
         theirs = [med[("original", a)] for a in ("GA", "PSO", "DE")]
         if None not in ours:
-            same_order.append(sorted(range(3), key=ours.__getitem__) ==
-                              sorted(range(3), key=theirs.__getitem__))
+            mine_order = sorted(range(3), key=ours.__getitem__)
+            same_order.append(mine_order == sorted(range(3), key=theirs.__getitem__))
+            orders.add(" < ".join(("GA", "PSO", "DE")[i] for i in mine_order))
         if med[("study", "BBBC")] is not None:
             bbbc_worst_orig.append(med[("original", "BBBC")] > max(theirs))
             bbbc_worst_ours.append(med[("study", "BBBC")] > max(ours))
@@ -187,7 +190,7 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
             bbbc_worst_noise.append(noisy["median_percentile"] > max(ours))
     v["ordering"] = (
         "GA, PSO and DE rank in the same order as the original's runs of the same algorithm "
-        "on every task" + (" (GA best, DE worst)" if all(same_order) else "")
+        "on every task" + (f" (median percentile {orders.pop()})" if len(orders) == 1 else "")
         + ": the ordering of these three algorithms does not depend on whose implementation "
           "ran them" if same_order and all(same_order) else
         f"GA, PSO and DE rank in the original's order on {sum(same_order)} of "
@@ -241,9 +244,10 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
                       if alg == cmp.family(alg) else "– | – | – | – | – | –")
             table.append(f"| `{k}` | {alg} | {ours} | {theirs} |")
     v["best_table"] = "\n".join([
-        "| task | algorithm | IK (cm) | LtS | UND (%) | LoS | LEN (cm) | rank of "
-        f"{_n(len(paper_rows) // len(tasks))} | paper: IK | LtS | UND | LoS | LEN | rank of "
-        "2 900 |", "|" + "---|" * 14, *table])
+        "| task | algorithm | IK (cm) | LtS | UND (%) | LoS | LEN (cm) | rank | paper: IK | "
+        "LtS | UND | LoS | LEN | rank of 2 900 |", "|" + "---|" * 14, *table])
+    v["runs_of_task"] = ", ".join(
+        f"`{k}` {_n(sum(r['task_key'] == k for r in paper_rows))}" for k in tasks)
 
     # claim 1: GA retrieves the best designs on all tasks
     c1 = []
@@ -253,8 +257,11 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
         algs = [b["algorithm"] for b in first]
         ga_first &= "GA" in algs
         ga_top = [r for r in ranks if r["task_key"] == k and r["rank"] <= 10]
+        theirs = [n.rstrip("*") for n in paper["best_per_algorithm"][f"task{k[-1]}"]
+                  if n.endswith("*")]
         c1.append(f"`{k}`: the best run is {' and '.join(algs)} "
-                  f"({first[0]['setting_name']}, run {first[0]['run']}); "
+                  f"({first[0]['setting_name']}, run {first[0]['run']}; in the paper's table: "
+                  f"{' and '.join(theirs)}); "
                   f"{sum(r['algorithm'] == 'GA' for r in ga_top)} of the 10 best runs are GA")
     v["claim1"] = "\n".join(f"* {x}" for x in c1)
     v["claim1_verdict"] = "**Holds**" if ga_first else "**Does not hold on every task**"
@@ -310,6 +317,19 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
                   f"the 12 GA settings (paper: none); against {', '.join(bb_o)}")
     v["claim3"] = "\n".join(f"* {x}" for x in c3)
     cds = [tf.task_key for tf in tests if tf.ok]
+    ok = [tf for tf in tests if tf.ok]
+    v["power"] = ("With too few complete blocks there is no test yet." if not ok else
+                  f"With {min(len(tf.blocks) for tf in ok)}–{max(len(tf.blocks) for tf in ok)}"
+                  f" complete blocks the critical difference is "
+                  f"{min(tf.critical_difference for tf in ok):.0f}–"
+                  f"{max(tf.critical_difference for tf in ok):.0f} in mean rank (which runs "
+                  "from 1 to 58): only settings from opposite ends of the ranking can differ "
+                  "significantly, so \"no significant difference\" is weak evidence here "
+                  "(the paper's 50 blocks give about "
+                  f"{ok[0].critical_difference * (len(ok[0].blocks) / 50) ** 0.5:.0f}). "
+                  + ("Friedman's test itself finds the settings different on every task "
+                     "tested." if all(tf.result.p_value < ALPHA for tf in ok) else
+                     "Friedman's test does not find the settings different on every task."))
     v["cd_figure"] = "\n\n".join(
         f"![critical-difference diagram of the 58 settings, {k}: settings joined by a bar "
         f"do not differ significantly](images/replication/cd_{k.replace(':', '-')}.png)"
@@ -363,13 +383,22 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
         if all(spread.values()):
             consistent.append(spread["BBBC"][0] < min(statistics.median(spread["PSO"]),
                                                       statistics.median(spread["DE"])))
-        c7.append(f"`{k}`: interquartile range of a setting's global ranks over its runs — "
-                  + ", ".join(f"{a} {statistics.median(x):.0f}" + (" (median of its settings)"
-                              if a != "BBBC" else "") for a, x in spread.items() if x))
+        if not all(spread.values()):
+            c7.append(f"`{k}`: fewer than 4 runs of some setting so far")
+            continue
+        c7.append(f"`{k}`: median over an algorithm's settings — GA "
+                  f"{statistics.median(spread['GA']):.0f}, PSO "
+                  f"{statistics.median(spread['PSO']):.0f}, DE "
+                  f"{statistics.median(spread['DE']):.0f}; BBBC (one setting) "
+                  f"{spread['BBBC'][0]:.0f}")
     v["claim7"] = "\n".join(f"* {x}" for x in c7)
+    where = "" if len(consistent) == len(tasks) else (
+        f" (on the {len(consistent)} of {len(tasks)} tasks with 4 runs of every setting)")
     v["claim7_verdict"] = ("**Not tested yet** (fewer than 4 runs per setting)" if not
-                           consistent else "**Holds**" if all(consistent) else
-                           f"**Holds on {sum(consistent)} of {len(consistent)} tasks**")
+                           consistent else ("**Holds**" if all(consistent) else
+                                            "**Does not hold**" if not any(consistent) else
+                                            f"**Holds on {sum(consistent)} of "
+                                            f"{len(consistent)} tasks**") + where)
     label_rows = []
     for k in tasks:
         stored = [r for r in original_runs(int(k[-1])) if r["algorithm"] == "BBBC"]
@@ -416,4 +445,15 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
                   f"{statistics.median(r15):.0f}; Bonferroni–Dunn p (adjusted) = "
                   f"{pr[(DE6, DE15)]['p_adjusted']:.2g}")
     v["claim8"] = "\n".join(f"* {x}" for x in c8)
+    v["blocks"] = (f"{min(len(tf.blocks) for tf in ok)}–{max(len(tf.blocks) for tf in ok)}"
+                   if ok else "fewer than 2")
+    names = {1: "GA's best runs on every task", 2: "the top 15 % of Task 3 all GA",
+             3: "no difference among the GA settings", 5: "BBBC apart from every GA setting",
+             6: "DE worst on Task 3", 7: "BBBC more consistent than PSO and DE"}
+    differ = [f"{n} ({names[n]}: {v[f'claim{n}_verdict'].replace('**', '').lower()})"
+              for n in names
+              if not v[f"claim{n}_verdict"].startswith("**Holds**")]
+    v["differ_claims"] = ("* **Claims**: every claim checked above holds here." if not differ
+                          else "* **Claims** that do not hold here, or not fully: "
+                          + "; ".join(differ) + ". Each is discussed with its numbers above.")
     return v
