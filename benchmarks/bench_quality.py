@@ -1,7 +1,7 @@
 """The default search against the paper's best designs, and its cost in paper GA runs.
 
     python benchmarks/bench_quality.py [--tasks 1 2 3] [--seeds 1 2 3] [--workers auto]
-        [--budget default] [--markdown]
+        [--budget default] [--body-radius R]
 
 For each paper task: one paper GA run, ``pymoo-sgr optimize paper:K --setting 4`` (α =
 0.5, dynamic mutation, N = G = 500, seed 1), timed before and after the task's search
@@ -14,6 +14,12 @@ paper's IK includes the penalty: its designs are feasible), the search's wall ti
 the ratio to the shorter of the task's two GA runs. Targets, on every row: at or above
 the paper, ratio ≤ 5. The machine's load average (1 min) is printed with every row:
 timings taken while other work runs are not comparable.
+
+With ``--body-radius R`` (cm) the tasks are the paper's with material lost in bends
+(``body_radius: R``, written to a task file). The paper has no designs for them, so each
+search row is compared with the task's GA run instead: both designs are printed, and
+"≥ GA run" says whether Rank Partitioning ranks the search's design at or above the GA
+run's (seed 1; the better-ranked of the two GA commands' designs, which are the same).
 """
 
 from __future__ import annotations
@@ -25,13 +31,15 @@ import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 
 from bench_run import PAPER  # noqa: E402
 
-from pymoo_sgr import OBJECTIVES, rank_partitioning_better  # noqa: E402
+from pymoo_sgr import OBJECTIVES, paper_task, rank_partitioning_better  # noqa: E402
+from pymoo_sgr.task import dumps_task  # noqa: E402
 
 #: The ratio the search must stay within: wall time over one paper GA run.
 MAX_RATIO = 5.0
@@ -55,17 +63,75 @@ def at_or_above_paper(objectives: dict, penalty: float, paper: tuple) -> bool:
     return not rank_partitioning_better(list(paper), ours, 0.0, penalty)
 
 
+def design_cells(d: dict) -> str:
+    """IK | LtS | UND | LoS | LEN | feasible of a design.json, as table cells."""
+    o = d["objectives"]
+    return (f"{o['IK']:.3f} | {o['LtS']:.0f} | {o['UND']:.0f} % | {o['LoS']:.0f} | "
+            f"{o['LEN']:.2f} | {'yes' if d['feasible'] else 'no'}")
+
+
+def _objectives(d: dict) -> tuple[list[float], float]:
+    return [d["objectives"][k] for k in OBJECTIVES], float(d["penalty"])
+
+
+def body_radius_rows(args: argparse.Namespace) -> bool:
+    """The search against one paper GA run on the paper tasks with body radius R."""
+    print(f"cores: {os.cpu_count()}, search: --workers {args.workers} --budget "
+          f"{args.budget}; the paper's tasks with body_radius {args.body_radius:g} cm")
+    print("| task | seed | design | IK | LtS | UND | LoS | LEN | feasible | ≥ GA run | wall | "
+          "ratio | load |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    ok = True
+    with tempfile.TemporaryDirectory() as tmp:
+        for task in args.tasks:
+            path = Path(tmp) / f"paper-{task}-r{args.body_radius:g}.yaml"
+            path.write_text(dumps_task(replace(paper_task(task), name=path.stem,
+                                               body_radius=args.body_radius)))
+            load_ga = os.getloadavg()[0]
+            ga_before, ga = timed_cli(str(path), "--setting", "4", "--seed", "1")
+            rows = []
+            for seed in args.seeds:
+                load = os.getloadavg()[0]
+                wall, d = timed_cli(str(path), "--seed", str(seed), "--workers",
+                                    args.workers, "--budget", args.budget)
+                rows.append((seed, wall, d, load))
+            ga_after, ga2 = timed_cli(str(path), "--setting", "4", "--seed", "1")
+            if _objectives(ga) != _objectives(ga2):  # a seeded run is deterministic
+                print(f"warning: the two GA runs of task {task} differ")
+            ga_wall = min(ga_before, ga_after)
+            ga_F, ga_pen = _objectives(ga)
+            for seed, wall, d, load in rows:
+                F, pen = _objectives(d)
+                above = not rank_partitioning_better(ga_F, F, ga_pen, pen)
+                ok &= above
+                print(f"| {task} | {seed} | search | {design_cells(d)} | "
+                      f"{'yes' if above else 'NO'} | {wall:.1f} s | {wall / ga_wall:.2f} | "
+                      f"{load:.2f} |", flush=True)
+            print(f"| {task} | 1 | GA run (setting 4) | {design_cells(ga)} |  | "
+                  f"{ga_before:.1f} / {ga_after:.1f} s |  | {load_ga:.2f} |", flush=True)
+    print(f"load average at the end: {os.getloadavg()[0]:.2f}")
+    print("every search row at or above the GA run: " + ("yes" if ok else "NO"))
+    return ok
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--tasks", type=int, nargs="+", default=[1, 2, 3])
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     ap.add_argument("--workers", default="auto")
     ap.add_argument("--budget", default="default")
+    ap.add_argument("--body-radius", type=float, default=0.0, metavar="R",
+                    help="the paper's tasks with this body radius (cm), compared with "
+                         "one paper GA run")
     args = ap.parse_args()
+    if not args.body_radius >= 0.0:  # NaN too
+        ap.error(f"--body-radius: expected a radius >= 0 cm, got {args.body_radius:g}")
 
     # compile / load the numba caches once, outside the timings
     timed_cli("paper:1", "--budget", "tiny", "--workers", "1")
     timed_cli("paper:1", "-a", "ga", "--pop", "10", "--gen", "2")
+    if args.body_radius > 0.0:
+        return 0 if body_radius_rows(args) else 1
 
     print(f"cores: {os.cpu_count()}, search: --workers {args.workers} --budget {args.budget}")
     print("| task | seed | IK | LtS | UND | LoS | LEN | feasible | ≥ paper rank 1 | wall | "

@@ -5,6 +5,8 @@ default path end to end with the tiny budget."""
 from __future__ import annotations
 
 import csv
+import dataclasses
+import hashlib
 import math
 
 import numpy as np
@@ -13,9 +15,11 @@ from pymoo.core.callback import Callback
 from pymoo.core.evaluator import Evaluator
 from pymoo.core.population import Population
 from pymoo.optimize import minimize
+from scipy.optimize import brentq
 
 from pymoo_sgr import Cylinder, Ranking, SGRProblem, Target, Task, load_design, paper_task
 from pymoo_sgr.cli import main
+from pymoo_sgr.material_loss import bend_length
 from pymoo_sgr.search import (
     LOG_FIELDS,
     ReachSampler,
@@ -30,11 +34,11 @@ from pymoo_sgr.search.landing import FIXED_JOINT, LANDED, NO_CROSSING, OUT_OF_BO
 from pymoo_sgr.survival.rank_partitioning import PENALTY_KEY
 
 
-def _line_task(bounds=(-60.0, 60.0), obstacles=()) -> Task:
+def _line_task(bounds=(-60.0, 60.0), obstacles=(), **kwargs) -> Task:
     """One target at (60, 0, 60) whose segment runs along x to (−60, 0, 60); 3 links."""
     return Task(targets=(Target((60.0, 0.0, 60.0), (0.0, 90.0), (-60.0, 0.0, 60.0)),),
                 obstacles=tuple(obstacles), n_links=3, angle_bounds_x=bounds,
-                angle_bounds_y=bounds, name="line")
+                angle_bounds_y=bounds, name="line", **kwargs)
 
 
 def _x(problem, lengths, angles=None):
@@ -73,12 +77,14 @@ def test_landing_off_the_segment_and_with_two_joints():
     x = _x(problem, [30.0, 50.0, 40.0])
     X, status = land(problem, x, 3, tau=0.2, offset=1.5, omega=0.3)
     assert status[0, 0] == LANDED and problem.evaluation(X).ik[0, 0] == 1.5
-    # two joints: node 4 onto the segment point at τ = 0.5 (the origin's x), any φ
-    for phi in (0.0, 2.0, 4.0):
-        X, status = land(problem, x, 4, joints=2, tau=0.5, phi=phi)
-        if status[0, 0] == LANDED:
-            nodes = problem.decode(X[0]).configurations[0].nodes
-            np.testing.assert_allclose(nodes[3], [0.0, 0.0, 60.0], atol=1e-9)
+    # two joints: node 4 onto the segment point at τ = 0.3 (x = 24), at any φ where the
+    # joints allow it
+    x = _x(problem, [30.0, 20.0, 20.0])
+    for phi in np.linspace(0.0, 6.0, 13):
+        X, status = land(problem, x, 4, joints=2, tau=0.3, phi=phi)
+        assert status[0, 0] == LANDED
+        nodes = problem.decode(X[0]).configurations[0].nodes
+        np.testing.assert_allclose(nodes[3], [24.0, 0.0, 60.0], atol=1e-9)
 
 
 @pytest.mark.parametrize("task_id", [1, 3])
@@ -99,6 +105,135 @@ def test_landing_random_designs_keeps_everything_else(task_id):
             cols = np.flatnonzero(changed[t].any(axis=0))
             assert set(cols) <= ({ev.eps[i, t] - 2} if ok[i, t] else set())
     np.testing.assert_array_equal(split.lengths(X2), split.lengths(X))
+
+
+def test_landing_with_material_lost_in_bends_by_hand():
+    # r = 2 cm: link 1 runs straight (node 2 = (0, 0, 30)); link 2 of 50 cm material,
+    # bent by θy, reaches b(θy, 50, 2), so node 3 is on the line z = 60 where
+    # b(θ, 50, 2)·cos θ = 30 — solved here by bisection, by the landing in closed form
+    # plus its fixed-point iteration
+    problem = SGRProblem(_line_task(body_radius=2.0))
+    x = _x(problem, [30.0, 50.0, 40.0])
+    theta = math.degrees(brentq(lambda a: bend_length(math.degrees(a), 50.0, 2.0)
+                                * math.cos(a) - 30.0, 0.1, 1.4, xtol=1e-15))
+    assert theta < math.degrees(math.atan(4 / 3)) - 1.0  # the shorter reach bends less
+    for tau, sign in ((0.2, 1.0), (0.7, -1.0)):
+        X, status = land(problem, x, 3, tau=tau)
+        assert status[0, 0] == LANDED
+        psi = problem.psi_from_x(X[0])
+        assert psi[0, 1] == 0.0 and psi[1, 1] == pytest.approx(sign * theta, abs=1e-9)
+        ev = problem.evaluation(X)
+        assert ev.eps[0, 0] == 3 and ev.ik[0, 0] == 0.0
+        node = problem.decode(X[0]).configurations[0].nodes[2]
+        np.testing.assert_allclose(node[2], 60.0, atol=1e-10)
+    # two joints: node 4 onto the segment point at τ = 0.4 (x = 12); both links' lengths
+    # are what their own bends leave
+    x = _x(problem, [30.0, 20.0, 20.0])
+    landed = 0
+    for phi in np.linspace(0.0, 6.0, 13):
+        X, status = land(problem, x, 4, joints=2, tau=0.4, phi=phi)
+        if status[0, 0] == LANDED:
+            landed += 1
+            nodes = problem.decode(X[0]).configurations[0].nodes
+            np.testing.assert_allclose(nodes[3], [12.0, 0.0, 60.0], atol=1e-10)
+    assert landed >= 8
+
+
+@pytest.mark.parametrize("task_id", [1, 3])
+def test_landing_with_material_lost_in_bends_is_exact(task_id):
+    """With body radius 2 cm the landed node lies on its segment (or at the offset asked)
+    as the evaluation builds the robot: for the sampler's samples, as the search lands
+    them, and for random designs, of which only the landed joint's two angles change."""
+    problem = SGRProblem(dataclasses.replace(paper_task(task_id), body_radius=2.0))
+    split = TargetSplit(problem)
+    sampler = ReachSampler(split, 1, SamplerBudget(per_dim=80, cap=600, span=2))
+    L = np.r_[25.0, 42.0, 70.0, 66.0, np.full(problem.n_links - 4, 40.0)]
+    landed = {0.0: [0, 0], 1.25: [0, 0]}  # landings, of which node k is node ε
+    for t, sub in enumerate(split.subs):
+        for k in range(sampler.first_node(t, L), sampler.first_node(t, L) + 3):
+            X = split.sub_x(t, sampler.samples(k)[0], L)
+            for offset, count in landed.items():
+                Xk, status = land(sub, X, k, offset=offset)
+                ev = sub.evaluation(Xk[status[:, 0] == LANDED])
+                on = ev.eps[:, 0] == k  # with an offset an earlier node may be nearer
+                assert (ev.ik[on, 0] == offset).all()
+                count[0] += len(on)
+                count[1] += on.sum()
+    assert landed[0.0][0] >= 40 and landed[0.0][1] == landed[0.0][0]
+    assert landed[1.25][1] > 0.5 * landed[1.25][0] >= 20
+    rng = np.random.default_rng(task_id)
+    X = problem.xl + (problem.xu - problem.xl) * rng.random((1000, problem.n_var))
+    nodes = rng.integers(3, 8, (1000, problem.n_targets))
+    X2, status = land(problem, X, nodes)
+    ok = status == LANDED
+    ev = problem.evaluation(X2)
+    assert ok.sum() >= 10 and (ev.ik[ok] == 0.0).all() and (ev.eps[ok] == nodes[ok]).all()
+    for i in range(1000):
+        changed = split.rows(X2[i]) != split.rows(X[i])
+        for t in range(problem.n_targets):
+            cols = np.flatnonzero(changed[t].any(axis=0))
+            assert set(cols) <= ({nodes[i, t] - 2} if ok[i, t] else set())
+
+
+def test_first_node_counts_what_the_bends_leave():
+    # the fixed first joint bends link 1 by 30°: with r = 2 it reaches b(30°, 30, 2)
+    # = 29.0012 cm, so links 1 and 2 (30 and 30.5 cm) no longer carry node 3 as far as
+    # the segment (60 cm from the home base); without loss they do
+    def first(r):
+        task = _line_task(first_joint_angle=(30.0, 0.0), body_radius=r)
+        return ReachSampler(TargetSplit(SGRProblem(task)), 1).first_node(0, lengths)
+
+    lengths = np.array([30.0, 30.5, 40.0])
+    assert bend_length(30.0, 30.0, 2.0) + 30.5 < 60.0 < 60.5
+    assert (first(0.0), first(2.0)) == (3, 4)
+
+
+def _landing_digest(task_id: int) -> str:
+    problem = SGRProblem(paper_task(task_id))
+    rng = np.random.default_rng(10 + task_id)
+    N, T = 400, problem.n_targets
+    X = problem.xl + (problem.xu - problem.xl) * rng.random((N, problem.n_var))
+    nodes = rng.integers(3, 9, (N, T))
+    h = hashlib.sha256()
+    for kw in ({}, {"tau": rng.random((N, T))},
+               {"offset": rng.random((N, T)), "omega": 6.0 * rng.random((N, T))},
+               {"offset": rng.random((N, T))},
+               {"joints": 2, "tau": rng.random((N, T)), "phi": 6.0 * rng.random((N, T))}):
+        X2, status = land(problem, X, nodes, **kw)
+        h.update(X2.tobytes())
+        h.update(status.tobytes())
+    return h.hexdigest()[:16]
+
+
+@pytest.mark.parametrize(("task_id", "landing", "search"), [
+    (1, "11eba26cd0634810", "04d079889459ae71"),
+    (2, "1ceacf5ac799ccb0", "551026f75653b327"),
+    (3, "94ee7cd6abf296a0", None),
+])
+def test_without_a_body_radius_landing_and_search_are_as_before(task_id, landing, search):
+    """r = 0: every landing (one joint, offsets, two joints) and the tiny search's design
+    bit for bit as before the landing knew material loss (digests pinned from then)."""
+    assert _landing_digest(task_id) == landing
+    if search is not None:
+        x = design_robot(f"paper:{task_id}", seed=1, workers=1, budget="tiny").design.x
+        assert hashlib.sha256(np.ascontiguousarray(x).tobytes()).hexdigest()[:16] == search
+
+
+def test_search_with_material_lost_in_bends_lands_on_the_segments():
+    # before the landing counted the bends, every landed node missed its segment by about
+    # the body radius (2 cm here) and the search's designs had IK > 0
+    task = dataclasses.replace(paper_task(1), body_radius=2.0)
+    budget = SearchBudget(runs=1, pop_size=8, n_gen=3, samples=SamplerBudget(
+        per_dim=40, cap=200, span=3), refine_gen=4, refine_patience=3, per_target=32,
+        length_moves=16)
+    design = design_robot(task, seed=1, workers=1, budget=budget).design
+    assert design.feasible and design.objectives["IK"] == 0.0
+    assert design.objectives["LtS"] == 6  # the paper GA run's with r = 2 (N = G = 500)
+    for c in design.configurations:  # as built, node ε is on the segment
+        t, b = c.segment
+        q = c.nodes[c.eps - 1]
+        s = np.clip((q - t) @ (b - t) / ((b - t) @ (b - t)), 0.0, 1.0)
+        assert np.linalg.norm(q - (t + s * (b - t))) < 1e-9
 
 
 def test_target_split_reproduces_each_configuration():

@@ -11,12 +11,19 @@ slip past an obstacle with the fewest links bend as far as the joints allow.
 
 The sample set of each node is drawn once per sampler from its seed, so the result is
 a deterministic function of the lengths (common random numbers for the outer search).
+
+With material lost in bends (the task's ``body_radius`` r > 0) a link reaches its
+effective length, which depends on its joint's bend; the first node is then found with
+the longest each link can reach with its joint anywhere within the bounds (the fixed
+first joint at its angle): an upper bound on how far node k can get, so no node that
+could land is skipped.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from pymoo_sgr.material_loss import effective_lengths
 from pymoo_sgr.search.budget import SamplerBudget
 from pymoo_sgr.search.landing import LANDED, land
 from pymoo_sgr.search.targets import TargetSplit
@@ -69,6 +76,10 @@ class ReachSampler:
         self._reach_needed = np.array([
             _point_segment_distance(home, a, b) for a, b in zip(
                 targets, split.problem.segment_ends, strict=True)])
+        self._radius = float(split.problem.scene.body_radius)
+        #: (4, n, 2) bends (deg) among which each link's longest reach lies (r > 0)
+        self._reach_bends = _reach_bends(self.lo, self.hi, self._first if self.first_free
+                                         else None)
         #: configurations evaluated so far (one target each), by everything using it
         self.configurations = 0
 
@@ -98,10 +109,20 @@ class ReachSampler:
         X, pick = self._templates[k]
         return X.copy(), pick
 
+    def longest_reach(self, lengths: np.ndarray) -> np.ndarray:
+        """(n,) cm: the farthest each link can reach with its joint anywhere within the
+        bounds: its material length, or with material lost in bends (r > 0) the largest
+        effective length over those bends (see :func:`_reach_bends`)."""
+        lengths = np.asarray(lengths, float)
+        if self._radius == 0.0:
+            return lengths
+        return effective_lengths(self._reach_bends, lengths, self._radius).max(axis=0)
+
     def first_node(self, t: int, lengths: np.ndarray) -> int:
         """The first node k that the links before it can carry as far as target t's
-        segment (its distance from the home base)."""
-        reach = np.concatenate([[0.0], np.cumsum(lengths)])  # reach[k−1]: node k
+        segment (its distance from the home base), each link at its
+        :meth:`longest_reach`."""
+        reach = np.concatenate([[0.0], np.cumsum(self.longest_reach(lengths))])
         ok = np.flatnonzero(reach >= self._reach_needed[t] - 1e-9) + 1
         k = int(ok[0]) if len(ok) else self.split.n_links + 1
         return max(k, 2 + self.first_free)
@@ -150,6 +171,27 @@ def best_row(F: np.ndarray, penalty: np.ndarray) -> int:
     """Index of the best row of F (N, 5) with its penalties (N,) by Rank Partitioning
     (the paper's ranking); the first of equals."""
     return int(rank_partitioning(F, penalty)[0])
+
+
+def _reach_bends(lo: np.ndarray, hi: np.ndarray, first: np.ndarray | None) -> np.ndarray:
+    """(4, n, 2) bends (θx, θy) deg: per joint, the four pairs of the least and the
+    largest |θx| and |θy| within its bounds lo, hi (2, n); the fixed first joint's angle
+    ``first`` (2,) in all four, if given.
+
+    A bend of |θ| first shortens a link, then (past atan(w/r), near 90°) lengthens it
+    again, so over an interval of |θ| the effective length is largest at one of its
+    ends; and the second bend's result grows with what the first left. The longest
+    reach over the bounds is therefore the longest of these four.
+    """
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    least = np.where((lo <= 0.0) & (hi >= 0.0), 0.0, np.minimum(abs(lo), abs(hi)))
+    most = np.maximum(abs(lo), abs(hi))
+    ends = np.stack([least, most])  # (2: least, most; 2: θx, θy; n)
+    bends = np.stack([np.stack([ends[a, 0], ends[b, 1]], axis=-1)
+                      for a in (0, 1) for b in (0, 1)])  # (4, n, 2)
+    if first is not None:
+        bends[:, 0] = first
+    return bends
 
 
 def _point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
