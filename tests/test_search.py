@@ -388,7 +388,8 @@ def test_cli_default_is_the_search_end_to_end(tmp_path, capsys, monkeypatch):
     assert code == 0, err
     folder = tmp_path / "designs" / "paper-task-1-search-seed1"
     assert "wrote designs/paper-task-1-search-seed1/design.json" in out
-    assert "the search: 2 runs on 1 worker" in out and "100 %" in err
+    assert "the search: 2 runs on 1 worker" in out
+    assert "search |" in err and "100%" in err  # pymoo's progress bar ran to the end
     for name in ("design.json", "cutlist.csv", "design.png", "log.csv"):
         assert (folder / name).stat().st_size > 0, name
     design = load_design(folder / "design.json", verify=True)
@@ -407,6 +408,18 @@ def test_cli_default_is_the_search_end_to_end(tmp_path, capsys, monkeypatch):
     code, out, _ = _run(capsys, "plot", str(folder / "design.json"), "--log",
                         str(folder / "log.csv"), "--out", str(tmp_path / "d.png"))
     assert code == 0 and (tmp_path / "d_convergence.png").exists()
+
+
+def test_search_progress_lines_for_logs(tmp_path, capsys):
+    """--display lines: a plain line every tenth of the work, ending at 100 % with the
+    best design (no bar, no escape codes: fit for a log file)."""
+    code, _, err = _run(capsys, "optimize", "paper:1", "--budget", "tiny", "--workers", "1",
+                        "--display", "lines", "--out", str(tmp_path / "d"), "--no-plot")
+    assert code == 0, err
+    lines = [ln for ln in err.splitlines() if ln.startswith("search:")]
+    assert 2 <= len(lines) <= 11 and "\x1b" not in err
+    assert lines[-1].startswith("search: 100 %  runs 2/2  best 0.")
+    assert " feasible " in lines[-1] or " infeasible " in lines[-1]
 
 
 @pytest.mark.parametrize(("argv", "message"), [

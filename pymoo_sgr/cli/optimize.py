@@ -303,8 +303,8 @@ def _search(args: argparse.Namespace, task: Any, log_path: Path) -> tuple[Any, f
     from pymoo_sgr.search import ProgressPrinter, design_robot, write_log
 
     progress = (None if args.display == "none" else
-                ProgressPrinter(stream=sys.stdout) if args.display == "table" else
-                ProgressPrinter())
+                ProgressPrinter(stream=sys.stdout, bar=False) if args.display == "table" else
+                ProgressPrinter(bar={"progress": True, "lines": False}.get(args.display)))
     result = design_robot(task, seed=args.seed, workers=args.workers, budget=args.budget,
                           progress=progress)
     write_log(result.log, log_path)

@@ -99,7 +99,8 @@ def design_robot(task: Task | str, seed: int = 1, workers: int | str = "auto",
         workers: processes to run on: an integer or ``"auto"`` (one per core, at most one
             per run).
         budget: ``"default"``, ``"tiny"`` (a quick trial) or a :class:`SearchBudget`.
-        progress: None/False (quiet), True (a progress line on stderr) or a callable
+        progress: None/False (quiet), True (pymoo's progress bar on stderr; a line every
+            tenth of the work when stderr is not a terminal) or a callable
             receiving :class:`SearchProgress` snapshots.
 
     Returns:

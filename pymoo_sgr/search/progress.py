@@ -11,6 +11,7 @@ from typing import Any, TextIO
 
 import numpy as np
 from pymoo.core.population import Population
+from pymoo.util.display.progress import ProgressBar
 
 from pymoo_sgr.objectives import OBJECTIVES
 from pymoo_sgr.survival.rank_partitioning import PENALTY_KEY, Ranking
@@ -83,30 +84,46 @@ class ProgressTracker:
 
 
 class ProgressPrinter:
-    """A one-line progress bar on ``stream`` (stderr): share done, runs finished, the best
-    design so far (IK, LtS, UND, LoS, LEN; feasible or not) and the time elapsed. On a
-    terminal the line updates in place; otherwise a line is printed every tenth."""
+    """Progress on ``stream`` (stderr): share done, runs finished, the best design so far
+    (IK, LtS, UND, LoS, LEN; feasible or not) and the time elapsed.
 
-    def __init__(self, stream: TextIO | None = None, width: int = 24) -> None:
+    ``bar``: True draws pymoo's progress bar (alive_progress, as ``minimize(...,
+    progress=True)`` does) with the rest as its text; False prints a line every tenth of
+    the work (for logs and CI); None (default) the bar on a terminal, else the lines.
+    """
+
+    def __init__(self, stream: TextIO | None = None, bar: bool | None = None) -> None:
         self.stream = stream or sys.stderr
-        self.width = width
+        self.bar = bar
+        self._bar: ProgressBar | None = None
         self._last_tenth = -1
 
     def __call__(self, p: SearchProgress) -> None:
-        tty = getattr(self.stream, "isatty", lambda: False)()
+        bar = self.bar
+        if bar is None:
+            bar = bool(getattr(self.stream, "isatty", lambda: False)())
+        text = f"runs {p.runs_done}/{p.runs}{_best_text(p)}"
+        if bar:
+            if self._bar is None:
+                self._bar = ProgressBar(title="search", file=self.stream)
+            self._bar.obj.text = text
+            self._bar.set(p.fraction)
+            if p.done >= p.total:
+                self._bar.close()
+            return
         tenth = int(p.fraction * 10)
-        if not tty and tenth == self._last_tenth and p.done < p.total:
+        if tenth == self._last_tenth and p.done < p.total:
             return
         self._last_tenth = tenth
-        bar = "#" * int(round(p.fraction * self.width))
-        best = ""
-        if p.best_F is not None:
-            F = p.best_F
-            best = "  best " + " / ".join(
-                f"{v:.3f}" if k == "IK" else f"{v:.2f}" if k == "LEN" else f"{v:.0f}"
-                for k, v in zip(OBJECTIVES, F, strict=True))
-            best += " feasible" if (p.best_penalty or 0.0) <= 0.0 else " infeasible"
-        line = (f"[{bar:<{self.width}}] {100 * p.fraction:3.0f} %  runs {p.runs_done}/"
-                f"{p.runs}{best}  {p.elapsed:.0f} s")
-        end = "\n" if p.done >= p.total or not tty else ""
-        print(("\r" if tty else "") + line, end=end, file=self.stream, flush=True)
+        print(f"search: {100 * p.fraction:3.0f} %  {text}  {p.elapsed:.0f} s",
+              file=self.stream, flush=True)
+
+
+def _best_text(p: SearchProgress) -> str:
+    """"  best IK / LtS / UND / LoS / LEN feasible" of a snapshot ("" before the first)."""
+    if p.best_F is None:
+        return ""
+    best = "  best " + " / ".join(
+        f"{v:.3f}" if k == "IK" else f"{v:.2f}" if k == "LEN" else f"{v:.0f}"
+        for k, v in zip(OBJECTIVES, p.best_F, strict=True))
+    return best + (" feasible" if (p.best_penalty or 0.0) <= 0.0 else " infeasible")
