@@ -35,12 +35,8 @@ ROOT = Path(__file__).resolve().parents[2]
 if str(ROOT) not in sys.path:  # run as a script: make `tests.tools` importable
     sys.path.insert(0, str(ROOT))
 
-from tests.tools.replication_numbers import (  # noqa: E402
-    ALPHA,
-    BBBC_ID,
-    BBBC_ORIGINAL,
-    compute,
-)
+from tests.tools.replication_format import ALPHA, BBBC_ID, BBBC_ORIGINAL  # noqa: E402
+from tests.tools.replication_numbers import compute  # noqa: E402
 
 DOCS = ROOT / "docs"
 DATA = DOCS / "replication"
