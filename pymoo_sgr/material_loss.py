@@ -40,6 +40,7 @@ from numba import njit
 from ._jit import kernel
 from .errors import SGRError
 from .kinematics import forward_kinematics, rotation_xy, sincos_deg, sincos_deg_array
+from .validation import is_real, show
 
 __all__ = [
     "MaterialLossError", "body_radius_problem", "bend_length", "built_nodes",
@@ -50,6 +51,19 @@ __all__ = [
 
 class MaterialLossError(SGRError, ValueError):
     """Bad input to the material-loss model (the message names it)."""
+
+
+def _radius(radius: object) -> float:
+    """The body radius as a float, or one MaterialLossError naming it (a bool or a string
+    is not a radius: ``float(True)`` and ``float("2")`` would pass silently)."""
+    try:
+        ok = is_real(radius) and math.isfinite(radius) and radius >= 0.0  # type: ignore
+    except OverflowError:  # an int too large for a float
+        ok = False
+    if not ok:
+        raise MaterialLossError(f"radius: expected a finite number >= 0 (cm), "
+                                f"got {show(radius)}")
+    return float(radius)  # type: ignore[arg-type]
 
 
 def _bend(s, c, w, r):
@@ -116,9 +130,7 @@ def _lengths(angles: np.ndarray, lengths: np.ndarray, radius: float,
     if angles.shape[-1:] != (2,):
         raise MaterialLossError(f"angles: expected shape (..., 2) (θx, θy in degrees), "
                          f"got {angles.shape}")
-    radius = float(radius)
-    if not (math.isfinite(radius) and radius >= 0.0):
-        raise MaterialLossError(f"radius: expected a finite number >= 0 (cm), got {radius!r}")
+    radius = _radius(radius)
     shape = np.broadcast_shapes(angles.shape[:-1], lengths.shape)
     if radius == 0.0:
         return np.array(np.broadcast_to(lengths, shape))
@@ -185,13 +197,11 @@ def built_nodes(angles: np.ndarray, material: np.ndarray, radius: float,
     material = np.asarray(material, dtype=np.float64)
     if angles.shape[-1:] != (2,) or angles.ndim < 2:
         raise MaterialLossError(f"angles: expected shape (..., n, 2), got {angles.shape}")
+    radius = _radius(radius)
     shape = np.broadcast_shapes(angles.shape[:-1], material.shape)
     n = shape[-1]
     a = np.broadcast_to(angles, (*shape, 2)).reshape(-1, n, 2)
     w = np.ascontiguousarray(np.broadcast_to(material, shape).reshape(-1, n))
-    radius = float(radius)
-    if not (math.isfinite(radius) and radius >= 0.0):
-        raise MaterialLossError(f"radius: expected a finite number >= 0 (cm), got {radius!r}")
     out = np.empty((w.shape[0], n + 1, 3))
     _built_nodes(np.ascontiguousarray(a[..., 0]), np.ascontiguousarray(a[..., 1]), w,
                  radius, np.ascontiguousarray(home_position, dtype=np.float64),

@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 
 from pymoo_sgr import SGRProblem, Target, Task, TaskError, paper_task, validate_task
 from pymoo_sgr.material_loss import (
+    MaterialLossError,
     bend_length,
     body_radius_problem,
     built_nodes,
@@ -94,6 +95,16 @@ def test_numpy_form_broadcasts_and_checks():
         effective_lengths(angles, np.ones(3), -1.0)
     with pytest.raises(ValueError, match="angles"):
         effective_lengths(np.zeros((3, 3)), np.ones(3), 1.0)
+
+
+@pytest.mark.parametrize("radius", [True, "2", None, float("nan"), 10**400])
+def test_a_radius_that_is_not_a_number_is_one_error_naming_it(radius):
+    """No silent coercion (``float(True)`` is 1, ``float("2")`` is 2) and no bare
+    TypeError: every form says which input is wrong."""
+    angles = np.zeros((3, 2))
+    for f in (effective_lengths, material_lengths, built_nodes):
+        with pytest.raises(MaterialLossError, match=r"^radius: expected a finite number"):
+            f(angles, np.ones(3), radius)
 
 
 # --- properties -------------------------------------------------------------------------
