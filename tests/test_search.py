@@ -309,6 +309,22 @@ def test_refinement_with_nothing_to_propose_stops_after_its_patience():
     np.testing.assert_array_equal(res.X, x0)
 
 
+@pytest.mark.parametrize(("kwargs", "message"), [
+    ({"per_target": 2.7}, "per_target: expected an integer >= 1"),
+    ({"per_target": 0}, "per_target: expected an integer >= 1"),
+    ({"length_moves": True}, "length_moves: expected an integer >= 0"),
+    ({"length_moves": -1}, "length_moves: expected an integer >= 0"),
+    ({"patience": 0}, "patience: expected an integer >= 1"),
+    ({"patience": "5"}, "patience: expected an integer >= 1"),
+])
+def test_refinement_options_are_checked(kwargs, message):
+    """Not int(2.7) = 2 proposals, nor patience 0 (stop after the first generation)."""
+    problem = SGRProblem(paper_task(1))
+    sampler = ReachSampler(TargetSplit(problem), 1, SamplerBudget(per_dim=8, cap=8, span=1))
+    with pytest.raises(SearchError, match=message):
+        TargetwiseRefinement(problem.xl.copy(), sampler, **kwargs)
+
+
 def _ranked(rows):
     pop = Population.new(F=np.array([[r[k] for k in ("IK", "LtS", "UND", "LoS", "LEN")]
                                      for r in rows]))

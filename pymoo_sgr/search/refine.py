@@ -23,9 +23,11 @@ from pymoo.core.population import Population
 
 from pymoo_sgr.algorithms._base import RankedMixin
 from pymoo_sgr.output import SGROutput
+from pymoo_sgr.search.budget import SearchError
 from pymoo_sgr.search.landing import LANDED, land
 from pymoo_sgr.search.sampler import ReachSampler, best_row, corner_biased
 from pymoo_sgr.survival.rank_partitioning import Ranking
+from pymoo_sgr.validation import Problems
 
 #: Standard deviations (deg) of the joint turns and (cm) of the length steps.
 ANGLE_STEPS = (0.3, 1.0, 3.0, 10.0)
@@ -39,9 +41,10 @@ class TargetwiseRefinement(RankedMixin, Algorithm):
         x0: the design to start from (the full problem's x).
         sampler: the link-length search's sampler (its target split, joint bounds and
             first-node rule; its sample sets are not reused).
-        per_target: configurations proposed per target and generation.
-        length_moves: length vectors proposed per generation.
-        patience: stop after this many generations without improvement (None: never).
+        per_target: configurations proposed per target and generation (an integer >= 1).
+        length_moves: length vectors proposed per generation (an integer >= 0).
+        patience: stop after this many generations without improvement (an integer
+            >= 1; None: never).
 
     Run it with :func:`pymoo.optimize.minimize` on ``sampler.split.problem`` and a
     termination such as ``("n_gen", 40)``; ``res.X`` is the refined design.
@@ -50,6 +53,11 @@ class TargetwiseRefinement(RankedMixin, Algorithm):
     def __init__(self, x0: np.ndarray, sampler: ReachSampler, per_target: int = 128,
                  length_moves: int = 64, patience: int | None = None,
                  output: Any = None, **kwargs: Any) -> None:
+        p = Problems(lambda probs: SearchError(probs[0]), first=True)
+        per_target = p.integer("per_target", per_target, 1, "pop_size")
+        length_moves = p.integer("length_moves", length_moves, 0, "pop_size")
+        if patience is not None:
+            patience = p.integer("patience", patience, 1, "n_gen")
         kwargs.setdefault("return_least_infeasible", True)
         super().__init__(output=SGROutput() if output is None else output, **kwargs)
         self.x0 = np.asarray(x0, float)
@@ -57,7 +65,7 @@ class TargetwiseRefinement(RankedMixin, Algorithm):
         self.split = sampler.split
         #: the paper's ranking, which every comparison of the refinement asks
         self.ranking = Ranking()
-        self.per_target, self.length_moves = int(per_target), int(length_moves)
+        self.per_target, self.length_moves = per_target, length_moves
         self.patience = patience
         self.improvements = 0
         self._stale = 0
