@@ -303,6 +303,23 @@ def test_cli_help_and_usage_errors(capsys):
         assert e.value.code == 2
 
 
+@pytest.mark.parametrize("option, value, limit_name", [
+    ("--runs", "100000", "runs"), ("--pop", "1000000", "pop_size"),
+    ("--gen", "10000000", "n_gen"), ("--workers", "100000", "workers"),
+    ("--max-attempts", "1000", "attempts")])
+def test_cli_options_beyond_a_limit_are_usage_errors_naming_the_option(
+        tmp_path, capsys, option, value, limit_name):
+    # as with `optimize --pop`: exit 2 before anything is made, the option named
+    study = tmp_path / "s"
+    with pytest.raises(SystemExit) as e:
+        main(["study", "run", str(study), "--serial", option, value])
+    assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert f"argument {option}: expected at most" in err
+    assert f"PYMOO_SGR_LIMITS={limit_name}=" in err
+    assert not study.exists()
+
+
 def test_cli_settings_ranges():
     from pymoo_sgr.cli.study import parse_settings
 

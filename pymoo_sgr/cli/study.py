@@ -10,7 +10,7 @@ import sys
 from typing import TYPE_CHECKING
 
 from pymoo_sgr.cli import EXIT_FAILURE, EXIT_OK
-from pymoo_sgr.cli._types import non_negative_int, positive_int
+from pymoo_sgr.cli._types import bounded_int, non_negative_int
 
 if TYPE_CHECKING:
     from pymoo_sgr.study import StudySpec
@@ -148,20 +148,21 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="setting ids, e.g. 1,13,47 or 1-12 (default: the paper's 58: GA "
                         "1-12, PSO 13-39, DE 40-57, BBBC 58; also 59: BBBC with the "
                         "original code's big bang)")
-    r.add_argument("--runs", type=positive_int, default=None, help="runs per task and setting "
-                                                              "(default: 50)")
-    r.add_argument("--pop", type=positive_int, default=None, metavar="N",
+    r.add_argument("--runs", type=bounded_int("runs"), default=None,
+                   help="runs per task and setting (default: 50)")
+    r.add_argument("--pop", type=bounded_int("pop_size"), default=None, metavar="N",
                    help="population size N (default: 500)")
-    r.add_argument("--gen", type=positive_int, default=None, metavar="G",
+    r.add_argument("--gen", type=bounded_int("n_gen"), default=None, metavar="G",
                    help="generations G (default: 500)")
     r.add_argument("--seed", type=non_negative_int, default=None,
                    help="root seed of every run's seed (default: 0)")
-    r.add_argument("--workers", type=positive_int, default=None, metavar="K",
+    r.add_argument("--workers", type=bounded_int("workers"), default=None, metavar="K",
                    help="workers of the local cluster (default: one per core)")
     r.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="use the existing dask cluster at ADDRESS (tcp://HOST:PORT)")
     r.add_argument("--serial", action="store_true", help="run in this process, without dask")
-    r.add_argument("--max-attempts", type=positive_int, default=None, dest="max_attempts",
+    r.add_argument("--max-attempts", type=bounded_int("attempts"), default=None,
+                   dest="max_attempts",
                    help="attempts per run before it is recorded as failed (default: 3)")
     r.add_argument("--no-progress", action="store_true", dest="no_progress",
                    help="do not print the progress line (notes, warnings and failed runs "
