@@ -264,6 +264,18 @@ def test_sampler_is_a_function_of_the_lengths_and_its_seed():
     np.testing.assert_array_equal(TargetSplit(problem).lengths(a), L)
 
 
+@pytest.mark.parametrize(("seed", "budget", "message"), [
+    (None, None, "seed: expected an integer >= 0"),  # fresh entropy: not reproducible
+    (-1, None, "seed: expected an integer >= 0"),
+    (True, None, "seed: expected an integer >= 0"),
+    (1.5, None, "seed: expected an integer >= 0"),
+    (1, 5, "budget: expected a SamplerBudget"),
+])
+def test_sampler_arguments_are_checked(seed, budget, message):
+    with pytest.raises(SearchError, match=message):
+        ReachSampler(TargetSplit(SGRProblem(paper_task(1))), seed, budget)
+
+
 class _Incumbents(Callback):
     def __init__(self):
         super().__init__()

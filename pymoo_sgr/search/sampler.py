@@ -24,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from pymoo_sgr.material_loss import effective_lengths
-from pymoo_sgr.search.budget import SamplerBudget
+from pymoo_sgr.search.budget import SamplerBudget, SearchError
 from pymoo_sgr.search.landing import LANDED, land
 from pymoo_sgr.search.targets import TargetSplit
 from pymoo_sgr.survival.rank_partitioning import rank_partitioning
@@ -47,16 +47,24 @@ class ReachSampler:
 
     Args:
         split: the task split into its targets.
-        seed: an integer or a numpy SeedSequence; the sample sets derive from it.
+        seed: an integer >= 0 or a numpy SeedSequence; the sample sets derive from it.
         budget: sample counts (default :class:`SamplerBudget`'s).
     """
 
     def __init__(self, split: TargetSplit, seed: int | np.random.SeedSequence,
                  budget: SamplerBudget | None = None) -> None:
+        if not isinstance(seed, np.random.SeedSequence) and (
+                isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0):
+            # SeedSequence(None) would draw fresh entropy: a different sampler every time
+            raise SearchError(f"seed: expected an integer >= 0 or a SeedSequence, "
+                              f"got {seed!r}")
+        if budget is not None and not isinstance(budget, SamplerBudget):
+            raise SearchError(f"budget: expected a SamplerBudget, got "
+                              f"{type(budget).__name__}")
         self.split = split
         self.budget = SamplerBudget() if budget is None else budget
         self.seed = seed if isinstance(seed, np.random.SeedSequence) else \
-            np.random.SeedSequence(seed)
+            np.random.SeedSequence(int(seed))
         task = split.problem.task
         n = task.n_links
         lo = np.array([task.angle_bounds_x[0], task.angle_bounds_y[0]])[:, None]
