@@ -116,3 +116,26 @@ def test_mkdocs_build_is_clean(tmp_path):
     for fig in ("task1_design.png", "task1_convergence.png", "paper_tasks.png",
                 "concepts.png", "task1_drawing.svg"):
         assert (site / "figures" / fig).stat().st_size > 1000, fig
+
+
+def _words(text: str) -> list[str]:
+    """The words of a help text, independent of where argparse wrapped its lines (a line
+    may also break after a hyphen: "current-to-" / "rand/1")."""
+    return re.sub(r"-[ \t]*\n[ \t]*", "-", text).split()
+
+
+def test_cli_page_shows_each_help_text_as_the_command_prints_it(monkeypatch, capsys):
+    # the help blocks of docs/cli.md are the commands' real --help (wording, not wrapping)
+    from pymoo_sgr.cli import main
+
+    monkeypatch.setenv("COLUMNS", "92")
+    text = (DOCS / "cli.md").read_text(encoding="utf-8")
+    blocks = re.findall(r"```text\n\$ pymoo-sgr([^\n]*) --help\n(.*?)```", text, re.S)
+    assert len(blocks) >= 12
+    stale = []
+    for command, shown in blocks:
+        with pytest.raises(SystemExit):
+            main([*command.split(), "--help"])
+        if _words(capsys.readouterr().out) != _words(shown):
+            stale.append(f"pymoo-sgr{command} --help")
+    assert not stale, "docs/cli.md shows an old help text of: " + ", ".join(stale)

@@ -71,11 +71,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="numba threads for a paper algorithm's evaluation: an integer or "
                    "'auto' (one per core, the default); results do not depend on it")
     p.add_argument("--display", choices=DISPLAYS, default="auto",
-                   help="what to show while running a paper algorithm: 'progress' (pymoo's "
-                   "progress bar), 'lines' (the best design every G/10 generations), 'table' "
-                   "(pymoo's table, every generation) or 'none'; 'auto' (the default) is "
-                   "progress on a terminal, else lines. The search prints a line per tenth "
-                   "of its work (on stdout with 'table'; nothing with 'none')")
+                   help="what to show while running: 'progress' (pymoo's progress bar), "
+                   "'lines' (the best design every G/10 generations of a paper algorithm, "
+                   "every tenth of the search's work), 'table' (pymoo's table, every "
+                   "generation; the search prints its lines on stdout) or 'none'; 'auto' "
+                   "(the default) is progress on a terminal, else lines")
     p.add_argument("--html", action="store_true",
                    help="also write design.html, an interactive 3D view (needs plotly; "
                    "plotly.js is embedded, so the file, about 5 MB, works offline)")
