@@ -148,6 +148,22 @@ def test_random_mutation_validates(prob):
         RandomResetMutation(prob=prob)
 
 
+@pytest.mark.parametrize(("build", "message"), [
+    (lambda: RandomResetMutation(prob=True), "prob: expected a finite number"),
+    (lambda: RandomResetMutation(prob=None), "prob: expected a finite number"),
+    (lambda: BLXAlphaCrossover(alpha=True), "alpha: expected a finite number"),
+    (lambda: BLXAlphaCrossover(alpha="0.5"), "alpha: expected a finite number"),
+    (lambda: BLXAlphaCrossover(prob=False), "prob: expected a finite number"),
+    (lambda: RankTournamentSelection(pressure=True), "pressure: expected an integer >= 1"),
+    (lambda: RankTournamentSelection(pressure=2.5), "pressure: expected an integer >= 1"),
+])
+def test_operator_options_are_not_coerced(build, message):
+    """float(True) is 1.0 and int(True) is 1: a bool or a string is one error naming the
+    option, not a probability, a blend factor or a tournament size."""
+    with pytest.raises(OperatorSettingsError, match=f"^{message}"):
+        build()
+
+
 def test_dynamic_schedule_runs_from_one_down():
     problem = ToyProblem()
     cb = ConvergenceCallback()

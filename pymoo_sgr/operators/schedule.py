@@ -10,10 +10,17 @@ from pymoo.termination.max_eval import MaximumFunctionCallTermination
 from pymoo.termination.max_gen import MaximumGenerationTermination
 
 from pymoo_sgr.errors import SGRError
+from pymoo_sgr.validation import Problems
 
 
 class OperatorSettingsError(SGRError, ValueError):
     """Bad operator or schedule argument, or a schedule that cannot know the run length."""
+
+
+def operator_checks() -> Problems:
+    """The operators' option checks: the first problem raises an OperatorSettingsError
+    naming the option (a bool or a string is not a number: ``float(True)`` is 1.0)."""
+    return Problems(lambda probs: OperatorSettingsError(probs[0]), first=True)
 
 
 def max_generations(algorithm: Any) -> int | None:

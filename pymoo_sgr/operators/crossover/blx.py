@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pymoo.core.crossover import Crossover
 
-from pymoo_sgr.operators.schedule import OperatorSettingsError
+from pymoo_sgr.operators.schedule import operator_checks
 
 
 class BLXAlphaCrossover(Crossover):
@@ -19,12 +19,11 @@ class BLXAlphaCrossover(Crossover):
     """
 
     def __init__(self, alpha: float = 0.5, prob: float = 1.0, **kwargs: Any) -> None:
-        if not (np.isfinite(alpha) and alpha >= 0):
-            raise OperatorSettingsError(f"alpha must be a finite number >= 0, got {alpha}")
-        if not (0.0 <= prob <= 1.0):
-            raise OperatorSettingsError(f"prob must be in [0, 1], got {prob}")
+        p = operator_checks()
+        alpha = p.number("alpha", alpha, minimum=0.0)
+        prob = p.number("prob", prob, minimum=0.0, maximum=1.0)
         super().__init__(n_parents=2, n_offsprings=2, prob=prob, **kwargs)
-        self.alpha = float(alpha)
+        self.alpha = alpha
 
     def _do(
         self, problem: Any, X: NDArray, *args: Any, random_state: Any = None, **kwargs: Any

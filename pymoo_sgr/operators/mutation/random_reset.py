@@ -10,7 +10,7 @@ from numpy.typing import NDArray
 from pymoo.core.mutation import Mutation
 from pymoo.core.variable import get
 
-from pymoo_sgr.operators.schedule import LinearDecay, OperatorSettingsError
+from pymoo_sgr.operators.schedule import LinearDecay, OperatorSettingsError, operator_checks
 
 ProbSchedule = Callable[[Any], float]
 
@@ -38,9 +38,7 @@ class RandomResetMutation(Mutation):
         elif callable(prob):
             schedule, p0 = prob, 1.0
         else:
-            p0 = float(prob)
-            if not (0.0 <= p0 <= 1.0):
-                raise OperatorSettingsError(f"prob must be in [0, 1], got {prob}")
+            p0 = operator_checks().number("prob", prob, minimum=0.0, maximum=1.0)
         super().__init__(prob=p0, **kwargs)
         self.schedule = schedule
         self.last_prob: float | None = None

@@ -9,7 +9,7 @@ from numpy.typing import NDArray
 from pymoo.core.population import Population
 from pymoo.operators.selection.tournament import TournamentSelection
 
-from pymoo_sgr.operators.schedule import OperatorSettingsError
+from pymoo_sgr.operators.schedule import operator_checks
 from pymoo_sgr.survival.rank_partitioning import ranking_of
 
 
@@ -40,6 +40,5 @@ class RankTournamentSelection(TournamentSelection):
     """Tournament selection on rank (paper: binary, ``pressure=2``)."""
 
     def __init__(self, pressure: int = 2, **kwargs: Any) -> None:
-        if int(pressure) != pressure or pressure < 1:
-            raise OperatorSettingsError(f"pressure must be a positive integer, got {pressure}")
-        super().__init__(func_comp=compare_by_rank, pressure=int(pressure), **kwargs)
+        pressure = operator_checks().integer("pressure", pressure, 1, integral_float=True)
+        super().__init__(func_comp=compare_by_rank, pressure=pressure, **kwargs)
