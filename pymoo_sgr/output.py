@@ -12,8 +12,8 @@ from pymoo_sgr.survival.rank_partitioning import current_best
 
 
 def _column(name: str) -> tuple[str, int, str]:
-    """(name, width, format) of an objective's column: counts as integers, IK to 0.1 µm,
-    lengths (LEN, TRAVEL) to 0.01 cm."""
+    """(name, width, format) of an objective's column: counts as integers, IK to 1 µm
+    (4 decimals of a cm), lengths (LEN, TRAVEL) to 0.01 cm."""
     if name in COUNT_OBJECTIVES:
         return name, 5, "{:d}"
     return (name, 10, "{:.4f}") if name == "IK" else (name, 9, "{:.2f}")

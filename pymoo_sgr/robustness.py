@@ -230,7 +230,8 @@ def tolerance(design: Design, samples: int = DEFAULT_SAMPLES,
         sigma_length: standard deviation of each link's material length (cm, >= 0).
         sigma_angle: standard deviation of each joint angle, per axis (degrees, >= 0).
         tau: the IK (cm) a target must be within for :meth:`Tolerance.p_within`.
-        seed: seed of ``numpy.random.default_rng`` (an integer >= 0).
+        seed: an integer >= 0, the entropy of the ``numpy.random.SeedSequence`` whose two
+            children draw the length and the angle errors (see the module docstring).
 
     Returns:
         A :class:`Tolerance` with the IK and collisions of every sample.
