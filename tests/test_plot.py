@@ -401,3 +401,44 @@ def test_example_plot_design(tmp_path, capsys):
         assert img.shape[0] > 200 and img.shape[1] > 200
     assert len(read_log(out["log"])["n_gen"]) == 2
     assert "Design for paper-task-1" in capsys.readouterr().out
+
+
+def test_save_figure_replaces_the_file_whole_or_not_at_all(tmp_path):
+    # a drawing that fails half-way leaves the old image as it was (and no temporary file)
+    from pymoo_sgr.plot.save import save_figure
+
+    out = tmp_path / "design.png"
+    out.write_bytes(b"the old image")
+
+    class Failing(Figure):
+        def savefig(self, fname, *args, **kwargs):
+            target = open(fname, "wb") if isinstance(fname, (str, Path)) else fname
+            target.write(b"half an image")
+            if target is not fname:
+                target.close()
+            raise RuntimeError("drawing failed")
+
+    with pytest.raises(RuntimeError, match="drawing failed"):
+        save_figure(Failing(), out)
+    assert out.read_bytes() == b"the old image"
+    assert [p.name for p in tmp_path.iterdir()] == ["design.png"]
+    save_figure(Figure(), out)  # and a good one replaces it with a PNG
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_design_html_replaces_the_file_whole_or_not_at_all(tmp_path, monkeypatch):
+    pytest.importorskip("plotly")
+    import pymoo_sgr.export._atomic as atomic
+    from pymoo_sgr.plot import design_html
+
+    out = tmp_path / "design.html"
+    out.write_text("the old page", encoding="utf-8")
+
+    def no_rename(src, dst):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(atomic.os, "replace", no_rename)
+    with pytest.raises(OSError, match="disk full"):
+        design_html(paper_task(1), out, include_plotlyjs="cdn")
+    assert out.read_text(encoding="utf-8") == "the old page"
+    assert [p.name for p in tmp_path.iterdir()] == ["design.html"]
