@@ -302,6 +302,18 @@ def test_trunk_sharing_mutation_shares_trunks_in_the_problem_genes():
     assert np.median(F) < np.median(F0)  # shared trunks shorten the plan
 
 
+@pytest.mark.parametrize(("kwargs", "message"), [
+    ({"max_depth": 1}, "max_depth must be an integer >= 2"),  # was numpy's "low >= high"
+    ({"max_depth": 3.0}, "max_depth must be an integer >= 2"),
+    ({"p_join": 1.5}, "p_join must be a number in"),  # was a silent "every target joins"
+    ({"p_join": True}, "p_join must be a number in"),
+])
+def test_share_trunks_checks_its_settings(kwargs, message):
+    psi = np.zeros((2, 5, 4))
+    with pytest.raises(OperatorSettingsError, match=message):
+        share_trunks(psi, np.random.default_rng(0), **kwargs)
+
+
 def test_trunk_sharing_in_the_ga_is_reproducible_and_checks_its_settings():
     problem = SGRProblem(paper_task(1), travel=True)
 

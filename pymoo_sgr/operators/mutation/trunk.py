@@ -27,6 +27,12 @@ def _int(name: str, v: Any, least: int) -> int:
     return int(v)
 
 
+def _probability(name: str, v: Any) -> float:
+    if isinstance(v, bool) or not isinstance(v, int | float) or not 0 <= v <= 1:
+        raise OperatorSettingsError(f"{name} must be a number in [0, 1], got {v!r}")
+    return float(v)
+
+
 #: How trunk sharing picks the configurations that take the donor's trunk.
 PAIRINGS = ("random", "nearest")
 
@@ -44,6 +50,7 @@ def share_trunks(psi: NDArray, random_state: np.random.Generator, max_depth: int
     """
     if pairing not in PAIRINGS:
         raise OperatorSettingsError(f"pairing must be one of {PAIRINGS}, got {pairing!r}")
+    max_depth, p_join = _int("max_depth", max_depth, 2), _probability("p_join", p_join)
     psi = np.array(psi, dtype=float)
     N, rows, n = psi.shape
     T = (rows - 1) // 2
@@ -93,20 +100,16 @@ class TrunkSharingMutation(Mutation):
     def __init__(self, prob: float = 0.5, mutation: Mutation | None = None,
                  max_depth: int = 5, p_join: float = 0.5, pairing: str = "random",
                  **kwargs: Any) -> None:
-        if isinstance(prob, bool) or not isinstance(prob, int | float) or not 0 <= prob <= 1:
-            raise OperatorSettingsError(f"prob must be a number in [0, 1], got {prob!r}")
-        if isinstance(p_join, bool) or not isinstance(p_join, int | float) \
-                or not 0 <= p_join <= 1:
-            raise OperatorSettingsError(f"p_join must be a number in [0, 1], got {p_join!r}")
+        prob, p_join = _probability("prob", prob), _probability("p_join", p_join)
         if mutation is not None and not isinstance(mutation, Mutation):
             raise OperatorSettingsError(f"mutation must be a pymoo Mutation, got "
                                         f"{type(mutation).__name__}")
         if pairing not in PAIRINGS:
             raise OperatorSettingsError(f"pairing must be one of {PAIRINGS}, got {pairing!r}")
-        super().__init__(prob=float(prob), **kwargs)
+        super().__init__(prob=prob, **kwargs)
         self.mutation = RandomResetMutation(prob="dynamic") if mutation is None else mutation
         self.max_depth = _int("max_depth", max_depth, 2)
-        self.p_join = float(p_join)
+        self.p_join = p_join
         self.pairing = pairing
 
     @property
