@@ -309,3 +309,16 @@ def test_a_closed_pipe_stops_quietly(monkeypatch, capsys):
         out.close()
     err = capsys.readouterr().err
     assert code == 1 and "error" not in err and "Traceback" not in err
+
+
+def test_tolerance_shows_its_output_file_escaped(tmp_path, capsys):
+    # a control character in --out reaches the terminal escaped, as in every other message
+    from hand_designs import hand_design
+    from pymoo_sgr.export import save_design
+
+    path = save_design(hand_design(), tmp_path / "design.json")
+    out = tmp_path / "tol\x1b[31m.png"
+    assert main(["tolerance", str(path), "--samples", "50", "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert out.exists()
+    assert "\x1b" not in printed and "tol\\x1b[31m.png" in printed

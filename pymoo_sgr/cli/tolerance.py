@@ -13,6 +13,7 @@ from pymoo_sgr.robustness import (
     DEFAULT_SIGMA_LENGTH,
     DEFAULT_TAU,
 )
+from pymoo_sgr.validation import escape
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -58,5 +59,5 @@ def run(args: argparse.Namespace) -> int:
                        sigma_angle=args.sigma_angle, tau=args.tau, seed=args.seed)
     print(result.summary())
     save_figure(plot_tolerance(result), out, tight=False)
-    print(f"wrote {out}")
+    print(escape(f"wrote {out}"))
     return 0
