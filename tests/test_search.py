@@ -277,12 +277,16 @@ def test_sampler_arguments_are_checked(seed, budget, message):
 
 
 class _Incumbents(Callback):
+    """The refinement's own design (its ``pop``: one individual) after each generation —
+    not ``opt``, which the algorithm's best-so-far keeps from getting worse anyway."""
+
     def __init__(self):
         super().__init__()
         self.pops = []
 
     def notify(self, algorithm):
-        self.pops.append(algorithm.opt)
+        assert len(algorithm.pop) == 1
+        self.pops.append(algorithm.pop.copy())
 
 
 @pytest.mark.parametrize(("task_id", "seed", "start"), [
@@ -464,3 +468,33 @@ def test_cli_search_usage_errors_exit_2(argv, message, capsys, tmp_path, monkeyp
     code, _, err = _run(capsys, "optimize", "paper:1", *argv)
     assert code == 2 and message in err, err
     assert not (tmp_path / "designs").exists()
+
+
+def test_progress_printer_ends_once_with_every_run_counted():
+    """The last snapshot (all work done, every run finished) ends the progress: a line
+    (or the bar's end) with runs n/n, and nothing after it."""
+    import io
+
+    from pymoo_sgr.search import ProgressPrinter, SearchProgress
+
+    def snap(done, runs_done):
+        return SearchProgress(done=done, total=10, runs_done=runs_done, runs=2,
+                              best_F=np.array([0.0, 6, 25, 2, 196.1]), best_penalty=0.0,
+                              elapsed=1.0)
+
+    for bar in (False, True):
+        out = io.StringIO()
+        show = ProgressPrinter(stream=out, bar=bar)
+        for s in (snap(5, 0), snap(10, 1), snap(10, 2), snap(10, 2)):
+            show(s)
+        text = out.getvalue()
+        if bar:
+            assert "search |" in text and "100%" in text
+        else:
+            lines = text.splitlines()
+            assert lines[-1].startswith("search: 100 %  runs 2/2  best 0.000 / 6 / 25 / 2 / "
+                                        "196.10 feasible")
+            assert sum("runs 2/2" in ln for ln in lines) == 1
+        n = len(out.getvalue())
+        show(snap(10, 2))
+        assert len(out.getvalue()) == n  # ended: nothing more

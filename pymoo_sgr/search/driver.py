@@ -9,7 +9,6 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
-from pymoo.core.population import Population
 
 from pymoo_sgr.design import Design
 from pymoo_sgr.objectives import OBJECTIVES
@@ -19,7 +18,7 @@ from pymoo_sgr.search.log import search_log
 from pymoo_sgr.search.parallel import run_all
 from pymoo_sgr.search.progress import ProgressPrinter, ProgressTracker, SearchProgress
 from pymoo_sgr.search.run import RunResult
-from pymoo_sgr.survival.rank_partitioning import PENALTY_KEY, Ranking
+from pymoo_sgr.survival.rank_partitioning import Ranking, scored
 from pymoo_sgr.task import Task, resolve_task
 
 #: The name of the search in provenance records and default folder names.
@@ -72,9 +71,8 @@ def _progress(progress: bool | Callable[[SearchProgress], Any] | None
 def best_run(runs: list[RunResult] | tuple[RunResult, ...], ranking: Ranking | None = None
              ) -> int:
     """Index of the best run by Rank Partitioning (the first of equals)."""
-    pop = Population.new(F=np.array([r.F for r in runs]))
-    pop.set(PENALTY_KEY, np.array([r.penalty for r in runs]))
-    return (ranking or Ranking()).best(None, pop)
+    return (ranking or Ranking()).best(None, scored([r.F for r in runs],
+                                                    [r.penalty for r in runs]))
 
 
 def design_robot(task: Task | str, seed: int = 1, workers: int | str = "auto",

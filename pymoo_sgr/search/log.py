@@ -15,12 +15,9 @@ import csv
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-from pymoo.core.population import Population
-
 from pymoo_sgr.objectives import COUNT_OBJECTIVES, OBJECTIVES
 from pymoo_sgr.search.run import RunResult
-from pymoo_sgr.survival.rank_partitioning import PENALTY_KEY, Ranking
+from pymoo_sgr.survival.rank_partitioning import Ranking, scored
 
 #: The columns of log.csv, in order.
 LOG_FIELDS = ("n_gen", "n_eval", *OBJECTIVES, "penalty", "feasible", "stage", "run")
@@ -40,9 +37,8 @@ def search_log(runs: list[RunResult], n_targets: int, problem: Any = None,
                 latest.append((run.index, rows[-1]))
         if not latest:
             continue
-        pop = Population.new(F=np.array([[r[k] for k in OBJECTIVES] for _, r in latest]))
-        pop.set(PENALTY_KEY, np.array([r["penalty"] for _, r in latest]))
-        i = ranking.best(problem, pop)
+        i = ranking.best(problem, scored([[r[k] for k in OBJECTIVES] for _, r in latest],
+                                         [r["penalty"] for _, r in latest]))
         index, row = latest[i]
         out.append({
             "n_gen": s, "n_eval": int(sum(r["configurations"] for _, r in latest)

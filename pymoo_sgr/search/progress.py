@@ -10,11 +10,10 @@ from dataclasses import dataclass
 from typing import Any, TextIO
 
 import numpy as np
-from pymoo.core.population import Population
 from pymoo.util.display.progress import ProgressBar
 
 from pymoo_sgr.objectives import OBJECTIVES
-from pymoo_sgr.survival.rank_partitioning import PENALTY_KEY, Ranking
+from pymoo_sgr.survival.rank_partitioning import Ranking, scored
 
 
 @dataclass(frozen=True)
@@ -63,11 +62,7 @@ class ProgressTracker:
         self._emit()
 
     def _better(self, F: np.ndarray, pen: float, F0: np.ndarray, pen0: float) -> bool:
-        a = Population.new(F=np.atleast_2d(F))
-        a.set(PENALTY_KEY, np.array([pen]))
-        b = Population.new(F=np.atleast_2d(F0))
-        b.set(PENALTY_KEY, np.array([pen0]))
-        return bool(self._ranking.better(None, a, b)[0])
+        return bool(self._ranking.better(None, scored(F, pen), scored(F0, pen0))[0])
 
     def _emit(self) -> None:
         best = self._best
@@ -97,23 +92,29 @@ class ProgressPrinter:
         self.bar = bar
         self._bar: ProgressBar | None = None
         self._last_tenth = -1
+        self._closed = False
 
     def __call__(self, p: SearchProgress) -> None:
         bar = self.bar
         if bar is None:
             bar = bool(getattr(self.stream, "isatty", lambda: False)())
         text = f"runs {p.runs_done}/{p.runs}{_best_text(p)}"
+        final = p.done >= p.total and p.runs_done >= p.runs  # the last snapshot
+        if self._closed:
+            return
         if bar:
             if self._bar is None:
                 self._bar = ProgressBar(title="search", file=self.stream)
             self._bar.obj.text = text
             self._bar.set(p.fraction)
-            if p.done >= p.total:
+            if final:
                 self._bar.close()
+                self._closed = True
             return
         tenth = int(p.fraction * 10)
-        if tenth == self._last_tenth and p.done < p.total:
+        if tenth == self._last_tenth and not final:
             return
+        self._closed = final
         self._last_tenth = tenth
         print(f"search: {100 * p.fraction:3.0f} %  {text}  {p.elapsed:.0f} s",
               file=self.stream, flush=True)

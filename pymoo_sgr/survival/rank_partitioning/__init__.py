@@ -12,6 +12,7 @@ from pymoo_sgr.survival.rank_partitioning.ranker import (
     Ranking,
     current_best,
     ranking_of,
+    scored,
 )
 from pymoo_sgr.survival.rank_partitioning.ranking import (
     DEFAULT_BINS,
@@ -43,5 +44,6 @@ __all__ = [
     "rank_partitioning_better",
     "ranking_of",
     "ranking_spec",
+    "scored",
     "static_penalty",
 ]

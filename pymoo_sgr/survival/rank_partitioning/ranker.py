@@ -17,6 +17,7 @@ from pymoo.core.population import Population
 
 from pymoo_sgr.objectives import TRAVEL, objective_names
 from pymoo_sgr.survival.rank_partitioning.penalty import (
+    PENALTY_KEY,
     PENALTY_MODES,
     AdaptivePenalty,
     static_penalty,
@@ -183,6 +184,16 @@ class Ranking:
         ``penalty="feasibility"`` also its CV)."""
         j = 2 if self.penalty == "feasibility" else 1
         return partition_size(self.keys(problem, pop), j)
+
+
+def scored(F: Any, penalty: Any) -> Population:
+    """A Population of already-scored designs, for a :class:`Ranking` to compare: F (N, k)
+    or (k,) and their static penalties (N,) or a number (the ``sgr_penalty`` SGRProblem
+    writes; 0 for a feasible design)."""
+    F = np.atleast_2d(np.asarray(F, dtype=float))
+    pop = Population.new(F=F)
+    pop.set(PENALTY_KEY, np.broadcast_to(np.asarray(penalty, dtype=float), (len(F),)).copy())
+    return pop
 
 
 #: The ranking of algorithms that do not carry one: the paper's (static penalty).
