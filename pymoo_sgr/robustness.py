@@ -43,7 +43,7 @@ from .kinematics import forward_kinematics, sincos_deg_array
 from .material_loss import effective_lengths_row
 from .phenotype import segment_distances
 from .problem import SGRProblem
-from .validation import Problems, is_real, show
+from .validation import Problems, escape, is_real, show
 
 #: The defaults of :func:`tolerance` (cm, degrees), shared with the command line.
 DEFAULT_SAMPLES = 10_000
@@ -111,7 +111,7 @@ class Tolerance:
         med, p95 = self.quantile(0.5), self.quantile(0.95)
         hit = self.collides.mean(axis=0)
         lines = [
-            f"Tolerance of the {self.task_name} design: {self.samples} samples, link "
+            f"Tolerance of the {escape(self.task_name)} design: {self.samples} samples, link "
             f"lengths ± {self.sigma_length:g} cm, joint angles ± {self.sigma_angle:g} deg "
             f"(1 σ), seed {self.seed}",
             "  target   IK designed   IK median   IK 95 %   collides",

@@ -267,6 +267,11 @@ def test_cli_end_to_end(tmp_path, capsys):
 @pytest.mark.parametrize("argv, code, message", [
     (["--sigma-length", "-1"], 2, "argument --sigma-length: expected a finite number >= 0"),
     (["--sigma-angle", "nan"], 2, "argument --sigma-angle"),
+    (["--sigma-length", "1e300"], 2, "argument --sigma-length: 1e+300 is larger in magnitude "
+                                     "than 1e+06 cm"),
+    (["--sigma-angle", "1e9"], 2, "argument --sigma-angle: 1000000000.0 is larger in "
+                                  "magnitude than 360 deg"),
+    (["--tau", "1e300"], 2, "argument --tau: 1e+300 is larger in magnitude"),
     (["--samples", "0"], 2, "argument --samples: expected a positive integer"),
     (["--samples", "1e3"], 2, "argument --samples: expected an integer"),
     (["--tau", "x"], 2, "argument --tau: expected a number"),
@@ -294,3 +299,13 @@ def test_huge_sigmas_are_refused_not_turned_into_nonsense(kwargs, name):
     d = _random_design(1, 0)
     with pytest.raises(ToleranceError, match=f"^{name}: "):
         tolerance(d, samples=5, **kwargs)
+
+
+def test_summary_shows_a_task_name_escaped():
+    """A control character in the task's name reaches the terminal escaped."""
+    from dataclasses import replace
+
+    d = hand_design()
+    d = SGRProblem(replace(d.task, name="evil\x1b[31mred")).decode(d.x)
+    text = tolerance(d, samples=5).summary()
+    assert "\x1b" not in text and "evil\\x1b[31mred" in text

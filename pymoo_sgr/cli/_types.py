@@ -8,7 +8,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from pymoo_sgr.readers import is_regular_file_or_absent
-from pymoo_sgr.validation import limit, limit_hint
+from pymoo_sgr.validation import Problems, limit, limit_hint
 
 #: Image formats the commands write (by the suffix of the file name).
 IMAGE_SUFFIXES = (".png", ".svg", ".pdf", ".jpg", ".jpeg", ".eps", ".ps", ".tif", ".tiff",
@@ -68,6 +68,20 @@ def non_negative_float(text: str) -> float:
     if not (math.isfinite(v) and v >= 0.0):
         raise argparse.ArgumentTypeError(f"expected a finite number >= 0, got {text!r}")
     return v
+
+
+def non_negative_magnitude(magnitude: str) -> Callable[[str], float]:
+    """An argparse type: a finite number >= 0 within the package's magnitude limit
+    ``magnitude`` (a limit name such as ``"length"``, cm, or ``"angle"``, degrees), checked
+    as the Python API checks it, so the option is named in the usage error."""
+    def parse(text: str) -> float:
+        v = non_negative_float(text)
+        p = Problems(lambda probs: argparse.ArgumentTypeError(probs[0]), first=True)
+        p.number("", v, magnitude=magnitude)
+        return v
+
+    parse.__name__ = f"non_negative_{magnitude}"
+    return parse
 
 
 def probability_or_dynamic(text: str) -> float | str:

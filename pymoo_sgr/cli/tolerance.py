@@ -5,7 +5,11 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from pymoo_sgr.cli._types import bounded_int, non_negative_float, non_negative_int
+from pymoo_sgr.cli._types import (
+    bounded_int,
+    non_negative_int,
+    non_negative_magnitude,
+)
 from pymoo_sgr.robustness import (
     DEFAULT_SAMPLES,
     DEFAULT_SEED,
@@ -28,14 +32,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("design", metavar="DESIGN", type=Path, help="design.json")
     p.add_argument("--samples", type=bounded_int("samples"), default=DEFAULT_SAMPLES, metavar="S",
                    help=f"robots to draw (default {DEFAULT_SAMPLES})")
-    p.add_argument("--sigma-length", type=non_negative_float, default=DEFAULT_SIGMA_LENGTH,
-                   metavar="CM", help="standard deviation of each link's length in cm "
+    p.add_argument("--sigma-length", type=non_negative_magnitude("length"),
+                   default=DEFAULT_SIGMA_LENGTH, metavar="CM",
+                   help="standard deviation of each link's length in cm "
                    f"(default {DEFAULT_SIGMA_LENGTH})")
-    p.add_argument("--sigma-angle", type=non_negative_float, default=DEFAULT_SIGMA_ANGLE,
-                   metavar="DEG", help="standard deviation of each joint angle in degrees, "
+    p.add_argument("--sigma-angle", type=non_negative_magnitude("angle"),
+                   default=DEFAULT_SIGMA_ANGLE, metavar="DEG",
+                   help="standard deviation of each joint angle in degrees, "
                    f"per axis (default {DEFAULT_SIGMA_ANGLE})")
-    p.add_argument("--tau", type=non_negative_float, default=DEFAULT_TAU, metavar="CM",
-                   help=f"IK in cm a target must be within (default {DEFAULT_TAU})")
+    p.add_argument("--tau", type=non_negative_magnitude("length"), default=DEFAULT_TAU,
+                   metavar="CM", help=f"IK in cm a target must be within (default {DEFAULT_TAU})")
     p.add_argument("--seed", type=non_negative_int, default=DEFAULT_SEED,
                    help=f"random seed, an integer >= 0 (default {DEFAULT_SEED})")
     p.add_argument("--out", "-o", type=Path, metavar="IMAGE",
