@@ -428,7 +428,7 @@ def test_save_figure_replaces_the_file_whole_or_not_at_all(tmp_path):
 
 def test_design_html_replaces_the_file_whole_or_not_at_all(tmp_path, monkeypatch):
     pytest.importorskip("plotly")
-    import pymoo_sgr.export._atomic as atomic
+    import pymoo_sgr._atomic as atomic
     from pymoo_sgr.plot import design_html
 
     out = tmp_path / "design.html"

@@ -696,3 +696,22 @@ def test_docs_example_loads():
     block = doc.read_text(encoding="utf-8").split("```yaml\n", 1)[1].split("```", 1)[0]
     t = loads_task(block)
     assert t.name == "shelf" and len(t.obstacles) == 11
+
+
+def test_save_task_replaces_the_file_whole_or_not_at_all(tmp_path, monkeypatch):
+    import pymoo_sgr._atomic as atomic
+
+    out = tmp_path / "task.yaml"
+    out.write_text("the old task", encoding="utf-8")
+
+    def no_rename(src, dst):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(atomic.os, "replace", no_rename)
+    with pytest.raises(OSError, match="disk full"):
+        save_task(paper_task(1), out)
+    assert out.read_text(encoding="utf-8") == "the old task"
+    assert [p.name for p in tmp_path.iterdir()] == ["task.yaml"]
+    monkeypatch.undo()
+    save_task(paper_task(1), out)
+    assert load_task(out) == paper_task(1)

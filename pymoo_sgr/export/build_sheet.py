@@ -9,8 +9,8 @@ import textwrap
 from pathlib import Path
 from typing import Any
 
+from pymoo_sgr._atomic import write_text_atomic
 from pymoo_sgr.design import Design
-from pymoo_sgr.export._atomic import write_text_atomic
 
 #: The build sheet's columns.
 BUILD_SHEET_COLUMNS = ("target", "joint", "distance_from_base_cm", "theta_x_deg",

@@ -8,8 +8,8 @@ import os
 from pathlib import Path
 from typing import Any
 
+from pymoo_sgr._atomic import write_text_atomic
 from pymoo_sgr.design import Design
-from pymoo_sgr.export._atomic import write_text_atomic
 
 
 def cutlist_rows(design: Design) -> list[dict[str, Any]]:

@@ -41,9 +41,9 @@ from typing import Any
 
 import numpy as np
 
+from pymoo_sgr._atomic import write_text_atomic
 from pymoo_sgr.design import CONSTRAINTS, Configuration, Design
 from pymoo_sgr.errors import SGRError, TaskError
-from pymoo_sgr.export._atomic import write_text_atomic
 from pymoo_sgr.export._json import jsonable
 from pymoo_sgr.readers import InputError, parse_json, read_text
 from pymoo_sgr.validation import Problems, escape, join, show

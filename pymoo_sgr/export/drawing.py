@@ -7,9 +7,9 @@ import os
 from pathlib import Path
 from xml.sax.saxutils import escape
 
+from pymoo_sgr._atomic import write_text_atomic
 from pymoo_sgr.design import Design
 from pymoo_sgr.errors import SGRError
-from pymoo_sgr.export._atomic import write_text_atomic
 
 _INK, _RED, _GREY = "#000000", "#c00000", "#707070"
 

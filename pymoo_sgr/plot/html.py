@@ -125,7 +125,7 @@ def design_html(design_or_task: Design | Task, path: str | Path | None = None, *
     fig = scene_plotly(design_or_task)
     html = fig.to_html(full_html=True, include_plotlyjs=include_plotlyjs)
     if path is not None:
-        from pymoo_sgr.export._atomic import write_text_atomic
+        from pymoo_sgr._atomic import write_text_atomic
 
         write_text_atomic(path, html)  # the old file, or the whole new one
     return html

@@ -16,7 +16,7 @@ from collections.abc import Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from pymoo_sgr.export._atomic import write_text_atomic
+from pymoo_sgr._atomic import write_text_atomic
 from pymoo_sgr.plot.save import save_figure as plot_save_figure
 from pymoo_sgr.plot.study import (
     critical_difference_diagram,

@@ -24,8 +24,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from pymoo_sgr._atomic import write_text_atomic
 from pymoo_sgr.errors import SGRError
-from pymoo_sgr.export._atomic import write_text_atomic
 from pymoo_sgr.export._json import jsonable
 from pymoo_sgr.readers import InputError, parse_json, read_text
 

@@ -12,6 +12,7 @@ from typing import Any, Literal
 
 import yaml
 
+from .._atomic import write_text_atomic
 from ..errors import TaskError
 from ..readers import (
     YAML_EXPONENT_FLOAT,
@@ -118,6 +119,4 @@ def save_task(task: Task, path: str | os.PathLike[str]) -> Path:
     """Validate ``task`` and write it to ``path`` (format by suffix); return the path."""
     fmt = task_format(path)
     text = dumps_task(task, fmt)
-    p = Path(path)
-    p.write_text(text, encoding="utf-8")
-    return p
+    return write_text_atomic(path, text)  # the old file or the whole new one
