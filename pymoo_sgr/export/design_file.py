@@ -154,7 +154,8 @@ def design_from_dict(data: Mapping[str, Any], *, verify: bool = False,
         r.add("task", str(exc))
     n, T = task.n_links, task.n_targets
     problem = r.mapping("problem", r.get(data, "problem", ""))
-    meta = r.mapping("meta", data.get("meta", {}) or {})
+    meta = data.get("meta", {})
+    meta = r.mapping("meta", {} if meta is None else meta)  # [] or "" is no mapping
     x = r.array(data, "x", "", (None,))
     psi = r.array(data, "psi", "", (2 * T + 1, n))
     G = r.array(data, "G", "", (len(CONSTRAINTS) * T,))
