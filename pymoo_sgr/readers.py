@@ -26,7 +26,7 @@ from typing import Any
 import yaml
 
 from .errors import SGRError
-from .validation import LIMITS_ENV, limit
+from .validation import limit, limit_hint
 
 __all__ = ["YAML_EXPONENT_FLOAT", "YAML_FLOAT", "YAML_INT", "InputError", "YamlLoader",
            "parse_json", "parse_yaml", "read_text", "yaml_message"]
@@ -58,8 +58,8 @@ def read_text(path: str | os.PathLike[str]) -> str:
             raise InputError("it is not a regular file (a FIFO, a device or a socket)")
         max_bytes = limit("file_size")
         if st.st_size > max_bytes:
-            raise InputError(f"it is {st.st_size} bytes, more than {max_bytes} (the limit; "
-                             f"raise it with {LIMITS_ENV}=file_size=...)")
+            raise InputError(f"it is {st.st_size} bytes, more than {max_bytes} "
+                             f"({limit_hint('file_size')})")
         with os.fdopen(fd, "rb", closefd=True) as fh:
             fd = -1
             data = fh.read(max_bytes + 1)
@@ -69,8 +69,7 @@ def read_text(path: str | os.PathLike[str]) -> str:
         if fd >= 0:
             os.close(fd)
     if len(data) > max_bytes:
-        raise InputError(f"it is more than {max_bytes} bytes (the limit; raise it with "
-                         f"{LIMITS_ENV}=file_size=...)")
+        raise InputError(f"it is more than {max_bytes} bytes ({limit_hint('file_size')})")
     if b"\x00" in data:
         raise InputError("it is not a text file (it contains NUL bytes: a binary file?)")
     try:
@@ -106,8 +105,8 @@ def _json_depth_error(text: str) -> json.JSONDecodeError | None:
             depth += 1
             if depth > max_depth:
                 return json.JSONDecodeError(
-                    f"nested deeper than {max_depth} levels (the limit; raise it with "
-                    f"{LIMITS_ENV}=depth=...)", text, m.start())
+                    f"nested deeper than {max_depth} levels ({limit_hint('depth')})", text,
+                    m.start())
         elif c in "]}":
             depth -= 1
     return None
@@ -179,23 +178,23 @@ class YamlLoader(yaml.SafeLoader):
         self._nodes += 1
         if self._nodes > limit("yaml_nodes"):  # PyYAML composes some 10^5 values a second
             raise yaml.composer.ComposerError(
-                None, None, f"more than {limit('yaml_nodes')} values (the limit; raise it "
-                f"with {LIMITS_ENV}=yaml_nodes=...)", self.peek_event().start_mark)
+                None, None, f"more than {limit('yaml_nodes')} values "
+                f"({limit_hint('yaml_nodes')})", self.peek_event().start_mark)
         if self.check_event(yaml.AliasEvent):
             self._aliases += 1
             if self._aliases > limit("yaml_aliases"):
                 event = self.peek_event()
                 raise yaml.composer.ComposerError(
-                    None, None, f"more than {limit('yaml_aliases')} aliases (the limit; "
-                    f"raise it with {LIMITS_ENV}=yaml_aliases=...)", event.start_mark)
+                    None, None, f"more than {limit('yaml_aliases')} aliases "
+                    f"({limit_hint('yaml_aliases')})", event.start_mark)
         nests = self.check_event(yaml.SequenceStartEvent, yaml.MappingStartEvent)
         self._depth += nests  # lists and mappings count, as in JSON
         try:
             if self._depth > limit("depth"):
                 event = self.peek_event()
                 raise yaml.composer.ComposerError(
-                    None, None, f"nested deeper than {limit('depth')} levels (the limit; "
-                    f"raise it with {LIMITS_ENV}=depth=...)", event.start_mark)
+                    None, None, f"nested deeper than {limit('depth')} levels "
+                    f"({limit_hint('depth')})", event.start_mark)
             return super().compose_node(parent, index)
         finally:
             self._depth -= nests
@@ -262,12 +261,12 @@ def _check_expanded(root: Any) -> None:
             if size[key] > max_nodes:
                 raise yaml.composer.ComposerError(
                     None, None, f"expands to more than {max_nodes} values through its "
-                    f"aliases (the limit; raise it with {LIMITS_ENV}=yaml_nodes=...)",
+                    f"aliases ({limit_hint('yaml_nodes')})",
                     node.start_mark)
             if depth[key] > max_depth:
                 raise yaml.composer.ComposerError(
                     None, None, f"nests deeper than {max_depth} levels through its aliases "
-                    f"(the limit; raise it with {LIMITS_ENV}=depth=...)", node.start_mark)
+                    f"({limit_hint('depth')})", node.start_mark)
             continue
         if key in size:
             continue
