@@ -169,8 +169,9 @@ class Design:
         joint where the two configurations differ (by more than ``angle_tol`` degrees),
         re-steers and grows again. The plan has the least total retract + grow length,
         ending at the last target or, with ``return_home``, retracted at home. Exact up to
-        12 targets (and for any number when they all share one trunk), a heuristic beyond
-        (``plan.exact`` and ``plan.method`` say which); see :mod:`pymoo_sgr.plan`.
+        :data:`pymoo_sgr.ordering.EXACT_MAX_TARGETS` targets (and for any number when they
+        all share one trunk), a heuristic beyond (``plan.exact`` and ``plan.method`` say
+        which); see :mod:`pymoo_sgr.plan`.
         """
         return plan_visits(np.stack([c.joint_angles for c in self.configurations]),
                            np.stack([c.everted_lengths for c in self.configurations]),
@@ -191,13 +192,18 @@ class Design:
                 f"{v.split('_')[0]} {CONSTRAINT_MEANINGS[v]}" for v in c.violated)
             for c in self.configurations if not c.feasible)
 
-    def __repr__(self) -> str:
+    def objectives_text(self) -> str:
+        """The objectives in one line, with units: ``IK 0.000 cm | LtS 6 | UND 25 % | LoS 2 |
+        LEN 196.16 cm`` (and ``| TRAVEL … cm`` when the design has it)."""
         o = self.objectives
+        return (f"IK {o['IK']:.3f} cm | LtS {o['LtS']:.0f} | UND {o['UND']:.0f} % | "
+                f"LoS {o['LoS']:.0f} | LEN {o['LEN']:.2f} cm"
+                + (f" | TRAVEL {o[TRAVEL]:.2f} cm" if TRAVEL in o else ""))
+
+    def __repr__(self) -> str:
         state = "feasible" if self.feasible else "INFEASIBLE"
         return (f"<Design for {escape(self.task.name)}: {state}, {self.n_used_links} links "
-                f"({self.used_link_lengths.sum():.2f} cm), IK {o['IK']:.3f} cm | "
-                f"LtS {o['LtS']:.0f} | UND {o['UND']:.0f} % | LoS {o['LoS']:.0f} | "
-                f"LEN {o['LEN']:.2f} cm>")
+                f"({self.used_link_lengths.sum():.2f} cm), {self.objectives_text()}>")
 
     def angle_lines(self, width: int = 88) -> list[str]:
         """The joint angles (θx, θy) in degrees of every configuration, compactly: joints
@@ -218,14 +224,11 @@ class Design:
 
     def summary(self) -> str:
         """A short human-readable description (cm, degrees)."""
-        o = self.objectives
         lines = [
             f"Design for {escape(self.task.name)}: "
             f"{'feasible' if self.feasible else 'INFEASIBLE'}"
             f" (penalty {self.penalty:g})",
-            f"  IK {o['IK']:.3f} cm | LtS {o['LtS']:.0f} | UND {o['UND']:.0f} % | "
-            f"LoS {o['LoS']:.0f} | LEN {o['LEN']:.2f} cm"
-            + (f" | TRAVEL {o[TRAVEL]:.2f} cm" if TRAVEL in o else ""),
+            f"  {self.objectives_text()}",
             f"  links to manufacture ({self.n_used_links}): "
             + ", ".join(f"{v:.2f}" for v in self.used_link_lengths) + " cm",
         ]
@@ -241,8 +244,7 @@ class Design:
                 f"{angles} ik={c.ik:.3f} cm"
                 + ("" if c.reached else " UNREACHABLE")
                 + ("" if c.feasible else " violates "
-                   + ",".join(CONSTRAINTS[k].split("_")[0] for k in np.flatnonzero(
-                       c.constraints > 0)))
+                   + ",".join(v.split("_")[0] for v in c.violated))
             )
         lines += self.angle_lines()
         return "\n".join(lines)

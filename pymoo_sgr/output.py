@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from pymoo.util.display.column import Column
@@ -48,5 +49,7 @@ class SGROutput(Output):
         best = current_best(algorithm)
         F = best.F
         for col, (_, _, fmt), v in zip(self.obj, self._formats, F, strict=False):
-            col.set(fmt.format(int(round(v)) if fmt == "{:d}" else float(v)))
+            count = fmt == "{:d}" and math.isfinite(v)  # a NaN count shows as nan
+            col.set(fmt.format(int(round(v))) if count else f"{float(v):g}" if fmt == "{:d}"
+                    else fmt.format(float(v)))
         self.feasible.set("yes" if best.feas else "no")

@@ -198,9 +198,16 @@ def transition_lengths(A: np.ndarray, E: np.ndarray, angle_tol: float = ANGLE_TO
     """(retract, grow, T): retract[..., i, j] and grow[..., i, j] of the move from
     configuration i to j (cm, (..., |t|, |t|)), and T[..., i] = Σ_m E_i[m], the length
     grown from home to configuration i (summed link by link, as LEN is)."""
+    retract, grow, total, _ = _transitions(A, E, angle_tol)
+    return retract, grow, total
+
+
+def _transitions(A: np.ndarray, E: np.ndarray, angle_tol: float) -> tuple[np.ndarray, ...]:
+    """(retract, grow, T, shared): a move from i to j retracts what i grew beyond the
+    trunk it shares with j and grows what j needs beyond it."""
     total = _everted_totals(E)
     s = shared_lengths(A, E, angle_tol)
-    return total[..., :, None] - s, total[..., None, :] - s, total
+    return total[..., :, None] - s, total[..., None, :] - s, total, s
 
 
 def _everted_totals(E: np.ndarray) -> np.ndarray:
@@ -223,9 +230,7 @@ def _uniform(s: np.ndarray) -> np.ndarray:
 def _costs(A: np.ndarray, E: np.ndarray, return_home: bool, angle_tol: float
            ) -> tuple[np.ndarray, ...]:
     """Move costs, start and finish costs, retract, grow, and the uniform flags."""
-    total = _everted_totals(E)
-    s = shared_lengths(A, E, angle_tol)
-    retract, grow = total[..., :, None] - s, total[..., None, :] - s
+    retract, grow, total, s = _transitions(A, E, angle_tol)
     finish = total if return_home else np.zeros_like(total)
     return retract + grow, total, finish, retract, grow, _uniform(s)
 

@@ -351,6 +351,17 @@ def test_verbose_output_columns(capsys):
     assert isinstance(GA().output, SGROutput)
 
 
+def test_verbose_output_shows_a_nan_count_instead_of_failing():
+    # a third-party problem may hand back NaN for a count objective (LtS, UND, LoS)
+    res = minimize(ToyProblem(), GA(pop_size=10), ("n_gen", 2), seed=0)
+    algorithm = res.algorithm
+    algorithm.opt[0].F[1] = np.nan
+    out = SGROutput()
+    out.initialize(algorithm)
+    out.update(algorithm)
+    assert [c.value for c in out.obj][1] == "nan"
+
+
 # ------------------------------------------------------------------ the real problem
 def sgr_problem(k: int):
     from pymoo_sgr.problem import SGRProblem
