@@ -26,6 +26,7 @@ from tests.tools.replication_format import (
     _f,
     _pairs,
     _pct,
+    _span,
     _table,
 )
 
@@ -125,10 +126,10 @@ def _pair_tests(data: Any, tests: Any) -> dict[str, str]:
     cds = [tf.task_key for tf in tests if tf.ok]
     ok = [tf for tf in tests if tf.ok]
     v["power"] = ("With too few complete blocks there is no test yet." if not ok else
-                  f"With {min(len(tf.blocks) for tf in ok)}–{max(len(tf.blocks) for tf in ok)}"
+                  f"With {_span([len(tf.blocks) for tf in ok])}"
                   f" complete blocks the critical difference is "
-                  f"{min(tf.critical_difference for tf in ok):.0f}–"
-                  f"{max(tf.critical_difference for tf in ok):.0f} in mean rank (which runs "
+                  f"{_span([tf.critical_difference for tf in ok], '{:.0f}')} in mean rank "
+                  "(which runs "
                   "from 1 to 58): only settings from opposite ends of the ranking can differ "
                   "significantly, so \"no significant difference\" is weak evidence here "
                   "(the paper's 50 blocks give about "
@@ -278,8 +279,7 @@ def _de_settings(meta: Mapping[str, Any], ranks: Any, tests: Any) -> dict[str, s
                   f"{pr[(DE6, DE15)]['p_adjusted']:.2g}")
     v["claim8"] = "\n".join(f"* {x}" for x in c8)
     ok = [tf for tf in tests if tf.ok]
-    v["blocks"] = (f"{min(len(tf.blocks) for tf in ok)}–{max(len(tf.blocks) for tf in ok)}"
-                   if ok else "fewer than 2")
+    v["blocks"] = _span([len(tf.blocks) for tf in ok]) if ok else "fewer than 2"
     return v
 
 

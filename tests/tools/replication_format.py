@@ -50,6 +50,13 @@ def _n(v: int) -> str:
     return f"{v:,}".replace(",", " ")
 
 
+def _span(values: Sequence[float], fmt: str = "{:g}") -> str:
+    """"a–b" for the least and the largest of ``values`` as ``fmt`` writes them, or "a"
+    when the two read the same."""
+    lo, hi = fmt.format(min(values)), fmt.format(max(values))
+    return lo if lo == hi else f"{lo}–{hi}"
+
+
 def _table(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
     from pymoo_sgr.study.markdown import markdown_table
 
