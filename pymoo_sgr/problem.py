@@ -257,13 +257,17 @@ class SGRProblem(Problem):
         def where(i: int, j: int) -> str:
             return f"x[{i}, {j}]" if kind == "x" else f"psi[{i}, {j // n}, {j % n}]"
 
+        big = limit("length")
+        lo, hi = self._entry_bounds(kind, src, a.shape[1], big)
+        if ((a >= lo) & (a <= hi)).all():  # one pass; NaN fails it too
+            return a
+        # something is off: find the first problem, in the order of the messages below
         bad = ~np.isfinite(a)
         if bad.any():
             i, j = np.argwhere(bad)[0]
             raise SGRError(f"{where(i, j)}: not a finite number ({float(a[i, j])!r}); "
                            f"{int(bad.sum())} such entries in the population")
         lens = a[:, src[-1]]
-        big = limit("length")
         if not ((lens > 0) & (lens <= big)).all():
             i, j = np.argwhere((lens <= 0) | (lens > big))[0]
             what = "is not positive" if lens[i, j] <= 0 else (
@@ -277,6 +281,21 @@ class SGRProblem(Problem):
             raise SGRError(f"{where(i, int(cols[k]))}: joint angle {float(a[i, cols[k]])!r} "
                            f"deg is larger in magnitude than {MAX_ANGLE:g} deg")
         return a
+
+    def _entry_bounds(self, kind: str, src: np.ndarray, width: int, big: float
+                      ) -> tuple[np.ndarray, np.ndarray]:
+        """Per column of the kernel's matrix: the least and the largest value
+        :meth:`_check_x` accepts (angles within ±MAX_ANGLE, lengths in (0, big]), cached
+        per kind and length limit."""
+        key = (kind, width, big)
+        cache = self.__dict__.setdefault("_bounds_cache", {})
+        if key not in cache:
+            lo, hi = np.full(width, -MAX_ANGLE), np.full(width, MAX_ANGLE)
+            lens = src[-1][src[-1] >= 0]
+            lo[lens], hi[lens] = np.nextafter(0.0, 1.0), big
+            cache.clear()
+            cache[key] = (lo, hi)
+        return cache[key]
 
     @property
     def scene(self) -> Scene:
