@@ -139,3 +139,18 @@ def test_cli_page_shows_each_help_text_as_the_command_prints_it(monkeypatch, cap
         if _words(capsys.readouterr().out) != _words(shown):
             stale.append(f"pymoo-sgr{command} --help")
     assert not stale, "docs/cli.md shows an old help text of: " + ", ".join(stale)
+
+
+def test_users_never_meet_our_internal_documents():
+    """Docs, notebooks, help texts, messages and docstrings explain things in their own
+    words: nothing a user reads points to the developers' SPEC (users do not have it)."""
+    import re
+
+    word = re.compile(r"\bSPEC\b")
+    places = [ROOT / "README.md", *DOCS.rglob("*.md"), *DOCS.rglob("*.ipynb"),
+              *(ROOT / "pymoo_sgr").rglob("*.py"), *(ROOT / "pymoo_sgr").rglob("*.yaml"),
+              *(ROOT / "examples").rglob("*.py")]
+    hits = [f"{p.relative_to(ROOT)}:{n}" for p in places
+            for n, line in enumerate(p.read_text(encoding="utf-8").splitlines(), 1)
+            if word.search(line)]
+    assert len(places) > 50 and hits == []
