@@ -139,7 +139,13 @@ def _evaluate_range(lo, hi, x, src, fixed, scene, out):
     x (N, m): decision vectors; src (2|t|+1, n): column of x of each ψ entry (rows θx, θy
     of each target in turn, then the link lengths), −1 where it is ``fixed[r, j]``.
     """
+    # the scene's fields as locals, once: read from the bundle inside the loops, each
+    # array would cost numba reference-count updates per configuration
     targets, ends, cyls = scene.targets, scene.ends, scene.cyls
+    home_position, home_rotation = scene.home_position, scene.home_rotation
+    bounds, zlim, lmin = scene.bounds, scene.zlim, scene.lmin
+    round_scale, full_sweep, sweep_step = scene.round_scale, scene.full_sweep, scene.sweep_step
+    penalty_weight = scene.penalty_weight
     radius = scene.body_radius
     T = targets.shape[0]
     n = src.shape[1]
@@ -160,6 +166,11 @@ def _evaluate_range(lo, hi, x, src, fixed, scene, out):
     cand = np.empty(max(cyls.shape[0], 1), dtype=np.int64)
     F, pen, ph_out, und_out, g_out, q_out = (out.F, out.penalty, out.phenotype, out.und,
                                              out.g, out.nodes)
+    store_nodes = out.store_nodes
+    # the lengths forward kinematics builds with: E, refilled per configuration, with
+    # material lost in bends, else the material lengths L themselves (bound once: an
+    # array rebound inside the loops costs reference-count updates)
+    fk_lens = E if radius > 0.0 else L
     # Per configuration the kernels work on these scratch arrays and the results are
     # copied out element by element: a row view (q_out[i, k], ...) in this loop would
     # cost numba two atomic reference-count updates each, a quarter of the run time.
@@ -180,25 +191,22 @@ def _evaluate_range(lo, hi, x, src, fixed, scene, out):
             # the links' lengths as the genotype bends them (material lost in bends)
             if radius > 0.0:
                 effective_lengths_row(S, C, 2 * k, 2 * k + 1, L, radius, E)
-                fk_lens = E
-            else:
-                fk_lens = L
-            forward_kinematics(S, C, 2 * k, 2 * k + 1, fk_lens, scene.home_position,
-                               scene.home_rotation, P, frames)
-            phenotype(P, frames, L, fk_lens, radius, t, b, scene.round_scale, Q, D, W, ph)
+            forward_kinematics(S, C, 2 * k, 2 * k + 1, fk_lens, home_position,
+                               home_rotation, P, frames)
+            phenotype(P, frames, L, fk_lens, radius, t, b, round_scale, Q, D, W, ph)
             und_out[i, k] = undulation(Q, int(ph[0]))
-            config_constraints(P, Q, W, ph, t, b, cyls, scene.bounds, scene.lmin, scene.zlim,
-                               scene.full_sweep, scene.sweep_step, cand, g)
+            config_constraints(P, Q, W, ph, t, b, cyls, bounds, lmin, zlim, full_sweep,
+                               sweep_step, cand, g)
             for m in range(8):
                 ph_out[i, k, m] = ph[m]
             for m in range(N_G):
                 g_out[i, k, m] = g[m]
-            if out.store_nodes:
+            if store_nodes:
                 for j in range(n + 1):
                     for c in range(3):
                         q_out[i, k, j, c] = Q[j, c]
         objective_row(ph_out[i], und_out[i], L, F[i])
-        pen[i] = scene.penalty_weight * penalty_terms(g_out[i])
+        pen[i] = penalty_weight * penalty_terms(g_out[i])
 
 
 @njit(cache=True, nogil=True)

@@ -339,10 +339,10 @@ class SGRProblem(Problem):
         check_mating(algorithm)
         ev = self.evaluation(x)
         out["F"], out["G"], out[PENALTY_KEY] = self._objectives(x, ev), ev.G, ev.penalty
-        for key, value in zip(PHENOTYPE_KEYS, (ev.eps, ev.nbar, ev.theta_eps, ev.l_cut,
-                                               ev.reached), strict=True):
-            if key in out:
-                out[key] = value
+        for key, field in zip(PHENOTYPE_KEYS, ("eps", "nbar", "theta_eps", "l_cut",
+                                               "reached"), strict=True):
+            if key in out:  # typed copies, made only when asked for
+                out[key] = getattr(ev, field)
 
     def decode(self, x: np.ndarray) -> Design:
         """The Design of one decision vector: everything a person needs to build it."""
