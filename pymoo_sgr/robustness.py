@@ -158,7 +158,12 @@ def _sample_kernel(A, E, full, L, dL, dA, first, eps, nbar, scene, ik, hit):
     with its body radius > 0, each perturbed link reaches its effective length.
     """
     T, n = A.shape[0], A.shape[1]
+    # the scene's fields as locals, once (as in evaluate._evaluate_range: an array read
+    # from the bundle inside the loops costs numba reference-count updates each time)
     targets, ends, cyls = scene.targets, scene.ends, scene.cyls
+    home_position, home_rotation = scene.home_position, scene.home_rotation
+    bounds, zlim, lmin = scene.bounds, scene.zlim, scene.lmin
+    round_scale, full_sweep, sweep_step = scene.round_scale, scene.full_sweep, scene.sweep_step
     radius = scene.body_radius
     ang = np.empty((2 * T, n))
     S = np.empty((2 * T, n))
@@ -199,9 +204,8 @@ def _sample_kernel(A, E, full, L, dL, dA, first, eps, nbar, scene, ik, hit):
             else:
                 for m in range(n):
                     W[m] = Ek[m]
-            forward_kinematics(S, C, 2 * k, 2 * k + 1, W, scene.home_position,
-                               scene.home_rotation, P, R)
-            segment_distances(P, t, b, scene.round_scale, D)
+            forward_kinematics(S, C, 2 * k, 2 * k + 1, W, home_position, home_rotation, P, R)
+            segment_distances(P, t, b, round_scale, D)
             e = eps[k]
             ik[s, k] = D[e - 1]
             # the constraint kernel's phenotype row: ε, IK, θε, n̄, l_n̄, shortfall, reached
@@ -213,8 +217,8 @@ def _sample_kernel(A, E, full, L, dL, dA, first, eps, nbar, scene, ik, hit):
             ph[5] = Ek[nbar[k] - 1]
             ph[6] = 0.0
             ph[7] = 1.0
-            config_constraints(P, P, W, ph, t, b, cyls, scene.bounds, scene.lmin, scene.zlim,
-                               scene.full_sweep, scene.sweep_step, cand, g)
+            config_constraints(P, P, W, ph, t, b, cyls, bounds, lmin, zlim, full_sweep,
+                               sweep_step, cand, g)
             hit[s, k] = g[6] > 0.0 or g[7] > 0.0
 
 
