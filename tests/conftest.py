@@ -27,6 +27,19 @@ def load_npz(path: Path) -> dict[str, np.ndarray]:
         return {k: f[k] for k in f.files}
 
 
+def run_cli(capsys, *argv: str) -> tuple[int, str, str]:
+    """(exit code, stdout, stderr) of ``pymoo-sgr argv`` run in-process; argparse's usage
+    errors and ``--help`` (SystemExit) give their exit code."""
+    from pymoo_sgr.cli import main
+
+    try:
+        code = main(list(argv))
+    except SystemExit as exc:
+        code = exc.code
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
 def all_outputs(problem, X) -> dict[str, np.ndarray]:
     """Every output of an SGRProblem for X, as pymoo's ``evaluate`` returns it (float64)."""
     keys = ["F", "G", "sgr_penalty", *problem.PHENOTYPE_KEYS]

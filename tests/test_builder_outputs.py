@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 from pymoo.optimize import minimize
 
+from conftest import run_cli
 from pymoo_sgr import GA, SGRProblem, load_design, paper_task
 from pymoo_sgr.cli import main
 from pymoo_sgr.export import (
@@ -25,12 +26,6 @@ from pymoo_sgr.export import (
 )
 
 SVG = "{http://www.w3.org/2000/svg}"
-
-
-def run(capsys, *argv: str) -> tuple[int, str, str]:
-    code = main(list(argv))
-    out = capsys.readouterr()
-    return code, out.out, out.err
 
 
 def read_table(path):
@@ -188,17 +183,17 @@ def _table_rows(text):
     ("none", []),
 ])
 def test_display_fits_a_screen_by_default(display, rows, tmp_path, capsys):
-    code, out, _ = run(capsys, "optimize", "paper:1", "-a", "ga",
-                       "--pop", "8", "--gen", "25", "--out",
-                       str(tmp_path / "o"), "--display", display, "--no-plot")
+    code, out, _ = run_cli(capsys, "optimize", "paper:1", "-a", "ga",
+                           "--pop", "8", "--gen", "25", "--out",
+                           str(tmp_path / "o"), "--display", display, "--no-plot")
     assert code == 0 and _table_rows(out) == rows
     assert ("n_gen" in out) == bool(rows)
 
 
 def test_display_progress_is_pymoos_bar(tmp_path, capsys):
-    code, out, _ = run(capsys, "optimize", "paper:1", "-a", "ga",
-                       "--pop", "8", "--gen", "4", "--out",
-                       str(tmp_path / "o"), "--display", "progress", "--no-plot")
+    code, out, _ = run_cli(capsys, "optimize", "paper:1", "-a", "ga",
+                           "--pop", "8", "--gen", "4", "--out",
+                           str(tmp_path / "o"), "--display", "progress", "--no-plot")
     assert code == 0 and "100%" in out and _table_rows(out) == []
 
 
@@ -208,9 +203,9 @@ def test_optimize_says_when_the_silence_is_the_kernels_compiling(ready, tmp_path
     import pymoo_sgr.evaluate
 
     monkeypatch.setattr(pymoo_sgr.evaluate, "kernels_ready", lambda threads: ready)
-    code, _, err = run(capsys, "optimize", "paper:1", "-a", "ga",
-                       "--pop", "8", "--gen", "2", "--out",
-                       str(tmp_path / "o"), "--display", "none", "--no-plot")
+    code, _, err = run_cli(capsys, "optimize", "paper:1", "-a", "ga",
+                           "--pop", "8", "--gen", "2", "--out",
+                           str(tmp_path / "o"), "--display", "none", "--no-plot")
     assert code == 0 and ("compiling the kernels (first run only" in err) == (not ready)
 
 
@@ -234,6 +229,6 @@ def test_kernels_cached_sees_numbas_cache(tmp_path, monkeypatch):
 def test_html_from_the_command_line_works_offline(cli_run, tmp_path, capsys):
     out, _, _ = cli_run
     png = tmp_path / "d.png"
-    code, _, _ = run(capsys, "plot", str(out / "design.json"), "--out", str(png), "--html")
+    code, _, _ = run_cli(capsys, "plot", str(out / "design.json"), "--out", str(png), "--html")
     html = (tmp_path / "d.html").read_text(encoding="utf-8")
     assert code == 0 and not re.search(r"<script[^>]*\bsrc=", html) and "plotly" in html

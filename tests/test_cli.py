@@ -11,19 +11,10 @@ import matplotlib.image as mpimg
 import numpy as np
 import pytest
 
+from conftest import run_cli
 from pymoo_sgr import SGRProblem, load_design, paper_task
 from pymoo_sgr.cli import main
 from pymoo_sgr.task import dumps_task, loads_task
-
-
-def run(capsys, *argv: str) -> tuple[int, str, str]:
-    """(exit code, stdout, stderr) of ``pymoo-sgr argv`` in-process."""
-    try:
-        code = main(list(argv))
-    except SystemExit as exc:  # argparse usage errors and --help
-        code = exc.code
-    out = capsys.readouterr()
-    return code, out.out, out.err
 
 
 @pytest.fixture(scope="module")
@@ -61,9 +52,9 @@ def test_optimize_is_reproducible_and_matches_the_python_api(optimized, tmp_path
 
     from pymoo_sgr import GA
 
-    code, out, _ = run(capsys, "optimize", "paper:1", "-a", "ga", "--pop", "30", "--gen", "6",
-                       "--seed", "4", "--out", str(tmp_path / "again"), "--display", "none",
-                       "--no-plot", "--threads", "1")
+    code, out, _ = run_cli(capsys, "optimize", "paper:1", "-a", "ga", "--pop", "30", "--gen", "6",
+                           "--seed", "4", "--out", str(tmp_path / "again"), "--display", "none",
+                           "--no-plot", "--threads", "1")
     assert code == 0 and "Design for paper-task-1" in out
     a = json.loads((optimized / "design.json").read_text())
     b = json.loads((tmp_path / "again" / "design.json").read_text())
@@ -78,8 +69,8 @@ def test_optimize_other_algorithms(algorithm, tmp_path, capsys):
     extra = {"pso": ["--w", "0.6", "--c1", "2.5", "--c2", "0.5"],
              "de": ["--variant", "current-to-best/1", "--F", "0.75"],
              "bbbc": ["--centre", "mass", "--elitist"]}[algorithm]
-    code, out, _ = run(capsys, "optimize", "paper:2", "-a", algorithm, *extra, "--pop", "12",
-                       "--gen", "3", "--out", str(tmp_path), "--display", "none", "--no-plot")
+    code, out, _ = run_cli(capsys, "optimize", "paper:2", "-a", algorithm, *extra, "--pop", "12",
+                           "--gen", "3", "--out", str(tmp_path), "--display", "none", "--no-plot")
     assert code == 0, out
     meta = load_design(tmp_path / "design.json").meta
     assert meta["algorithm"] == algorithm.upper()
@@ -93,9 +84,9 @@ def test_optimize_other_algorithms(algorithm, tmp_path, capsys):
 
 
 def test_optimize_paper_setting_and_progress(tmp_path, capsys):
-    code, out, _ = run(capsys, "optimize", "paper:1", "--setting", "47", "--pop", "10",
-                       "--gen", "4", "--out", str(tmp_path), "--display", "progress",
-                       "--no-plot")
+    code, out, _ = run_cli(capsys, "optimize", "paper:1", "--setting", "47", "--pop", "10",
+                           "--gen", "4", "--out", str(tmp_path), "--display", "progress",
+                           "--no-plot")
     assert code == 0
     meta = load_design(tmp_path / "design.json").meta
     assert (meta["setting_id"], meta["algorithm"]) == (47, "DE")
@@ -107,8 +98,8 @@ def test_optimize_task_file_and_default_out_dir(tmp_path, capsys, monkeypatch):
     path.write_text(dumps_task(paper_task(1)).replace("paper-task-1", "my shelf"))
     monkeypatch.chdir(tmp_path)
     for expected in ("designs/my-shelf-ga-seed1", "designs/my-shelf-ga-seed1-2"):
-        code, out, _ = run(capsys, "optimize", str(path), "-a", "ga", "--pop", "10", "--gen", "2",
-                           "--display", "none", "--no-plot")
+        code, out, _ = run_cli(capsys, "optimize", str(path), "-a", "ga", "--pop", "10",
+                               "--gen", "2", "--display", "none", "--no-plot")
         assert code == 0 and f"wrote {expected}/design.json" in out
     assert (tmp_path / "designs/my-shelf-ga-seed1/design.json").exists()
 
@@ -124,31 +115,31 @@ def test_optimize_task_file_and_default_out_dir(tmp_path, capsys, monkeypatch):
     (["--threads", "0"], "argument --threads: expected a positive integer"),
 ])
 def test_optimize_usage_errors_exit_2(argv, message, capsys):
-    code, _, err = run(capsys, "optimize", "paper:1", *argv)
+    code, _, err = run_cli(capsys, "optimize", "paper:1", *argv)
     assert code == 2 and message in err
 
 
 def test_optimize_refuses_to_overwrite(optimized, capsys):
-    code, _, err = run(capsys, "optimize", "paper:1", "--out", str(optimized))
+    code, _, err = run_cli(capsys, "optimize", "paper:1", "--out", str(optimized))
     assert code == 2 and "already holds design.json" in err and "--overwrite" in err
 
 
 def test_optimize_bad_task_exits_1(tmp_path, capsys):
-    code, _, err = run(capsys, "optimize", str(tmp_path / "missing.yaml"))
+    code, _, err = run_cli(capsys, "optimize", str(tmp_path / "missing.yaml"))
     assert code == 1 and "no such task file" in err
-    code, _, err = run(capsys, "optimize", "paper:7")
+    code, _, err = run_cli(capsys, "optimize", "paper:7")
     assert code == 1 and "paper task: expected one of [1, 2, 3]" in err
 
 
 def test_tasks_list_and_show(capsys):
-    code, out, _ = run(capsys, "tasks", "list")
+    code, out, _ = run_cli(capsys, "tasks", "list")
     assert code == 0
     assert [line.split()[0] for line in out.splitlines() if line.startswith("paper:")] == [
         "paper:1", "paper:2", "paper:3"]
     assert "8 targets, 16 cylinders" in out
-    code, out, err = run(capsys, "tasks", "show", "paper:2")
+    code, out, err = run_cli(capsys, "tasks", "show", "paper:2")
     assert code == 0 and loads_task(out) == paper_task(2) and "4 targets" in err
-    code, out, _ = run(capsys, "tasks", "show", "paper:3", "--format", "json")
+    code, out, _ = run_cli(capsys, "tasks", "show", "paper:3", "--format", "json")
     assert code == 0 and json.loads(out)["name"] == "paper-task-3"
 
 
@@ -158,9 +149,9 @@ def test_tasks_validate_good_and_broken_files(tmp_path, capsys):
     bad = tmp_path / "bad.yaml"
     bad.write_text(dumps_task(paper_task(1)).replace("n_links: 20", "n_links: -3")
                    .replace("radius: 12.5", "radius: -1", 1))
-    code, out, _ = run(capsys, "tasks", "validate", str(good))
+    code, out, _ = run_cli(capsys, "tasks", "validate", str(good))
     assert code == 0 and out.startswith(f"{good}: ok")
-    code, out, err = run(capsys, "tasks", "validate", str(good), str(bad))
+    code, out, err = run_cli(capsys, "tasks", "validate", str(good), str(bad))
     assert code == 1 and "1 of 2 task file(s) invalid" in err
     lines = [line for line in out.splitlines() if line.startswith(str(bad))]
     assert len(lines) == 2, out  # one clear line per problem, each naming the field
@@ -168,37 +159,37 @@ def test_tasks_validate_good_and_broken_files(tmp_path, capsys):
     assert any("radius" in line for line in lines)
     not_yaml = tmp_path / "x.yaml"
     not_yaml.write_text("targets: [1, 2\n")
-    code, out, _ = run(capsys, "tasks", "validate", str(not_yaml))
+    code, out, _ = run_cli(capsys, "tasks", "validate", str(not_yaml))
     assert code == 1 and out.count("\n") == 1
 
 
 def test_tasks_plot(tmp_path, capsys):
     out = tmp_path / "t3.svg"
-    code, stdout, _ = run(capsys, "tasks", "plot", "paper:3", "--out", str(out))
+    code, stdout, _ = run_cli(capsys, "tasks", "plot", "paper:3", "--out", str(out))
     assert code == 0 and out.read_text().lstrip().startswith("<?xml")
 
 
 def test_plot_redraws_a_saved_design(optimized, tmp_path, capsys):
     png = tmp_path / "again.png"
-    code, out, _ = run(capsys, "plot", str(optimized / "design.json"), "--out", str(png),
-                       "--log", str(optimized / "log.csv"), "--verify")
+    code, out, _ = run_cli(capsys, "plot", str(optimized / "design.json"), "--out", str(png),
+                           "--log", str(optimized / "log.csv"), "--verify")
     assert code == 0
     assert mpimg.imread(png).ndim == 3
     assert (tmp_path / "again_convergence.png").stat().st_size > 0
     broken = tmp_path / "broken.json"
     broken.write_text("{}")
-    code, _, err = run(capsys, "plot", str(broken))
+    code, _, err = run_cli(capsys, "plot", str(broken))
     assert code == 1 and "schema: missing" in err
 
 
 def test_help_everywhere_and_usage_exit_code(capsys):
     for argv in (["--help"], ["optimize", "--help"], ["tasks", "--help"],
                  ["tasks", "validate", "--help"], ["plot", "--help"], ["study", "--help"]):
-        code, out, _ = run(capsys, *argv)
+        code, out, _ = run_cli(capsys, *argv)
         assert code == 0 and "usage: pymoo-sgr" in out, argv
-    code, _, err = run(capsys)
+    code, _, err = run_cli(capsys)
     assert code == 2 and "required" in err
-    code, _, _ = run(capsys, "frobnicate")
+    code, _, _ = run_cli(capsys, "frobnicate")
     assert code == 2
 
 
@@ -216,7 +207,7 @@ def test_console_script_entry_point():
 ])
 def test_more_usage_errors_before_any_work(argv, message, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    code, _, err = run(capsys, "optimize", "paper:1", "-a", "ga", "--gen", "2", *argv)
+    code, _, err = run_cli(capsys, "optimize", "paper:1", "-a", "ga", "--gen", "2", *argv)
     assert code == 2 and message in err, err
     assert not (tmp_path / "designs").exists() or not any((tmp_path / "designs").iterdir())
 
@@ -224,7 +215,7 @@ def test_more_usage_errors_before_any_work(argv, message, capsys, tmp_path, monk
 def test_out_that_is_a_file(tmp_path, capsys):
     f = tmp_path / "afile"
     f.write_text("mine")
-    code, _, err = run(capsys, "optimize", "paper:1", "--out", str(f))
+    code, _, err = run_cli(capsys, "optimize", "paper:1", "--out", str(f))
     assert code == 2 and "exists and is not a folder" in err and f.read_text() == "mine"
 
 
@@ -232,9 +223,9 @@ def test_overwrite_replaces_every_earlier_result(tmp_path, capsys):
     out = tmp_path / "o"
     args = ["optimize", "paper:1", "-a", "ga", "--pop", "10", "--gen", "2", "--out", str(out),
             "--display", "none"]
-    assert run(capsys, *args)[0] == 0 and (out / "design.png").exists()
+    assert run_cli(capsys, *args)[0] == 0 and (out / "design.png").exists()
     (out / "notes.txt").write_text("my notes")
-    assert run(capsys, *args, "--overwrite", "--no-plot", "--seed", "7")[0] == 0
+    assert run_cli(capsys, *args, "--overwrite", "--no-plot", "--seed", "7")[0] == 0
     assert not (out / "design.png").exists()  # no stale picture of the earlier design
     assert load_design(out / "design.json").meta["seed"] == 7
     assert (out / "notes.txt").read_text() == "my notes"  # not ours: kept
@@ -251,13 +242,14 @@ def test_failed_run_leaves_no_output(tmp_path, capsys, monkeypatch):
 
     monkeypatch.setattr(pymoo.optimize, "minimize", boom)
     monkeypatch.chdir(tmp_path)
-    code, _, err = run(capsys, "optimize", "paper:1", "-a", "ga", "--display", "none")
+    code, _, err = run_cli(capsys, "optimize", "paper:1", "-a", "ga", "--display", "none")
     assert code == 1 and "simulated failure" in err
     assert list((tmp_path / "designs").iterdir()) == []
     out = tmp_path / "kept"
     out.mkdir()
     (out / "design.json").write_text("{}")
-    code, _, _ = run(capsys, "optimize", "paper:1", "-a", "ga", "--out", str(out), "--overwrite")
+    code, _, _ = run_cli(capsys, "optimize", "paper:1", "-a", "ga", "--out", str(out),
+                         "--overwrite")
     assert code == 1 and (out / "design.json").read_text() == "{}"  # the old result stays
     assert sorted(p.name for p in tmp_path.iterdir()) == ["designs", "kept"]
 
@@ -268,13 +260,13 @@ def test_meta_records_the_command_given(optimized):
 
 
 def test_image_paths(optimized, tmp_path, capsys):
-    code, _, err = run(capsys, "plot", str(optimized / "design.json"), "--out",
-                       str(tmp_path / "x.foo"))
+    code, _, err = run_cli(capsys, "plot", str(optimized / "design.json"), "--out",
+                           str(tmp_path / "x.foo"))
     assert code == 2 and "unknown image format '.foo'" in err
     nested = tmp_path / "new" / "dir" / "d.pdf"
-    assert run(capsys, "plot", str(optimized / "design.json"), "--out", str(nested))[0] == 0
+    assert run_cli(capsys, "plot", str(optimized / "design.json"), "--out", str(nested))[0] == 0
     assert nested.read_bytes().startswith(b"%PDF")
-    code, _, err = run(capsys, "tasks", "plot", "paper:1", "-o", str(tmp_path / "t.txt"))
+    code, _, err = run_cli(capsys, "tasks", "plot", "paper:1", "-o", str(tmp_path / "t.txt"))
     assert code == 2 and "unknown image format" in err
 
 
@@ -283,15 +275,15 @@ def test_tasks_plot_default_name_is_a_safe_file_name(tmp_path, capsys, monkeypat
     path.write_text(dumps_task(paper_task(1)).replace("name: paper-task-1",
                                                       "name: shelf/left side"))
     monkeypatch.chdir(tmp_path)
-    code, out, _ = run(capsys, "tasks", "plot", str(path))
+    code, out, _ = run_cli(capsys, "tasks", "plot", str(path))
     assert code == 0 and (tmp_path / "shelf-left-side.png").exists()
 
 
 def test_unwritable_output_is_one_clear_error(optimized, tmp_path, capsys):
     blocker = tmp_path / "blocker"
     blocker.write_text("a file, not a folder")
-    code, _, err = run(capsys, "plot", str(optimized / "design.json"), "--out",
-                       str(blocker / "x.png"))
+    code, _, err = run_cli(capsys, "plot", str(optimized / "design.json"), "--out",
+                           str(blocker / "x.png"))
     assert code == 1 and "blocker" in err and "Traceback" not in err
 
 

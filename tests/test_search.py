@@ -17,8 +17,8 @@ from pymoo.core.population import Population
 from pymoo.optimize import minimize
 from scipy.optimize import brentq
 
+from conftest import run_cli
 from pymoo_sgr import Cylinder, Ranking, SGRProblem, Target, Task, load_design, paper_task
-from pymoo_sgr.cli import main
 from pymoo_sgr.material_loss import bend_length
 from pymoo_sgr.search import (
     LOG_FIELDS,
@@ -404,19 +404,10 @@ def test_search_runs_on_a_task_of_ones_own():
     assert res.provenance["algorithm"] == "search" and res.design.meta["seed"] == 2
 
 
-def _run(capsys, *argv):
-    try:
-        code = main(list(argv))
-    except SystemExit as exc:
-        code = exc.code
-    out = capsys.readouterr()
-    return code, out.out, out.err
-
-
 def test_cli_default_is_the_search_end_to_end(tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    code, out, err = _run(capsys, "optimize", "paper:1", "--budget", "tiny", "--workers", "1",
-                          "--display", "progress")
+    code, out, err = run_cli(capsys, "optimize", "paper:1", "--budget", "tiny", "--workers", "1",
+                             "--display", "progress")
     assert code == 0, err
     folder = tmp_path / "designs" / "paper-task-1-search-seed1"
     assert "wrote designs/paper-task-1-search-seed1/design.json" in out
@@ -437,16 +428,16 @@ def test_cli_default_is_the_search_end_to_end(tmp_path, capsys, monkeypatch):
     # the same design from Python, and the log draws
     again = design_robot("paper:1", seed=1, workers=1, budget="tiny")
     np.testing.assert_array_equal(again.design.x, design.x)
-    code, out, _ = _run(capsys, "plot", str(folder / "design.json"), "--log",
-                        str(folder / "log.csv"), "--out", str(tmp_path / "d.png"))
+    code, out, _ = run_cli(capsys, "plot", str(folder / "design.json"), "--log",
+                           str(folder / "log.csv"), "--out", str(tmp_path / "d.png"))
     assert code == 0 and (tmp_path / "d_convergence.png").exists()
 
 
 def test_search_progress_lines_for_logs(tmp_path, capsys):
     """--display lines: a plain line every tenth of the work, ending at 100 % with the
     best design (no bar, no escape codes: fit for a log file)."""
-    code, _, err = _run(capsys, "optimize", "paper:1", "--budget", "tiny", "--workers", "1",
-                        "--display", "lines", "--out", str(tmp_path / "d"), "--no-plot")
+    code, _, err = run_cli(capsys, "optimize", "paper:1", "--budget", "tiny", "--workers", "1",
+                           "--display", "lines", "--out", str(tmp_path / "d"), "--no-plot")
     assert code == 0, err
     lines = [ln for ln in err.splitlines() if ln.startswith("search:")]
     assert 2 <= len(lines) <= 11 and "\x1b" not in err
@@ -465,7 +456,7 @@ def test_search_progress_lines_for_logs(tmp_path, capsys):
 ])
 def test_cli_search_usage_errors_exit_2(argv, message, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    code, _, err = _run(capsys, "optimize", "paper:1", *argv)
+    code, _, err = run_cli(capsys, "optimize", "paper:1", *argv)
     assert code == 2 and message in err, err
     assert not (tmp_path / "designs").exists()
 

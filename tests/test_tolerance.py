@@ -8,9 +8,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from conftest import run_cli
 from hand_designs import POST_TOP, hand_design
 from pymoo_sgr import SGRProblem, Tolerance, paper_task, save_design, tolerance
-from pymoo_sgr.cli import main
 from pymoo_sgr.robustness import ToleranceError
 
 
@@ -235,29 +235,20 @@ def test_not_a_design():
 
 
 # --- the command line ------------------------------------------------------------------------
-def _run(capsys, *argv):
-    try:
-        code = main(list(argv))
-    except SystemExit as exc:
-        code = exc.code
-    out = capsys.readouterr()
-    return code, out.out, out.err
-
-
 def test_cli_end_to_end(tmp_path, capsys):
     import matplotlib.image as mpimg
 
     d = hand_design(post=True)
     path = save_design(d, tmp_path / "design.json")
-    code, out, err = _run(capsys, "tolerance", str(path), "--samples", "500", "--seed", "3")
+    code, out, err = run_cli(capsys, "tolerance", str(path), "--samples", "500", "--seed", "3")
     assert code == 0, err
     r = tolerance(d, samples=500, seed=3)
     assert r.summary() in out
     png = tmp_path / "design_tolerance.png"
     assert f"wrote {png}" in out
     assert mpimg.imread(png).shape[0] > 200
-    code, out, _ = _run(capsys, "tolerance", str(path), "--sigma-length", "0",
-                        "--sigma-angle", "0", "--tau", "0", "--out", str(tmp_path / "z.svg"))
+    code, out, _ = run_cli(capsys, "tolerance", str(path), "--sigma-length", "0",
+                           "--sigma-angle", "0", "--tau", "0", "--out", str(tmp_path / "z.svg"))
     assert code == 0 and (tmp_path / "z.svg").stat().st_size > 0
     assert "P(every target within 0 cm) = 1.0000" in out and "P(no collision)" in out
     lines = [ln.split() for ln in out.splitlines() if ln.strip()[:1].isdigit()]
@@ -280,14 +271,14 @@ def test_cli_end_to_end(tmp_path, capsys):
 ])
 def test_cli_bad_options(argv, code, message, tmp_path, capsys):
     path = save_design(hand_design(), tmp_path / "design.json")
-    got, _, err = _run(capsys, "tolerance", str(path), *argv)
+    got, _, err = run_cli(capsys, "tolerance", str(path), *argv)
     assert got == code and message in err
 
 
 def test_cli_bad_design_file(tmp_path, capsys):
     bad = tmp_path / "bad.json"
     bad.write_text("{not json")
-    code, _, err = _run(capsys, "tolerance", str(bad))
+    code, _, err = run_cli(capsys, "tolerance", str(bad))
     assert code == 1 and "bad.json: not valid JSON" in err
     assert len(err.strip().splitlines()) == 1
 
