@@ -27,6 +27,19 @@ def load_npz(path: Path) -> dict[str, np.ndarray]:
         return {k: f[k] for k in f.files}
 
 
+@pytest.fixture
+def rename_fails(monkeypatch):
+    """Every atomic write (pymoo_sgr._atomic) fails at its last step, the rename over the
+    old file, with OSError("disk full"); ``rename_fails.undo()`` lets writes succeed."""
+    import pymoo_sgr._atomic as atomic
+
+    def no_rename(src, dst):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(atomic.os, "replace", no_rename)
+    return monkeypatch
+
+
 def run_cli(capsys, *argv: str) -> tuple[int, str, str]:
     """(exit code, stdout, stderr) of ``pymoo-sgr argv`` run in-process; argparse's usage
     errors and ``--help`` (SystemExit) give their exit code."""

@@ -426,18 +426,12 @@ def test_save_figure_replaces_the_file_whole_or_not_at_all(tmp_path):
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_design_html_replaces_the_file_whole_or_not_at_all(tmp_path, monkeypatch):
+def test_design_html_replaces_the_file_whole_or_not_at_all(tmp_path, rename_fails):
     pytest.importorskip("plotly")
-    import pymoo_sgr._atomic as atomic
     from pymoo_sgr.plot import design_html
 
     out = tmp_path / "design.html"
-    out.write_text("the old page", encoding="utf-8")
-
-    def no_rename(src, dst):
-        raise OSError("disk full")
-
-    monkeypatch.setattr(atomic.os, "replace", no_rename)
+    out.write_text("the old page", encoding="utf-8")  # a plain write: not affected
     with pytest.raises(OSError, match="disk full"):
         design_html(paper_task(1), out, include_plotlyjs="cdn")
     assert out.read_text(encoding="utf-8") == "the old page"

@@ -698,20 +698,13 @@ def test_docs_example_loads():
     assert t.name == "shelf" and len(t.obstacles) == 11
 
 
-def test_save_task_replaces_the_file_whole_or_not_at_all(tmp_path, monkeypatch):
-    import pymoo_sgr._atomic as atomic
-
+def test_save_task_replaces_the_file_whole_or_not_at_all(tmp_path, rename_fails):
     out = tmp_path / "task.yaml"
-    out.write_text("the old task", encoding="utf-8")
-
-    def no_rename(src, dst):
-        raise OSError("disk full")
-
-    monkeypatch.setattr(atomic.os, "replace", no_rename)
+    out.write_text("the old task", encoding="utf-8")  # a plain write: not affected
     with pytest.raises(OSError, match="disk full"):
         save_task(paper_task(1), out)
     assert out.read_text(encoding="utf-8") == "the old task"
     assert [p.name for p in tmp_path.iterdir()] == ["task.yaml"]
-    monkeypatch.undo()
+    rename_fails.undo()
     save_task(paper_task(1), out)
     assert load_task(out) == paper_task(1)
