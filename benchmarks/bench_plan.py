@@ -12,11 +12,14 @@ from __future__ import annotations
 
 import argparse
 import os
-import time
+import sys
+from pathlib import Path
 
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+sys.path.insert(0, str(Path(__file__).parent))
 
 import numpy as np  # noqa: E402
+from bench_rank import median_time  # noqa: E402
 
 from pymoo_sgr import SGRProblem, paper_task  # noqa: E402
 from pymoo_sgr.phenotype import as_built  # noqa: E402
@@ -37,13 +40,8 @@ def robot(T: int, n: int = 20, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
 
 
 def median_ms(fn, repeat: int) -> float:
-    fn()
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return 1e3 * float(np.median(times))
+    """Median milliseconds of ``fn()`` over ``repeat`` calls after one warm-up call."""
+    return 1e3 * median_time(fn, repeat)
 
 
 def main() -> None:
