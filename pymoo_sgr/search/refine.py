@@ -25,7 +25,7 @@ from pymoo_sgr.algorithms._base import RankedMixin
 from pymoo_sgr.output import SGROutput
 from pymoo_sgr.search.budget import SearchError
 from pymoo_sgr.search.landing import LANDED, land
-from pymoo_sgr.search.sampler import ReachSampler, best_row, corner_biased
+from pymoo_sgr.search.sampler import ReachSampler, corner_biased
 from pymoo_sgr.survival.rank_partitioning import Ranking
 from pymoo_sgr.validation import Problems
 
@@ -145,9 +145,7 @@ class TargetwiseRefinement(RankedMixin, Algorithm):
         if len(X) == 0:
             return None
         X = np.concatenate([self.split.sub_x(t, rows[None], lengths), X])
-        ev = sub.evaluation(X)
-        self.sampler.configurations += len(X)
-        b = best_row(ev.F, ev.penalty)  # 0, the incumbent's, unless one ranks higher
+        b, _, _ = self.sampler.best_of(t, X)  # 0, the incumbent's, unless one ranks higher
         return None if b == 0 else self.split.sub_rows(t, X[b])[0]
 
     def _length_moves(self, rows: np.ndarray, lengths: np.ndarray,

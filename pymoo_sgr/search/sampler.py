@@ -135,6 +135,15 @@ class ReachSampler:
         k = int(ok[0]) if len(ok) else self.split.n_links + 1
         return max(k, 2 + self.first_free)
 
+    def best_of(self, t: int, X: np.ndarray) -> tuple[int, np.ndarray, float]:
+        """The best of configurations X (rows: x of target t's problem) by Rank
+        Partitioning (the first of equals), counted in :attr:`configurations`: (its row,
+        its F (5,), its penalty)."""
+        ev = self.split.subs[t].evaluation(X)
+        self.configurations += len(X)
+        i = best_row(ev.F, ev.penalty)
+        return i, ev.F[i], float(ev.penalty[i])
+
     def best_config(self, t: int, lengths: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
         """The best configuration of target t found for ``lengths``: (x of target t's
         problem, its F (5,), its penalty)."""
@@ -149,10 +158,8 @@ class ReachSampler:
             X = X[status[:, 0] == LANDED]
             if len(X) == 0:
                 continue
-            ev = sub.evaluation(X)
-            self.configurations += len(X)
-            i = best_row(ev.F, ev.penalty)
-            cand = (X[i], ev.F[i], float(ev.penalty[i]))
+            i, F, pen = self.best_of(t, X)
+            cand = (X[i], F, pen)
             if best is None or best_row(np.stack([best[1], cand[1]]),
                                         np.array([best[2], cand[2]])) == 1:
                 best = cand
@@ -161,10 +168,8 @@ class ReachSampler:
         if best is None:  # nothing lands: the first samples as they are
             rows, _ = self.samples(k0)
             X = self.split.sub_x(t, rows[:64], lengths)
-            ev = sub.evaluation(X)
-            self.configurations += len(X)
-            i = best_row(ev.F, ev.penalty)
-            best = (X[i], ev.F[i], float(ev.penalty[i]))
+            i, F, pen = self.best_of(t, X)
+            best = (X[i], F, pen)
         return best
 
     def solve(self, lengths: np.ndarray) -> np.ndarray:
