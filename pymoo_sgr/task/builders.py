@@ -139,7 +139,8 @@ def wall_with_hole(
     affected, so the free passage between the remaining cylinders is at least
     ``hole_width``.
 
-    * ``hole_z=None``: the affected cylinders are removed (a full-height gap).
+    * ``hole_z=None``: the affected cylinders are removed (a full-height gap); an opening
+      that would remove every cylinder of the wall is refused.
     * ``hole_z=(z_lo, z_hi)`` (z points down, z_lo < z_hi): a window. Each affected
       cylinder is replaced by its part below the window (z in [z_hi, z_base]) and its part
       above it, the lintel (z in [z_base − height, z_lo]); a part of zero height is left out.
@@ -200,6 +201,10 @@ def wall_with_hole(
             out.append(Cylinder(cyl.x, cyl.y, z_lo, r, z_lo - (zb - h)))
     if not hit:
         raise TaskError([f"hole_center_xy: the opening at {list(c)!r} misses the wall"])
+    if not out:
+        raise TaskError([f"hole_width: an opening {w:g} cm wide removes every cylinder of "
+                         f"the wall ({length:g} cm long, radius {r:g} cm); nothing would be "
+                         f"left of it"])
     return tuple(out)
 
 
@@ -218,7 +223,8 @@ def box_around(
     around the centre (cx, cy). Each side is a :func:`wall` from corner to corner (so the
     corners carry a cylinder, shared by the two sides); sides are laid out in the order
     ``-y, +x, +y, -x``. ``open_side`` leaves one side out (its corners stay, they belong to
-    the neighbouring sides). Note that the inner clearance is ``half_size − radius``.
+    the neighbouring sides). The inner clearance is ``half_size − radius``, which must be
+    positive (a box whose cylinders fill its inside is refused).
 
     Args:
         target_or_xy: a :class:`Target` (its x, y are used) or an (x, y) / (x, y, z) point.
@@ -243,6 +249,11 @@ def box_around(
     if open_side is not None and not (isinstance(open_side, str) and open_side in BOX_SIDES):
         p.add("open_side", f"expected one of {list(BOX_SIDES)} or None, got {show(open_side)}")
     p.raise_if_any()
+    r = float(radius)
+    if not hs > r:
+        raise TaskError([f"half_size: {hs:g} cm is not larger than the radius {r:g} cm: the "
+                         f"box's cylinders would fill its inside (the inner clearance is "
+                         f"half_size - radius = {hs - r:g} cm)"])
     x0, x1, y0, y1 = cx - hs, cx + hs, cy - hs, cy + hs
     ends = {"-y": ((x0, y0), (x1, y0)), "+x": ((x1, y0), (x1, y1)),
             "+y": ((x1, y1), (x0, y1)), "-x": ((x0, y1), (x0, y0))}

@@ -55,11 +55,11 @@ def _compound(p: Problems, path: str, kind: str, spec: object,
               targets: list[Target | None] | None) -> list[Cylinder] | None:
     """Expand a compound obstacle entry through its builder."""
     req, opt = _COMPOUND[kind]
+    n_before = len(p)  # before the keys: a missing or unknown key stops the build too
     if not p.keys(path, spec, req, opt):
         return None
     assert isinstance(spec, Mapping)
     kw: dict[str, Any] = {}
-    n_before = len(p)
     for key in _LENGTH_KEYS:
         if key in spec:
             kw[key] = p.number(join(path, key), spec[key], positive=True, magnitude="length")
