@@ -15,6 +15,7 @@ from pymoo.core.variable import get
 
 from pymoo_sgr.errors import SGRError
 from pymoo_sgr.objectives import COUNT_OBJECTIVES, OBJECTIVES, objective_names
+from pymoo_sgr.output_text import csv_cell
 from pymoo_sgr.survival.rank_partitioning import current_best, ranking_of, static_penalty
 
 
@@ -115,7 +116,7 @@ class ConvergenceCallback(Callback):
         if self.path is not None:
             with self.path.open("a", newline="") as fh:
                 if self.fmt == "csv":
-                    csv.writer(fh).writerow([row[k] for k in self.fields])
+                    csv.writer(fh).writerow([csv_cell(row[k]) for k in self.fields])
                 else:
                     clean = {k: (None if isinstance(v, float) and not math.isfinite(v) else v)
                              for k, v in row.items()}

@@ -10,7 +10,7 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable
 
-__all__ = ["ALGORITHM_NAMES", "SLUG_RULE", "algorithm_order", "slug"]
+__all__ = ["ALGORITHM_NAMES", "SLUG_CHARS", "SLUG_RULE", "algorithm_order", "slug"]
 
 #: The paper's algorithms, in the paper's order (``pymoo_sgr.algorithms.ALGORITHMS`` maps
 #: them to their classes).
@@ -19,6 +19,8 @@ ALGORITHM_NAMES: tuple[str, ...] = ("GA", "PSO", "DE", "BBBC")
 #: What :func:`slug` makes: letters, digits, ``.``, ``_`` and ``-``, not starting with
 #: one of the last three.
 SLUG_RULE = r"^[A-Za-z0-9][A-Za-z0-9._-]*$"
+#: The longest slug (a longer name is cut).
+SLUG_CHARS = 120
 
 
 def algorithm_order(names: Iterable[str]) -> list[str]:
@@ -32,7 +34,8 @@ def algorithm_order(names: Iterable[str]) -> list[str]:
 def slug(text: str, lower: bool = False) -> str:
     """A file-name-safe version of ``text``: every run of other characters becomes one
     ``-``, leading and trailing ``-._`` go ("paper task 1" → "paper-task-1"); "task" if
-    nothing is left. ``lower=True`` also lower-cases it."""
-    s = re.sub(r"[^A-Za-z0-9._-]+", "-", text).strip("-._")
+    nothing is left; at most :data:`SLUG_CHARS` characters (a file name must fit in 255
+    bytes, with room for what the package adds). ``lower=True`` also lower-cases it."""
+    s = re.sub(r"[^A-Za-z0-9._-]+", "-", text)[:SLUG_CHARS].strip("-._")
     s = s or "task"
     return s.lower() if lower else s

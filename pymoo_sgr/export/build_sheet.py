@@ -11,6 +11,7 @@ from typing import Any
 
 from pymoo_sgr._atomic import write_text_atomic
 from pymoo_sgr.design import Design
+from pymoo_sgr.output_text import csv_comment, shown
 
 #: The build sheet's columns.
 BUILD_SHEET_COLUMNS = ("target", "joint", "distance_from_base_cm", "theta_x_deg",
@@ -47,7 +48,7 @@ def build_sheet_rows(design: Design) -> list[dict[str, Any]]:
 
 def build_sheet_header(design: Design) -> list[str]:
     """The comment lines above the table (without the leading ``#``)."""
-    lines = [f"build sheet for {design.task.name}: "
+    lines = [f"build sheet for {shown(design.task.name)}: "
              + ("feasible" if design.feasible else "INFEASIBLE - do not build it as is")]
     lines += [f"  {v}" for v in design.violations]
     lines += textwrap.wrap(ANGLE_CONVENTION, 86)
@@ -63,7 +64,7 @@ def write_build_sheet(design: Design, path: str | os.PathLike[str]) -> Path:
     """
     buf = io.StringIO()
     for line in build_sheet_header(design):
-        buf.write(f"# {line}\n")
+        buf.write(f"# {csv_comment(line)}\n")
     writer = csv.DictWriter(buf, fieldnames=list(BUILD_SHEET_COLUMNS), lineterminator="\n")
     writer.writeheader()
     writer.writerows(build_sheet_rows(design))

@@ -10,6 +10,7 @@ from typing import Any
 
 from pymoo_sgr._atomic import write_text_atomic
 from pymoo_sgr.design import Design
+from pymoo_sgr.output_text import csv_comment
 
 
 def cutlist_rows(design: Design) -> list[dict[str, Any]]:
@@ -52,8 +53,8 @@ def write_cutlist(design: Design, path: str | os.PathLike[str]) -> Path:
     rows = cutlist_rows(design)
     buf = io.StringIO()
     if not design.feasible:
-        buf.write("# INFEASIBLE design - do not build it as is: "
-                  + "; ".join(design.violations) + "\n")
+        buf.write("# " + csv_comment("INFEASIBLE design - do not build it as is: "
+                                     + "; ".join(design.violations)) + "\n")
     writer = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
     writer.writeheader()
     writer.writerows(rows)

@@ -5,11 +5,11 @@ from __future__ import annotations
 import math
 import os
 from pathlib import Path
-from xml.sax.saxutils import escape
 
 from pymoo_sgr._atomic import write_text_atomic
 from pymoo_sgr.design import Design
 from pymoo_sgr.errors import SGRError
+from pymoo_sgr.output_text import shown, xml_text
 
 _INK, _RED, _GREY = "#000000", "#c00000", "#707070"
 
@@ -58,7 +58,7 @@ def drawing_svg(design: Design, *, scale: float = 1.0, strip_width_cm: float = 5
              color: str = _INK, weight: str = "normal") -> None:
         out.append(f'<text x="{x:.3f}" y="{y:.3f}" font-size="{size:.3f}" '
                    f'text-anchor="{anchor}" fill="{color}" font-weight="{weight}">'
-                   f"{escape(t)}</text>")
+                   f"{xml_text(t)}</text>")
 
     def line(xa: float, ya: float, xb: float, yb: float, *, color: str = _INK,
              w: float = 0.03 * u, dash: str | None = None) -> None:
@@ -67,7 +67,7 @@ def drawing_svg(design: Design, *, scale: float = 1.0, strip_width_cm: float = 5
                    f'stroke="{color}" stroke-width="{w:.3f}"{d}/>')
 
     ratio = f"1:{1 / s:g}" if s <= 1 else f"{s:g}:1"
-    notes = [f"Body to cut for {design.task.name}: {len(lengths)} links, {total:.2f} cm "
+    notes = [f"Body to cut for {shown(design.task.name)}: {len(lengths)} links, {total:.2f} cm "
              f"from the home base (J1) to the end.",
              f"Scale {ratio}: print at 100 % (the bar below is 10 cm of body). Lengths in "
              "cm along the body's centre line; the strip's width is not from the design.",
@@ -137,7 +137,7 @@ def drawing_svg(design: Design, *, scale: float = 1.0, strip_width_cm: float = 5
     head = (f'<svg xmlns="http://www.w3.org/2000/svg" width="{W * s:.3f}cm" '
             f'height="{H * s:.3f}cm" viewBox="0 0 {W:.3f} {H:.3f}" '
             f'font-family="DejaVu Sans, Arial, sans-serif">')
-    title = (f"<title>{escape(design.task.name)}: body to cut, scale {ratio}, "
+    title = (f"<title>{xml_text(shown(design.task.name))}: body to cut, scale {ratio}, "
              f"{'feasible' if design.feasible else 'INFEASIBLE'}</title>")
     background = f'<rect width="{W:.3f}" height="{H:.3f}" fill="#ffffff"/>'
     return "\n".join(['<?xml version="1.0" encoding="UTF-8"?>', head, title, background,

@@ -8,6 +8,7 @@ from collections.abc import Sequence
 from matplotlib.figure import Figure
 
 from ..design import Design
+from ..output_text import shown
 from .scene import PlotError, scene_figure
 
 
@@ -18,7 +19,7 @@ def design_caption(design: Design) -> str:
     state = "feasible" if design.feasible else f"INFEASIBLE (penalty {design.penalty:g})"
     if design.task.body_radius:
         state += f", material lost in bends (body radius {design.task.body_radius:g} cm)"
-    return (f"{design.task.name}: {state}\n"
+    return (f"{shown(design.task.name)}: {state}\n"
             f"IK {o['IK']:.3f} cm | LtS {o['LtS']:.0f} | UND {o['UND']:.0f} % | "
             f"LoS {o['LoS']:.0f} | LEN {o['LEN']:.2f} cm")
 

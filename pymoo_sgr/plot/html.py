@@ -9,6 +9,7 @@ import numpy as np
 
 from ..design import Design
 from ..geometry import approach_direction
+from ..output_text import html_text, shown
 from ..task.model import Cylinder, Task
 from . import _style
 from .design import design_caption
@@ -59,9 +60,9 @@ def scene_plotly(design_or_task: Design | Task) -> Any:
     go = _plotly()
     if isinstance(design_or_task, Design):
         task, configs = design_or_task.task, design_or_task.configurations
-        title = design_caption(design_or_task).replace("\n", "<br>")
+        title = "<br>".join(map(html_text, design_caption(design_or_task).split("\n")))
     elif isinstance(design_or_task, Task):
-        task, configs, title = design_or_task, (), design_or_task.name
+        task, configs, title = design_or_task, (), html_text(shown(design_or_task.name))
     else:
         raise PlotError("design_or_task: expected a pymoo_sgr Design or Task, got "
                         f"{type(design_or_task).__name__}")

@@ -280,7 +280,7 @@ def scene_figure(task: Task, configurations: Sequence[Configuration] = (), *,
     fig.legend(handles=legend_handles(task, configurations), loc="outside lower center",
                ncols=min(3, len(task.targets) + 2), fontsize="small", frameon=False)
     if title:
-        fig.suptitle(title)
+        fig.suptitle(title, parse_math=False)  # a task's name is shown as written ($ too)
     return fig
 
 

@@ -20,6 +20,7 @@ from numpy.typing import ArrayLike
 
 from pymoo_sgr.errors import SGRError
 from pymoo_sgr.names import algorithm_order
+from pymoo_sgr.output_text import shown
 
 __all__ = [
     "ALGORITHM_COLORS",
@@ -86,7 +87,7 @@ def rank_boxplot_by_algorithm(
            [f"{a}\n(n = {len(d)})" for a, d in zip(algs, data, strict=True)])
     total = max(int(r.get("total", 0) or 0) for r in rows) or len(rows)
     ax.set_ylabel(f"global rank of the run's best design (1 = best, of {total})")
-    ax.set_title(title or f"task {task}: global ranks per algorithm")
+    ax.set_title(title or f"task {shown(task)}: global ranks per algorithm", parse_math=False)
     return fig
 
 
@@ -109,7 +110,7 @@ def rank_boxplot_by_setting(
     ax.set_xlabel("setting id")
     total = max(int(r.get("total", 0) or 0) for r in rows) or len(rows)
     ax.set_ylabel(f"global rank (1 = best, of {total})")
-    ax.set_title(title or f"task {task}: global ranks per setting")
+    ax.set_title(title or f"task {shown(task)}: global ranks per setting", parse_math=False)
     ax.legend(handles=[Patch(facecolor=algorithm_color(a, algs), alpha=0.75, label=a)
                        for a in algs], loc="best", fontsize=8)
     return fig
@@ -232,14 +233,14 @@ def critical_difference_diagram(
         y = y_rows + n * row_dy
         ax.plot([r[idx], r[idx], lo - 0.02 * span], [0, y, y], color=col[idx], lw=0.8,
                 clip_on=False)
-        ax.text(lo - 0.03 * span, y, f"{names[idx]} ({r[idx]:.2f})", ha="right",
-                va="center", fontsize=7.5, color=col[idx], clip_on=False)
+        ax.text(lo - 0.03 * span, y, f"{shown(names[idx])} ({r[idx]:.2f})", ha="right",
+                va="center", fontsize=7.5, color=col[idx], clip_on=False, parse_math=False)
     for n, idx in enumerate(reversed(right)):
         y = y_rows + n * row_dy
         ax.plot([r[idx], r[idx], hi + 0.02 * span], [0, y, y], color=col[idx], lw=0.8,
                 clip_on=False)
-        ax.text(hi + 0.03 * span, y, f"({r[idx]:.2f}) {names[idx]}", ha="left",
-                va="center", fontsize=7.5, color=col[idx], clip_on=False)
+        ax.text(hi + 0.03 * span, y, f"({r[idx]:.2f}) {shown(names[idx])}", ha="left",
+                va="center", fontsize=7.5, color=col[idx], clip_on=False, parse_math=False)
     unlabelled = k - len(left) - len(right)
     notes = []
     if unlabelled:
@@ -251,5 +252,5 @@ def critical_difference_diagram(
         handles = [Patch(color=algorithm_color(a, algs), label=a) for a in algorithm_order(algs)]
         fig.legend(handles=handles, loc="upper left", fontsize=8, frameon=False)
     if title:
-        fig.suptitle(title, fontsize=10)
+        fig.suptitle(title, fontsize=10, parse_math=False)
     return fig

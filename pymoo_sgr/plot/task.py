@@ -6,6 +6,7 @@ from collections.abc import Sequence
 
 from matplotlib.figure import Figure
 
+from ..output_text import shown
 from ..task.model import Task
 from .scene import PlotError, scene_figure
 
@@ -20,7 +21,7 @@ def plot_task(task: Task, *, views: Sequence[str] | str = ("iso", "top"),
     """
     if not isinstance(task, Task):
         raise PlotError(f"task: expected a pymoo_sgr Task, got {type(task).__name__}")
-    head = title or task.name
+    head = title or shown(task.name)
     sub = (f"{task.n_targets} targets, {len(task.obstacles)} obstacles, "
            f"n = {task.n_links} links of {task.length_bounds[0]:g}–{task.length_bounds[1]:g}"
            f" cm, z limits {task.z_limits[0]:g}..{task.z_limits[1]:g} cm")

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..output_text import shown
 from ..robustness import Tolerance
 from . import _style
 from .scene import PlotError
@@ -48,7 +49,7 @@ def plot_tolerance(result: Tolerance, *, figsize: tuple[float, float] = (11.0, 4
     cum.set_ylim(0.0, 1.02)
     cum.set_title("every target within …", fontsize="medium")
     cum.legend(fontsize="small", loc="lower right")
-    fig.suptitle(f"{result.task_name}: {result.samples} samples, σ_L = "
+    fig.suptitle(f"{shown(result.task_name)}: {result.samples} samples, σ_L = "
                  f"{result.sigma_length:g} cm, σ_θ = {result.sigma_angle:g} deg; "
-                 f"P(no collision) = {result.p_collision_free:.3f}")
+                 f"P(no collision) = {result.p_collision_free:.3f}", parse_math=False)
     return fig

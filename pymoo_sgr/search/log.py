@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from pymoo_sgr.objectives import COUNT_OBJECTIVES, OBJECTIVES
+from pymoo_sgr.output_text import csv_cell
 from pymoo_sgr.search.run import RunResult
 from pymoo_sgr.survival.rank_partitioning import Ranking, scored
 
@@ -57,5 +58,5 @@ def write_log(rows: list[dict[str, Any]], path: str | Path) -> Path:
         w = csv.writer(fh)
         w.writerow(LOG_FIELDS)
         for r in rows:
-            w.writerow([r[k] for k in LOG_FIELDS])
+            w.writerow([csv_cell(r[k]) for k in LOG_FIELDS])
     return path

@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from pymoo_sgr._atomic import write_text_atomic
+from pymoo_sgr.output_text import csv_cell
 from pymoo_sgr.plot.save import save_figure as plot_save_figure
 from pymoo_sgr.plot.study import (
     critical_difference_diagram,
@@ -44,12 +45,15 @@ def _cell(v: Any) -> str:
         return ""
     if isinstance(v, float):
         return repr(v)
+    if isinstance(v, str):
+        return csv_cell(v)  # user text (a task's or setting's name): no formula, one cell
     return str(v)
 
 
 def write_csv(path: Path, columns: Sequence[str], rows: Iterable[Mapping[str, Any]]) -> Path:
     """Write ``rows`` (dicts) as CSV, atomically, with the usual file mode (0o666 & ~umask);
-    booleans as Y/N, floats in full precision."""
+    booleans as Y/N, floats in full precision, text made safe for a spreadsheet
+    (:func:`pymoo_sgr.output_text.csv_cell`)."""
     buf = io.StringIO(newline="")
     w = csv.writer(buf)
     w.writerow(columns)
