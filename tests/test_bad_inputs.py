@@ -164,6 +164,19 @@ def test_bad_design_file(case, design_dict, capsys, tmp_path):
     code, out, err = cli(capsys, "plot", str(path), "--out", str(tmp_path / "img" / "d.png"))
     assert_one_error(code, out, err, case["expect"])
     assert snapshot(tmp_path) == before  # no picture, no folder
+    # every reader of design files applies the same checks (the stored numbers verified)
+    code, out, err = cli(capsys, "tolerance", str(path), "--samples", "10")
+    assert_one_error(code, out, err, case["expect"])
+    assert snapshot(tmp_path) == before
+
+
+def test_an_edited_design_is_used_as_stored_with_no_verify(design_dict, capsys, tmp_path):
+    path = tmp_path / "design.json"
+    write_case(path, design_dict, {"set": [["configurations", 0, "ik"], 9.99]})
+    code, out, err = cli(capsys, "tolerance", str(path), "--samples", "10", "--no-verify")
+    assert code == 0 and "9.99" in out, err  # the stored IK, as asked
+    code, out, err = cli(capsys, "plot", str(path), "--no-verify")
+    assert code == 0 and (tmp_path / "design.png").exists(), err
 
 
 @pytest.fixture(scope="module")

@@ -71,9 +71,10 @@ def test_file_holds_what_a_builder_needs(design, tmp_path):
 def test_verify_catches_an_edited_file(design):
     data = design_to_dict(design)
     data["objectives"]["IK"] += 0.5
-    design_from_dict(data)  # taken as stored without verification
-    with pytest.raises(DesignFileError, match=r"objectives\.IK: differs from a fresh"):
-        design_from_dict(data, verify=True)
+    design_from_dict(data, verify=False)  # taken as stored without verification
+    with pytest.raises(DesignFileError, match=r"objectives\.IK: stored .*, but evaluating x "
+                                              r"gives .*--no-verify / verify=False skips"):
+        design_from_dict(data)  # verified by default
     data = design_to_dict(design)
     data["configurations"][1]["n_bar"] = data["configurations"][1]["n_bar"] + 1
     with pytest.raises(DesignFileError, match=r"configurations\[1\]\.n_bar"):

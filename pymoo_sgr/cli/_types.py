@@ -109,3 +109,12 @@ def image_path(parser: argparse.ArgumentParser, path: Path, option: str) -> Path
     if not is_regular_file_or_absent(path):
         parser.error(f"{option} {path}: exists and is not a regular file")
     return path
+
+
+def add_verify_option(p: argparse.ArgumentParser) -> None:
+    """``--verify`` (the default) / ``--no-verify`` for a command that reads a design file."""
+    p.add_argument("--verify", action=argparse.BooleanOptionalAction, default=True,
+                   help="evaluate x again and refuse the file if any stored number differs "
+                   "(the default); --no-verify skips that check: the stored objectives, "
+                   "constraints and configurations are then used as they are, even if "
+                   "edited by hand")

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from pymoo_sgr.cli._types import add_verify_option
 from pymoo_sgr.validation import escape
 
 
@@ -24,8 +25,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "self-contained, works offline)")
     p.add_argument("--visit-order", action="store_true",
                    help="number the targets in the order of the design's visiting plan")
-    p.add_argument("--verify", action="store_true",
-                   help="re-evaluate the design and fail if the file disagrees")
+    add_verify_option(p)
     p.set_defaults(func=run, _parser=p)
 
 

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from pymoo_sgr.cli._types import (
+    add_verify_option,
     bounded_int,
     non_negative_int,
     non_negative_magnitude,
@@ -47,6 +48,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", "-o", type=Path, metavar="IMAGE",
                    help="histogram image, PNG, SVG or PDF by the suffix (default: "
                    "<DESIGN>_tolerance.png next to DESIGN)")
+    add_verify_option(p)
     p.set_defaults(func=run, _parser=p)
 
 
@@ -60,7 +62,7 @@ def run(args: argparse.Namespace) -> int:
 
     default = args.design.with_name(f"{args.design.stem}_tolerance.png")
     out = image_path(args._parser, args.out or default, "--out")
-    design = load_design(args.design)
+    design = load_design(args.design, verify=args.verify)
     result = tolerance(design, samples=args.samples, sigma_length=args.sigma_length,
                        sigma_angle=args.sigma_angle, tau=args.tau, seed=args.seed)
     print(result.summary())

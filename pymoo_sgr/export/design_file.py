@@ -119,8 +119,10 @@ class _Reader(Problems):
             self.add(where, "contains a missing or non-finite number")
         return a
 
-    def real(self, d: Mapping[str, Any], key: str, path: str) -> float:
-        return self.number(join(path, key), self.get(d, key, path))  # type: ignore[return-value]
+    def real(self, d: Mapping[str, Any], key: str, path: str, *,
+             minimum: float | None = None, maximum: float | None = None) -> float:
+        return self.number(join(path, key), self.get(d, key, path),  # type: ignore
+                           minimum=minimum, maximum=maximum)
 
     def int_(self, d: Mapping[str, Any], key: str, path: str) -> int:
         return self.integer(join(path, key), self.get(d, key, path))  # type: ignore
@@ -129,14 +131,16 @@ class _Reader(Problems):
         return self.boolean(join(path, key), self.get(d, key, path))  # type: ignore
 
 
-def design_from_dict(data: Mapping[str, Any], *, verify: bool = False,
+def design_from_dict(data: Mapping[str, Any], *, verify: bool = True,
                      source: str = "design") -> Design:
     """Rebuild a Design from :func:`design_to_dict`'s form.
 
-    The stored values are taken as they are. With ``verify=True`` the design is evaluated
-    again (``SGRProblem(task, **problem).decode(x)``) and a DesignFileError is raised if
-    any objective, constraint or phenotype value differs (e.g. a file edited by hand, or
-    made by an incompatible version).
+    Every field is checked (types, shapes, ranges). By default (``verify=True``) the
+    design is also evaluated again (``SGRProblem(task, **problem).decode(x)``) and a
+    DesignFileError names the first stored number that differs
+    (:func:`verify_design_data`: e.g. a file edited by hand, or made by an incompatible
+    version). ``verify=False`` skips that evaluation: the stored objectives, constraints
+    and configurations are then taken as they are.
     """
     from pymoo_sgr.task.schema import task_from_dict
 
@@ -173,9 +177,9 @@ def design_from_dict(data: Mapping[str, Any], *, verify: bool = False,
             target=i, joint_angles=r.array(c, "joint_angles", p, (n, 2)),
             everted_lengths=r.array(c, "everted_lengths", p, (n,)),
             nodes=r.array(c, "nodes", p, (n + 1, 3)), eps=r.int_(c, "eps", p),
-            n_bar=r.int_(c, "n_bar", p), l_cut=r.real(c, "l_cut", p),
-            reached=r.flag(c, "reached", p), ik=r.real(c, "ik", p),
-            und=r.real(c, "und", p),
+            n_bar=r.int_(c, "n_bar", p), l_cut=r.real(c, "l_cut", p, minimum=0.0),
+            reached=r.flag(c, "reached", p), ik=r.real(c, "ik", p, minimum=0.0),
+            und=r.real(c, "und", p, minimum=0.0, maximum=100.0),
             constraints=np.array([r.real(cons, k, f"{p}.constraints") for k in CONSTRAINTS]),
             segment=r.array(c, "segment", p, (2, 3)),
         ))
@@ -184,11 +188,11 @@ def design_from_dict(data: Mapping[str, Any], *, verify: bool = False,
     obj = {k: r.real(objectives, k, "objectives") for k in sgr_problem.objective_names}
     design = Design(
         task=task, x=x, psi=psi, link_lengths=psi[-1].copy(), objectives=obj, G=G,
-        penalty=r.real(data, "penalty", ""), configurations=tuple(configs),
+        penalty=r.real(data, "penalty", "", minimum=0.0), configurations=tuple(configs),
         problem=dict(problem), meta=dict(meta),  # type: ignore[arg-type]
     )
     if verify:
-        _verify(design, sgr_problem, r)
+        verify_design_data(data, design, sgr_problem, source)
     return design
 
 
@@ -232,29 +236,58 @@ def _check_consistent(task: Any, options: dict[str, Any], x: np.ndarray, psi: np
     return problem
 
 
-def _verify(design: Design, problem: Any, r: _Reader) -> None:
-    fresh = problem.decode(design.x)
+#: The design file's keys that :func:`verify_design_data` does not compare with a fresh
+#: evaluation: what the design was made from (read and checked by the reader) and the
+#: free-form record of how it was made.
+UNVERIFIED_KEYS = ("schema", "kind", "task", "problem", "meta")
+#: How close a stored number must be to the fresh evaluation's.
+_RTOL = _ATOL = 1e-9
 
-    def same(a: Any, b: Any) -> bool:
-        return bool(np.allclose(np.asarray(a, float), np.asarray(b, float),
-                                rtol=1e-9, atol=1e-9))
 
-    checks: list[tuple[str, Any, Any]] = [
-        ("psi", design.psi, fresh.psi), ("G", design.G, fresh.G),
-        ("penalty", design.penalty, fresh.penalty),
-        *((f"objectives.{k}", design.objectives[k], fresh.objectives[k])
-          for k in problem.objective_names),
-    ]
-    for i, (a, b) in enumerate(zip(design.configurations, fresh.configurations, strict=True)):
-        for name in ("eps", "n_bar", "l_cut", "reached", "joint_angles", "everted_lengths",
-                     "nodes"):
-            checks.append((f"configurations[{i}].{name}", getattr(a, name), getattr(b, name)))
-    for path, a, b in checks:
-        if not same(a, b):
-            r.add(path, "differs from a fresh evaluation of x "
-                               f"(stored {np.asarray(a).ravel()[:4]}, evaluated "
-                               f"{np.asarray(b).ravel()[:4]}); edited by hand or made by "
-                               "an incompatible version?")
+def _first_difference(stored: Any, fresh: Any, path: str) -> tuple[str, Any, Any] | None:
+    """(path, stored value, fresh value) of the first value of ``fresh`` (a JSON-able tree) that
+    ``stored`` does not hold; keys only one side has are passed over (an older file
+    without a key, or a key of a newer version)."""
+    if isinstance(fresh, Mapping):
+        if not isinstance(stored, Mapping):
+            return path, stored, fresh
+        for k, v in fresh.items():
+            if k in stored and (path or k not in UNVERIFIED_KEYS):
+                diff = _first_difference(stored[k], v, join(path, k))
+                if diff is not None:
+                    return diff
+        return None
+    if isinstance(fresh, list):
+        if not isinstance(stored, list) or len(stored) != len(fresh):
+            return path, stored, fresh
+        for k, (a, b) in enumerate(zip(stored, fresh, strict=True)):
+            diff = _first_difference(a, b, f"{path}[{k}]")
+            if diff is not None:
+                return diff
+        return None
+    if isinstance(fresh, float) and not isinstance(stored, bool) and isinstance(
+            stored, int | float):
+        if abs(stored - fresh) <= _ATOL + _RTOL * abs(fresh):
+            return None
+    elif type(stored) is type(fresh) and stored == fresh:
+        return None
+    return path, stored, fresh
+
+
+def verify_design_data(data: Mapping[str, Any], design: Design, problem: Any,
+                       source: str = "design") -> None:
+    """The one verification rule of a design file: evaluate x again
+    (``problem.decode(x)``) and compare every stored number (objectives, penalty, G, ψ,
+    link lengths, each configuration's ε, n̄, l_n̄, ik, und, joint angles, nodes, segment
+    and constraints, the visiting plan, ...: every key but :data:`UNVERIFIED_KEYS`) with
+    it. Raises :class:`DesignFileError` naming the first difference."""
+    fresh = design_to_dict(problem.decode(design.x))
+    diff = _first_difference(data, fresh, "")
+    if diff is not None:
+        path, a, b = diff
+        raise DesignFileError(f"{source}: {path}: stored {show(a)}, but evaluating x gives "
+                              f"{show(b)} (edited by hand, or made by an incompatible "
+                              "version? --no-verify / verify=False skips this check)")
 
 
 def save_design(design: Design, path: str | os.PathLike[str]) -> Path:
@@ -263,8 +296,9 @@ def save_design(design: Design, path: str | os.PathLike[str]) -> Path:
     return write_text_atomic(path, text + "\n")
 
 
-def load_design(path: str | os.PathLike[str], *, verify: bool = False) -> Design:
-    """Read a design file written by :func:`save_design` (see :func:`design_from_dict`)."""
+def load_design(path: str | os.PathLike[str], *, verify: bool = True) -> Design:
+    """Read a design file written by :func:`save_design`, by default verifying every
+    stored number against a fresh evaluation of x (see :func:`design_from_dict`)."""
     path = Path(path)
     try:
         text = read_text(path)
