@@ -59,7 +59,10 @@ LIMITS: dict[str, Limit] = {lim.name: lim for lim in (
     Limit("samples", 1_000_000, "samples", "the robots drawn by a tolerance analysis "
                                            "(--samples)"),
     Limit("attempts", 100, "attempts", "the attempts per run of a study (--max-attempts)"),
-    Limit("workers", 256, "workers", "the workers of a local study cluster (--workers)"),
+    Limit("workers", 256, "workers", "the worker processes of a local study cluster or of "
+                                     "the search (--workers)"),
+    Limit("threads", 256, "threads", "the numba threads of a paper algorithm's evaluation "
+                                     "(--threads)"),
     Limit("file_size", 64 * 2**20, "bytes", "a file read as input (task, design, "
                                              "manifest, run record, log)"),
     Limit("depth", 64, "levels", "the nesting of lists and mappings in a YAML or JSON "

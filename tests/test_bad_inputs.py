@@ -275,3 +275,69 @@ def test_bad_record(case, base_study, capsys, tmp_path):
     msg = assert_one_error(code, out, err, case["expect"])
     assert "paper-1/s001/r001" in msg and "runs it again" in msg
     assert snapshot(d) == before
+
+
+def test_resume_after_a_hand_edit_of_the_manifest_is_refused(base_study, capsys, tmp_path):
+    """A valid edit (pop_size 10 -> 12) would make every record misfit and be run again."""
+    d = _copy_study(base_study, tmp_path / "s")
+    manifest = json.loads((d / "manifest.json").read_text())
+    write_case(d / "manifest.json", manifest, {"set": [["pop_size"], 12]})
+    before = snapshot(d)
+    code, out, err = cli(capsys, "study", "run", str(d), "--resume", "--serial",
+                         "--no-progress")
+    msg = assert_one_error(code, out, err, "manifest.json: was edited after the study started")
+    assert "start over" in msg and "move" in msg
+    assert snapshot(d) == before  # no record replaced
+
+
+# ----------------------------------------------------------------------------- writers
+
+def test_two_optimize_runs_on_one_folder(capsys, tmp_path):
+    """While one run writes into --out (it holds the folder's lock), a second is refused
+    at once and writes nothing."""
+    from pymoo_sgr.cli._staging import locked_out
+
+    out = tmp_path / "out"
+    with locked_out(out):
+        code, o, e = cli(capsys, "optimize", "paper:1", "-a", "ga", "--gen", "1", "--pop", "4",
+                         "--out", str(out), "--no-plot", "--display", "none")
+        assert_one_error(code, o, e, f"--out {out}: another `pymoo-sgr optimize` is writing")
+        assert list(out.iterdir()) == []
+    assert list(tmp_path.iterdir()) == []  # the folder the lock made, gone with it
+
+
+def test_analyze_does_not_replace_the_users_files(base_study, capsys, tmp_path):
+    d = _copy_study(base_study, tmp_path / "s")
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "report.md").write_text("my notes\n")
+    code, out, err = cli(capsys, "study", "analyze", str(d), "--out", str(mine))
+    assert_one_error(code, out, err, f"--out {mine}: would replace report.md")
+    assert (mine / "report.md").read_text() == "my notes\n" and len(list(mine.iterdir())) == 1
+    assert cli(capsys, "study", "analyze", str(d), "--out", str(mine), "--overwrite")[0] == 0
+    assert (mine / "report.md").read_text() != "my notes\n"
+    assert cli(capsys, "study", "analyze", str(d), "--out", str(mine))[0] == 0  # its own files
+    (mine / "ranks.csv").write_text("edited\n")
+    code, out, err = cli(capsys, "study", "analyze", str(d), "--out", str(mine))
+    assert_one_error(code, out, err, "would replace ranks.csv")
+    # the study's own report folder of an older version (no index) is the package's
+    assert cli(capsys, "study", "analyze", str(d))[0] == 0
+    (d / "report" / ".pymoo-sgr-written.json").unlink()
+    assert cli(capsys, "study", "analyze", str(d))[0] == 0
+
+
+def test_tolerance_does_not_replace_the_designs_picture(good_design, capsys, tmp_path):
+    import shutil
+
+    design = tmp_path / "design.json"
+    shutil.copy(good_design, design)
+    (tmp_path / "design.png").write_bytes(b"the design's own picture")
+    code, out, err = cli(capsys, "tolerance", str(design), "--samples", "10",
+                         "--out", str(tmp_path / "design.png"))
+    assert_one_error(code, out, err, "design.png: exists and is not a tolerance picture", 2)
+    assert (tmp_path / "design.png").read_bytes() == b"the design's own picture"
+    for _ in range(2):  # its own picture, again and again
+        assert cli(capsys, "tolerance", str(design), "--samples", "10")[0] == 0
+    assert (tmp_path / "design_tolerance.png").exists()
+    assert cli(capsys, "tolerance", str(design), "--samples", "10", "--out",
+               str(tmp_path / "design.png"), "--overwrite")[0] == 0

@@ -14,6 +14,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import IO
 
+from pymoo_sgr.errors import SGRError
 from pymoo_sgr.names import slug
 
 #: Every file a run may write, in the order the summary lists them.
@@ -26,6 +27,41 @@ _PUBLISH_ORDER = (*OUTPUTS[1:], OUTPUTS[0])
 _STAGE_SUFFIX, _STAGE_LOCK = ".partial", ".lock"
 #: Seconds after which a staging folder without a lock file counts as left behind.
 _STAGE_GRACE = 3600.0
+
+
+class OutputBusyError(SGRError):
+    """Another run is writing into the same output folder."""
+
+
+@contextlib.contextmanager
+def locked_out(out: Path) -> Iterator[None]:
+    """Hold an exclusive lock on the output folder ``out`` itself (flock on the folder,
+    made if needed; released when the run ends, however it ends), so that two runs never
+    write into one folder: the second is refused at once."""
+    made = not out.exists()
+    out.mkdir(parents=True, exist_ok=True)
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - Windows: no lock
+        yield
+        return
+    fd = os.open(out, os.O_RDONLY)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise OutputBusyError(f"--out {out}: another `pymoo-sgr optimize` is writing into "
+                                  "this folder right now; wait for it to end or choose "
+                                  "another folder") from None
+        try:
+            yield
+        finally:
+            if made:
+                with contextlib.suppress(OSError):
+                    out.rmdir()  # the folder this run made, if it stayed empty
+            fcntl.flock(fd, fcntl.LOCK_UN)
+    finally:
+        os.close(fd)
 
 
 def claim_default_dir(task_name: str, algorithm: str, seed: int) -> Path:

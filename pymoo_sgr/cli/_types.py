@@ -54,6 +54,18 @@ def positive_int_or_auto(text: str) -> int | str:
     return text if text == "auto" else positive_int(text)
 
 
+def bounded_int_or_auto(limit_name: str) -> Callable[[str], int | str]:
+    """An argparse type: the word 'auto' or an integer >= 1 and at most the limit
+    ``limit_name`` (see :func:`bounded_int`)."""
+    bounded = bounded_int(limit_name, "a positive integer or 'auto'")
+
+    def parse(text: str) -> int | str:
+        return text if text == "auto" else bounded(text)
+
+    parse.__name__ = f"{limit_name}_or_auto"
+    return parse
+
+
 def non_negative_int(text: str) -> int:
     """An integer >= 0."""
     return _int_at_least(text, 0, "an integer >= 0")
@@ -118,3 +130,10 @@ def add_verify_option(p: argparse.ArgumentParser) -> None:
                    "(the default); --no-verify skips that check: the stored objectives, "
                    "constraints and configurations are then used as they are, even if "
                    "edited by hand")
+
+
+def path_arg(text: str) -> Path:
+    """A file or folder name: not empty (``Path("")`` would be the working directory)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError(f"expected a file or folder name, got {text!r}")
+    return Path(text)

@@ -16,11 +16,12 @@ from typing import Any
 from pymoo_sgr.algorithms import ALGORITHMS
 from pymoo_sgr.algorithms.bbbc import NOISES
 from pymoo_sgr.cli._display import DISPLAYS, minimize_options
-from pymoo_sgr.cli._staging import OUTPUTS, claim_default_dir, publish, staging
+from pymoo_sgr.cli._staging import OUTPUTS, claim_default_dir, locked_out, publish, staging
 from pymoo_sgr.cli._types import (
     bounded_int,
+    bounded_int_or_auto,
     non_negative_int,
-    positive_int_or_auto,
+    path_arg,
     probability_or_dynamic,
 )
 from pymoo_sgr.options import range_text
@@ -63,11 +64,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="generations of a paper algorithm (default 500)")
     p.add_argument("--seed", type=non_negative_int, default=1,
                    help="random seed, an integer >= 0 (default 1)")
-    p.add_argument("--out", type=Path, metavar="DIR",
+    p.add_argument("--out", type=path_arg, metavar="DIR",
                    help="output folder (default: a new folder designs/<task>-<alg>-seed<S>)")
     p.add_argument("--overwrite", action="store_true",
                    help="replace the results already in --out")
-    p.add_argument("--threads", type=positive_int_or_auto, default="auto", metavar="K",
+    p.add_argument("--threads", type=bounded_int_or_auto("threads"), default="auto", metavar="K",
                    help="numba threads for a paper algorithm's evaluation: an integer or "
                    "'auto' (one per core, the default); results do not depend on it")
     p.add_argument("--display", choices=DISPLAYS, default="auto",
@@ -87,7 +88,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     g = p.add_argument_group("the search (the default)")
     g.add_argument("--budget", choices=tuple(BUDGETS), default="default",
                    help="the search's fixed amount of work: default, or tiny (a quick trial)")
-    g.add_argument("--workers", type=positive_int_or_auto, default="auto", metavar="K",
+    g.add_argument("--workers", type=bounded_int_or_auto("workers"), default="auto", metavar="K",
                    help="processes for the search's runs: an integer or 'auto' (one per "
                    "core, the default); the design does not depend on it")
     g = p.add_argument_group("GA")
@@ -249,12 +250,12 @@ def run(args: argparse.Namespace) -> int:
     _say_if_compiling(problem.threads)
     claimed = args.out is None
     out = args.out or claim_default_dir(task.name, info["algorithm"], args.seed)
-    out.parent.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
     argv = getattr(args, "argv", None)
     command = "pymoo-sgr " + shlex.join(argv) if argv else None
     try:
-        with staging(out) as stage:
+        with locked_out(out), staging(out) as stage:
+            _check_out(args)  # again, under the lock: a run that just ended wrote there
             if algorithm is None:
                 design, wall, done = _search(args, task, stage / "log.csv")
                 design = replace(design, meta={**design.meta, "task_spec": str(args.task),

@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
-from pymoo_sgr.cli._types import add_verify_option
+from pymoo_sgr.cli._types import add_verify_option, path_arg
 from pymoo_sgr.validation import escape
 
 
@@ -15,10 +14,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                        description="Draw DESIGN (a design.json written by `pymoo-sgr "
                        "optimize`): isometric, top and side views. The image format follows the "
                        "suffix of --out (PNG, SVG, PDF).")
-    p.add_argument("design", metavar="DESIGN", type=Path, help="design.json")
-    p.add_argument("--out", "-o", type=Path,
+    p.add_argument("design", metavar="DESIGN", type=path_arg, help="design.json")
+    p.add_argument("--out", "-o", type=path_arg,
                    help="image file (default: DESIGN with the suffix .png)")
-    p.add_argument("--log", type=Path, help="also draw this convergence log (log.csv) to "
+    p.add_argument("--log", type=path_arg, help="also draw this convergence log (log.csv) to "
                    "<out>_convergence.<suffix> next to --out")
     p.add_argument("--html", action="store_true",
                    help="also write an interactive 3D view (.html next to --out; needs plotly; "

@@ -10,7 +10,7 @@ import sys
 from typing import TYPE_CHECKING
 
 from pymoo_sgr.cli import EXIT_FAILURE, EXIT_OK
-from pymoo_sgr.cli._types import bounded_int, non_negative_int
+from pymoo_sgr.cli._types import bounded_int, non_negative_int, path_arg
 
 if TYPE_CHECKING:
     from pymoo_sgr.study import StudySpec
@@ -97,7 +97,7 @@ def _analyze(args: argparse.Namespace) -> int:
     from pymoo_sgr.study import analyze
 
     try:
-        path = analyze(args.directory, args.out)
+        path = analyze(args.directory, args.out, overwrite=args.overwrite)
     except ImportError as exc:
         print(f"pymoo-sgr study analyze: the analysis is not available ({exc})",
               file=sys.stderr)
@@ -113,7 +113,7 @@ def _compare(args: argparse.Namespace) -> int:
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", ComparisonWarning)
-        result = compare(args.directory, args.out)
+        result = compare(args.directory, args.out, overwrite=args.overwrite)
     for w in caught:
         print(f"pymoo-sgr study compare: warning: {w.message}", file=sys.stderr)
     print(result.report)
@@ -180,8 +180,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                         description="Analyse the runs in DIR (works on a partial study) into "
                                     "DIR/report and print the report's path.")
     a.add_argument("directory", metavar="DIR")
-    a.add_argument("--out", default=None, metavar="FOLDER",
+    a.add_argument("--out", type=path_arg, default=None, metavar="FOLDER",
                    help="where to write the report (default: DIR/report)")
+    a.add_argument("--overwrite", action="store_true",
+                   help="replace report files in FOLDER that this package did not write "
+                        "there (or that were edited since); without it the analysis refuses")
     a.set_defaults(func=_analyze)
 
     c = ssub.add_parser(
@@ -195,6 +198,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                     "into DIR/report. Warns when the study's N or G differ from 500 / 350. "
                     "The stored runs' algorithm labels are certain for GA only.")
     c.add_argument("directory", metavar="DIR")
-    c.add_argument("--out", default=None, metavar="FOLDER",
+    c.add_argument("--out", type=path_arg, default=None, metavar="FOLDER",
                    help="where to write the files (default: DIR/report)")
+    c.add_argument("--overwrite", action="store_true",
+                   help="replace files in FOLDER that this package did not write there (or "
+                        "that were edited since); without it the comparison refuses")
     c.set_defaults(func=_compare)

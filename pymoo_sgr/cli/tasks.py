@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from pymoo_sgr.cli._types import path_arg
 from pymoo_sgr.errors import TaskError
 from pymoo_sgr.validation import escape
 
@@ -38,7 +39,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                         description="Draw TASK (paper:K or a file) to an image "
                         "(PNG, SVG or PDF by the suffix of --out).")
     q.add_argument("task", metavar="TASK")
-    q.add_argument("--out", "-o", type=Path, help="image file (default <task name>.png)")
+    q.add_argument("--out", "-o", type=path_arg, help="image file (default <task name>.png)")
     q.set_defaults(func=_plot, _parser=q)
 
 

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from pymoo_sgr.cli._types import (
     add_verify_option,
     bounded_int,
     non_negative_int,
     non_negative_magnitude,
+    path_arg,
 )
 from pymoo_sgr.robustness import (
     DEFAULT_SAMPLES,
@@ -19,6 +19,9 @@ from pymoo_sgr.robustness import (
     DEFAULT_TAU,
 )
 from pymoo_sgr.validation import escape
+
+#: How the pictures of ``tolerance`` end (before the suffix): the files it may replace.
+TOLERANCE_SUFFIX = "_tolerance"
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -30,7 +33,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "steered joint angle off by N(0, σ_θ) (per configuration, joint and axis). Prints per "
         "target the IK median and 95th percentile, the probability that every target is "
         "within τ and that no configuration collides, and draws the IK histograms.")
-    p.add_argument("design", metavar="DESIGN", type=Path, help="design.json")
+    p.add_argument("design", metavar="DESIGN", type=path_arg, help="design.json")
     p.add_argument("--samples", type=bounded_int("samples"), default=DEFAULT_SAMPLES, metavar="S",
                    help=f"robots to draw (default {DEFAULT_SAMPLES})")
     p.add_argument("--sigma-length", type=non_negative_magnitude("length"),
@@ -45,9 +48,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                    metavar="CM", help=f"IK in cm a target must be within (default {DEFAULT_TAU})")
     p.add_argument("--seed", type=non_negative_int, default=DEFAULT_SEED,
                    help=f"random seed, an integer >= 0 (default {DEFAULT_SEED})")
-    p.add_argument("--out", "-o", type=Path, metavar="IMAGE",
+    p.add_argument("--out", "-o", type=path_arg, metavar="IMAGE",
                    help="histogram image, PNG, SVG or PDF by the suffix (default: "
                    "<DESIGN>_tolerance.png next to DESIGN)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace an existing IMAGE that is not a tolerance picture (its "
+                   "name does not end in _tolerance.<suffix>), e.g. the design's own "
+                   "design.png; without it the command refuses")
     add_verify_option(p)
     p.set_defaults(func=run, _parser=p)
 
@@ -60,8 +67,12 @@ def run(args: argparse.Namespace) -> int:
     from pymoo_sgr.plot.save import save_figure
     from pymoo_sgr.robustness import tolerance
 
-    default = args.design.with_name(f"{args.design.stem}_tolerance.png")
+    default = args.design.with_name(f"{args.design.stem}{TOLERANCE_SUFFIX}.png")
     out = image_path(args._parser, args.out or default, "--out")
+    if out.exists() and not out.stem.endswith(TOLERANCE_SUFFIX) and not args.overwrite:
+        args._parser.error(f"--out {out}: exists and is not a tolerance picture (its name "
+                           f"does not end in {TOLERANCE_SUFFIX}{out.suffix}); choose another "
+                           "name or pass --overwrite")
     design = load_design(args.design, verify=args.verify)
     result = tolerance(design, samples=args.samples, sigma_length=args.sigma_length,
                        sigma_angle=args.sigma_angle, tau=args.tau, seed=args.seed)

@@ -20,6 +20,7 @@ from pymoo_sgr.search.progress import ProgressPrinter, ProgressTracker, SearchPr
 from pymoo_sgr.search.run import RunResult
 from pymoo_sgr.survival.rank_partitioning import Ranking, scored
 from pymoo_sgr.task import Task, resolve_task
+from pymoo_sgr.validation import limit, limit_hint
 
 #: The name of the search in provenance records and default folder names.
 SEARCH_NAME = "search"
@@ -54,6 +55,9 @@ def _workers(workers: int | str, runs: int) -> int:
         return min(available_cores(), runs)
     if isinstance(workers, bool) or not isinstance(workers, int | np.integer) or workers < 1:
         raise SearchError(f"workers: expected an integer >= 1 or 'auto', got {workers!r}")
+    if workers > limit("workers"):
+        raise SearchError(f"workers: expected at most {limit('workers')}, got {workers!r} "
+                          f"({limit_hint('workers')})")
     return min(int(workers), runs)
 
 

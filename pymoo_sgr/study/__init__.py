@@ -37,11 +37,11 @@ __all__ = [
 ]
 
 
-def analyze(directory: str | os.PathLike[str], out: str | os.PathLike[str] | None = None
-            ) -> Path:
+def analyze(directory: str | os.PathLike[str], out: str | os.PathLike[str] | None = None,
+            *, overwrite: bool = False) -> Path:
     """Analyse the study in ``directory`` into ``out`` (default ``DIR/report``); returns the
     report's path. See :func:`pymoo_sgr.study.report.analyze` (imported on first use: it
-    loads matplotlib)."""
+    loads matplotlib); ``overwrite`` replaces report files the package did not write."""
     from .report import analyze as _analyze
 
-    return _analyze(directory, out)
+    return _analyze(directory, out, overwrite=overwrite)

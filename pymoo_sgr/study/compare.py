@@ -25,6 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from pymoo_sgr._atomic import write_text_atomic
+from pymoo_sgr._owned import record_written, refuse_unless_ours
 from pymoo_sgr.algorithms.settings import algorithm_family
 from pymoo_sgr.plot.compare import comparison_boxplot
 from pymoo_sgr.study.analysis import rank_rows, top_cut
@@ -222,11 +223,14 @@ def _markdown(cmp: OriginalComparison, directory: Path, figure: str | None) -> s
     return "\n".join(out) + "\n"
 
 
-def compare(directory: str | os.PathLike[str], out: str | os.PathLike[str] | None = None
-            ) -> OriginalComparison:
+def compare(directory: str | os.PathLike[str], out: str | os.PathLike[str] | None = None,
+            *, overwrite: bool = False) -> OriginalComparison:
     """Compare the study in ``directory`` with the original's stored runs; writes
     ``original_comparison.csv``, ``.md`` and ``.png`` into ``out`` (default DIR/report)
     and returns the comparison (``report``: the path of the ``.md``).
+
+    A file of those names that the package did not write there is not replaced unless
+    ``overwrite`` (the command refuses before any work).
 
     Warns (:class:`ComparisonWarning`, also listed in the result and the Markdown) when the
     study's N or G differ from the original's 500 / 350 or some tasks are not paper tasks.
@@ -235,6 +239,11 @@ def compare(directory: str | os.PathLike[str], out: str | os.PathLike[str] | Non
         StudyAnalysisError: the study has no paper task or no finished run of one.
     """
     data = load_study(directory)
+    default = data.directory / "report"
+    dest = default if out is None else Path(out)
+    if dest.is_dir():
+        refuse_unless_ours(dest, FILES, overwrite=overwrite, option="--out",
+                           legacy=dest.resolve() == default.resolve())
     runs, skipped = _study_runs(data)
     if not runs:
         raise StudyAnalysisError(
@@ -259,11 +268,11 @@ def compare(directory: str | os.PathLike[str], out: str | os.PathLike[str] | Non
                              "are finished")
     for w in cmp.warnings:
         warnings.warn(w, ComparisonWarning, stacklevel=2)
-    dest = data.directory / "report" if out is None else Path(out)
     dest.mkdir(parents=True, exist_ok=True)
     write_csv(dest / FILES[0], COMPARISON_COLUMNS, cmp.rows)
     fig = comparison_boxplot(cmp.pooled, [(k, f"{k} ({name})") for k, _, name in cmp.tasks],
                              cmp.labels)
     save_figure(fig, dest / FILES[2])
     cmp.report = write_text_atomic(dest / FILES[1], _markdown(cmp, data.directory, FILES[2]))
+    record_written(dest, FILES)
     return cmp

@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from pymoo_sgr._atomic import write_text_atomic
+from pymoo_sgr._owned import record_written, refuse_unless_ours
 from pymoo_sgr.output_text import csv_cell
 from pymoo_sgr.plot.save import save_figure as plot_save_figure
 from pymoo_sgr.plot.study import (
@@ -131,6 +132,7 @@ def analyze(
     *,
     alpha: float = 0.05,
     fraction: float = 0.15,
+    overwrite: bool = False,
 ) -> Path:
     """Analyse a (possibly partial) study and write its report; returns the report.md path.
 
@@ -139,10 +141,18 @@ def analyze(
     with enough data (slug = the task's folder under ``runs/``, e.g. ``paper-3``) and PNG
     figures (rank_by_algorithm_<slug>.png, rank_by_setting_<slug>.png, cd_<slug>.png). Files
     of those names that this analysis did not write (left by an earlier one) are deleted,
-    so the folder holds exactly this report; other files in it are kept.
+    so the folder holds exactly this report; other files in it are kept. A file of those
+    names that the package did not write there (a ``report.md`` of your own, or a report
+    file edited since) is not replaced: the analysis refuses before any work unless
+    ``overwrite`` (see :mod:`pymoo_sgr._owned`).
     """
     data = load_study(directory)
-    dest = data.directory / "report" if out is None else Path(out)
+    default = data.directory / "report"
+    dest = default if out is None else Path(out)
+    if dest.is_dir():
+        refuse_unless_ours(dest, [p.name for p in dest.iterdir() if REPORT_FILES.match(p.name)],
+                           overwrite=overwrite, option="--out",
+                           legacy=dest.resolve() == default.resolve())
     dest.mkdir(parents=True, exist_ok=True)
     ranks = global_ranks(data)
     best = best_designs(data, ranks)
@@ -192,5 +202,6 @@ def analyze(
     report = write_text_atomic(dest / "report.md", text)
     written = {report.name, *files.values(), *(f for figs in figures.values()
                                                 for f in figs.values())}
-    _remove_stale(dest, written)
+    removed = _remove_stale(dest, written)
+    record_written(dest, sorted(written), removed=[p.name for p in removed])
     return report

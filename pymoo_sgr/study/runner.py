@@ -384,18 +384,26 @@ def _write_or_check_manifest(directory: Path, spec: StudySpec, stream: TextIO | 
                              ) -> StudySpec:
     """Write the manifest or check ``spec`` against it; returns the spec to run (the
     manifest's, so that records are found under the manifest's slugs)."""
-    new = spec.manifest()
+    new = store.sealed(spec.manifest())
     path = directory / store.MANIFEST
     if not path.exists():
         store.refuse_orphans(directory)
         store.write_json_atomic(path, new)
         return spec
     old = store.read_manifest(directory)
+    index = store.scan(directory, load=False)
+    has_runs = bool(index.done or index.failed or index.corrupt)
+    if has_runs and store.edited_by_hand(old):
+        raise store.StoreError(
+            f"{path}: was edited after the study started (its content no longer matches "
+            "the digest written with it), so its runs no longer fit it and a resume would "
+            f"run every one of them again. Undo the edit, or start over: move {directory} "
+            "away (or choose a new DIR) and run `pymoo-sgr study run` with the grid you "
+            "want")
     diff = manifest_differences(old, new)
     if not diff:
         return StudySpec.from_manifest(old, max_attempts=spec.max_attempts)
-    index = store.scan(directory, load=False)
-    if index.done or index.failed or index.corrupt:
+    if has_runs:
         raise store.StoreError(
             f"{directory}: holds a different study; a resume needs the same spec. "
             "Differences:\n  " + "\n  ".join(diff))

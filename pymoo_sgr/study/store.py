@@ -16,10 +16,11 @@ its path (e.g. truncated by hand) is *corrupt*: listed by :func:`scan`, skipped 
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import json
 import os
 import re
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -36,12 +37,14 @@ __all__ = [
     "RUNS",
     "RunIndex",
     "StoreError",
+    "edited_by_hand",
     "failed_path",
     "iter_records",
     "jsonable",
     "read_manifest",
     "record_path",
     "scan",
+    "sealed",
     "study_lock",
     "write_json_atomic",
 ]
@@ -78,6 +81,28 @@ def _fsync_dir(folder: Path) -> None:
         pass
     finally:
         os.close(fd)
+
+
+#: The manifest's key holding the digest of the rest of it (as the package wrote it).
+MANIFEST_DIGEST = "digest"
+
+
+def _content_digest(manifest: Mapping[str, Any]) -> str:
+    body = {k: v for k, v in manifest.items() if k != MANIFEST_DIGEST}
+    text = json.dumps(jsonable(body), sort_keys=True, ensure_ascii=False, allow_nan=False)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def sealed(manifest: Mapping[str, Any]) -> dict[str, Any]:
+    """``manifest`` with the digest of its content (see :func:`edited_by_hand`)."""
+    return {**manifest, MANIFEST_DIGEST: _content_digest(manifest)}
+
+
+def edited_by_hand(manifest: Mapping[str, Any]) -> bool:
+    """True if the manifest's content no longer matches the digest written with it (a
+    manifest of an older version, without a digest, counts as unedited)."""
+    stored = manifest.get(MANIFEST_DIGEST)
+    return stored is not None and stored != _content_digest(manifest)
 
 
 # ------------------------------------------------------------------------ paths
