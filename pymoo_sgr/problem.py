@@ -180,8 +180,8 @@ class SGRProblem(Problem):
     # --- x <-> ψ -----------------------------------------------------------------------
     def psi_from_x(self, x: np.ndarray) -> np.ndarray:
         """ψ ((2|t|+1) × n, deg and cm) of one x (n_var,) or a stack (N, n_var)."""
-        x = np.asarray(x, dtype=float)
-        if x.shape[-1] != self.n_var or x.ndim not in (1, 2):
+        x = _floats(x, "x")
+        if x.ndim not in (1, 2) or x.shape[-1] != self.n_var:
             raise SGRError(f"x: expected shape ({self.n_var},) or (N, {self.n_var}), "
                            f"got {x.shape}")
         lead = x.shape[:-1]
@@ -252,6 +252,8 @@ class SGRProblem(Problem):
             raise SGRError(f"x: expected shape (N, {self.n_var}), got {a.shape}")
         else:
             src = self._src_x
+        if a.shape[0] == 0:
+            raise SGRError(f"{kind}: an empty population (0 designs); expected at least one")
         n = self.n_links
 
         def where(i: int, j: int) -> str:

@@ -1,0 +1,67 @@
+"""Bad input to the Python API: one clear error (an SGRError naming the argument), never a
+numpy or Python error from deep inside (the command line's corpus is test_bad_inputs.py)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from pymoo_sgr import SGRProblem, paper_task
+from pymoo_sgr.errors import SGRError, TaskError
+from pymoo_sgr.plan import PlanError, plan_totals
+from pymoo_sgr.task.builders import box_around, wall_with_hole
+
+
+@pytest.fixture(scope="module")
+def problem():
+    return SGRProblem(paper_task(1))
+
+
+@pytest.mark.parametrize(("call", "message"), [
+    (lambda p: p.evaluate(np.zeros((0, p.n_var))), r"x: an empty population \(0 designs\)"),
+    (lambda p: p.evaluation(np.zeros((0, p.n_var))), "x: an empty population"),
+    (lambda p: p.psi_from_x(5.0), r"x: expected shape \(96,\) or \(N, 96\), got \(\)"),
+    (lambda p: p.psi_from_x("five"), "x: expected an array of numbers, got 'five'"),
+])
+def test_problem(problem, call, message):
+    with pytest.raises(SGRError, match=message):
+        call(problem)
+
+
+def test_plan_totals_of_no_design():
+    with pytest.raises(PlanError, match=r"at least one design.*got \(0, 2, 20\)"):
+        plan_totals(np.zeros((0, 2, 20, 2)), np.zeros((0, 2, 20)))
+
+
+def test_builders():
+    with pytest.raises(TaskError, match="hole_width: an opening 500 cm wide removes every"):
+        wall_with_hole((0, -40), (0, 40), 5, 80, (0, 0), 500)
+    with pytest.raises(TaskError, match="half_size: 5 cm is not larger than the radius 5 cm"):
+        box_around((0, 0), 5, 5, 80)
+    assert len(box_around((0, 0), 5.5, 5, 80)) == 8  # just room inside: 2 cylinders a side
+
+
+def test_search_workers_are_bounded():
+    from pymoo_sgr.search import design_robot
+
+    with pytest.raises(SGRError, match=r"workers: expected at most 256, got 10{21}"):
+        design_robot(paper_task(1), workers=10**21, budget="tiny")
+
+
+def test_load_design_verifies_by_default(problem, tmp_path):
+    from pymoo_sgr.export import DesignFileError, design_to_dict, load_design
+
+    x = np.random.default_rng(3).uniform(problem.xl, problem.xu)
+    data = json.loads(json.dumps(design_to_dict(problem.decode(x))))
+    data["configurations"][1]["ik"] += 1.0
+    (tmp_path / "d.json").write_text(json.dumps(data))
+    with pytest.raises(DesignFileError, match=r"configurations\[1\]\.ik: stored"):
+        load_design(tmp_path / "d.json")
+    assert load_design(tmp_path / "d.json", verify=False).configurations[1].ik == pytest.approx(
+        data["configurations"][1]["ik"])
+    data["configurations"][1]["ik"] = -5
+    (tmp_path / "d.json").write_text(json.dumps(data))
+    with pytest.raises(DesignFileError, match=r"configurations\[1\]\.ik: expected a number >= 0"):
+        load_design(tmp_path / "d.json", verify=False)  # the ranges are always checked
