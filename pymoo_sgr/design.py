@@ -16,8 +16,15 @@ from .material_loss import effective_lengths
 from .objectives import OBJECTIVES, TRAVEL
 from .phenotype import as_built
 from .plan import ANGLE_TOL, VisitingPlan, plan_visits
-from .task.model import Task
+from .task.model import Task, approach_direction
 from .validation import escape
+
+#: How far (cm) the tip may end from its target, and by how much (degrees) the last link
+#: may arrive off the approach asked for, before the target counts as missed (the
+#: defaults of :meth:`Design.missed_targets`, the summaries and ``--reach-tol`` /
+#: ``--approach-tol``).
+REACH_TOL_CM = 0.5
+APPROACH_TOL_DEG = 5.0
 
 #: Names of the per-configuration constraints g1..g9 (see the docs' concepts page).
 CONSTRAINTS: tuple[str, ...] = (
@@ -59,6 +66,10 @@ class Configuration:
         und: the undulation in [0, 1].
         constraints: g1..g9 (0 = satisfied).
         segment: (2, 3) the orientation segment (target, far end).
+        tip_distance: how far (cm) the tip ends from the target (0 when it reaches it).
+        approach_error: the angle (degrees) between the last everted link's direction
+            and the approach direction the target asks for (0 = along it).
+        Both come from :func:`reach_errors`.
     """
 
     target: int
@@ -73,6 +84,23 @@ class Configuration:
     und: float
     constraints: np.ndarray
     segment: np.ndarray
+    tip_distance: float
+    approach_error: float
+
+    def miss(self, reach_tol: float = REACH_TOL_CM,
+             approach_tol: float = APPROACH_TOL_DEG) -> str | None:
+        """How this configuration misses its target, in words (``"target 2: the tip ends
+        1.20 cm from the target (more than 0.5 cm)"``), or None when the tip is within
+        ``reach_tol`` cm of the target and the last link within ``approach_tol`` degrees of
+        the approach asked for."""
+        why = []
+        if self.tip_distance > reach_tol:
+            why.append(f"the tip ends {self.tip_distance:.2f} cm from the target (more "
+                       f"than {reach_tol:g} cm)")
+        if self.approach_error > approach_tol:
+            why.append(f"the last link arrives {self.approach_error:.1f}° off the approach "
+                       f"asked for (more than {approach_tol:g}°)")
+        return f"target {self.target + 1}: " + " and ".join(why) if why else None
 
     @property
     def feasible(self) -> bool:
@@ -183,6 +211,15 @@ class Design:
         base, joint j at the start of link j: l_1 + … + l_{j−1})."""
         return np.concatenate([[0.0], np.cumsum(self.link_lengths[:-1])])
 
+    def missed_targets(self, reach_tol: float = REACH_TOL_CM,
+                       approach_tol: float = APPROACH_TOL_DEG) -> tuple[str, ...]:
+        """One line per target the design misses by more than the tolerances (see
+        :meth:`Configuration.miss`); empty when every target is met. A feasible design
+        can miss a target: the constraints bound where the robot goes, not how far the
+        approach is off."""
+        return tuple(m for c in self.configurations
+                     if (m := c.miss(reach_tol, approach_tol)) is not None)
+
     @property
     def violations(self) -> tuple[str, ...]:
         """One line per configuration that violates a constraint, e.g. ``"target 2: g7
@@ -222,8 +259,10 @@ class Design:
             lines.append(line)
         return lines
 
-    def summary(self) -> str:
-        """A short human-readable description (cm, degrees)."""
+    def summary(self, reach_tol: float = REACH_TOL_CM,
+                approach_tol: float = APPROACH_TOL_DEG) -> str:
+        """A short human-readable description (cm, degrees); a target missed by more than
+        ``reach_tol`` cm or ``approach_tol`` degrees gets a WARNING line."""
         lines = [
             f"Design for {escape(self.task.name)}: "
             f"{'feasible' if self.feasible else 'INFEASIBLE'}"
@@ -241,13 +280,33 @@ class Design:
             angles = "θε=— (ε is the tip)" if th is None else f"θε=({th[0]:.2f}, {th[1]:.2f}) deg"
             lines.append(
                 f"  target {c.target + 1}: ε={c.eps} n̄={c.n_bar} l_n̄={c.l_cut:.2f} cm "
-                f"{angles} ik={c.ik:.3f} cm"
+                f"{angles} ik={c.ik:.3f} cm tip {c.tip_distance:.2f} cm off, approach "
+                f"{c.approach_error:.1f}° off"
                 + ("" if c.reached else " UNREACHABLE")
                 + ("" if c.feasible else " violates "
                    + ",".join(v.split("_")[0] for v in c.violated))
             )
+        lines += [f"  WARNING missed {m}" for m in self.missed_targets(reach_tol, approach_tol)]
         lines += self.angle_lines()
         return "\n".join(lines)
+
+
+def reach_errors(nodes: np.ndarray, target_position: np.ndarray,
+                 orientation: tuple[float, float]) -> tuple[float, float]:
+    """(tip distance in cm, approach error in degrees) of a configuration: how far its tip
+    (the last node; folded links lie on it) ends from the target, and the angle between
+    its last link of non-zero length and the target's approach direction
+    (:func:`~pymoo_sgr.task.model.approach_direction`). The one place both are computed."""
+    nodes = np.asarray(nodes, dtype=float)
+    tip = float(np.linalg.norm(nodes[-1] - np.asarray(target_position, dtype=float)))
+    steps = np.diff(nodes, axis=0)
+    norms = np.linalg.norm(steps, axis=1)
+    live = np.flatnonzero(norms > 1e-9)
+    if live.size == 0:
+        return tip, 180.0  # no link grown: no direction at all
+    d, u = steps[live[-1]], approach_direction(orientation)
+    angle = np.arctan2(np.linalg.norm(np.cross(d, u)), d @ u)  # exact near 0 and 180°
+    return tip, float(np.degrees(angle))
 
 
 def decode_design(task: Task, x: np.ndarray, psi: np.ndarray, ev: Evaluation,
@@ -262,12 +321,15 @@ def decode_design(task: Task, x: np.ndarray, psi: np.ndarray, ev: Evaluation,
     configs = []
     for i in range(T):
         eps, nbar = int(ev.eps[0, i]), int(ev.nbar[0, i])
+        tip, approach = reach_errors(ev.nodes[0, i], task.targets[i].position,
+                                     task.targets[i].orientation)
         configs.append(Configuration(
             target=i, joint_angles=A[0, i].copy(), everted_lengths=E[0, i].copy(),
             nodes=ev.nodes[0, i].copy(), eps=eps, n_bar=nbar, l_cut=float(ev.l_cut[0, i]),
             reached=bool(ev.reached[0, i]), ik=float(ev.ik[0, i]), und=float(ev.und[0, i]),
             constraints=G[N_G * i:N_G * (i + 1)].copy(),
             segment=np.stack([np.asarray(task.targets[i].position, float), ends[i]]),
+            tip_distance=tip, approach_error=approach,
         ))
     return Design(
         task=task, x=np.asarray(x, float).copy(), psi=psi.copy(), link_lengths=lens.copy(),

@@ -16,6 +16,7 @@ from typing import Any
 from pymoo_sgr.algorithms import ALGORITHMS
 from pymoo_sgr.algorithms.bbbc import NOISES
 from pymoo_sgr.cli._display import DISPLAYS, minimize_options
+from pymoo_sgr.cli._reach import add_reach_options, tolerances, warn_missed
 from pymoo_sgr.cli._staging import OUTPUTS, claim_default_dir, publish, staging
 from pymoo_sgr.cli._types import (
     bounded_int,
@@ -80,6 +81,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="also write design.html, an interactive 3D view (needs plotly; "
                    "plotly.js is embedded, so the file, about 5 MB, works offline)")
     p.add_argument("--no-plot", action="store_true", help="do not draw design.png")
+    add_reach_options(p)
     p.add_argument("--travel", action="store_true",
                    help="add a sixth objective TRAVEL (cm): the visiting plan's total retract "
                    "+ grow length, ranked after LEN (off by default: the paper's five; with "
@@ -273,13 +275,14 @@ def run(args: argparse.Namespace) -> int:
                     "wall_time_s": round(wall, 3), "versions": versions(), "command": command,
                 })
                 done = f"{args.gen} generations of {args.pop}, {info['algorithm']}"
-            summary, plan = design.summary(), design.visiting_plan()  # before publishing
-            save_design(design, stage / "design.json")
+            tol = tolerances(args)
+            summary, plan = design.summary(**tol), design.visiting_plan()  # before publishing
+            save_design(design, stage / "design.json", **tol)
             write_cutlist(design, stage / "cutlist.csv")
-            write_build_sheet(design, stage / "build_sheet.csv")
+            write_build_sheet(design, stage / "build_sheet.csv", **tol)
             write_drawing(design, stage / "drawing.svg")
             if not args.no_plot:
-                _plot(design, stage / "design.png")
+                _plot(design, stage / "design.png", tol)
             if args.html:
                 from pymoo_sgr.plot import design_html
 
@@ -295,6 +298,7 @@ def run(args: argparse.Namespace) -> int:
     if not design.feasible:
         print("pymoo-sgr optimize: warning: the design is INFEASIBLE (do not build it as is): "
               + "; ".join(design.violations), file=sys.stderr)
+    warn_missed(design, args, "optimize")
     return 0
 
 
@@ -323,11 +327,11 @@ def _say_if_compiling(threads: int) -> None:
               file=sys.stderr, flush=True)
 
 
-def _plot(design: Any, path: Path) -> Path:
+def _plot(design: Any, path: Path, tol: dict[str, float]) -> Path:
     import matplotlib
 
     matplotlib.use("Agg")
     from pymoo_sgr.plot import plot_design
     from pymoo_sgr.plot.save import save_figure
 
-    return save_figure(plot_design(design, visit_order=True), path)
+    return save_figure(plot_design(design, visit_order=True, **tol), path)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from pymoo_sgr.cli._reach import add_reach_options, tolerances, warn_missed
 from pymoo_sgr.validation import escape
 
 
@@ -26,6 +27,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="number the targets in the order of the design's visiting plan")
     p.add_argument("--verify", action="store_true",
                    help="re-evaluate the design and fail if the file disagrees")
+    add_reach_options(p)
     p.set_defaults(func=run, _parser=p)
 
 
@@ -44,7 +46,8 @@ def run(args: argparse.Namespace) -> int:
     out = image_path(args._parser, args.out or args.design.with_suffix(".png"), "--out")
     log = None if args.log is None else read_log(args.log)  # every input read before drawing
     design = load_design(args.design, verify=args.verify)
-    written = [save_figure(plot_design(design, visit_order=args.visit_order), out)]
+    written = [save_figure(plot_design(design, visit_order=args.visit_order,
+                                       **tolerances(args)), out)]
     if log is not None:
         conv = out.with_name(f"{out.stem}_convergence{out.suffix}")
         written.append(save_figure(plot_convergence(log), conv))
@@ -55,4 +58,5 @@ def run(args: argparse.Namespace) -> int:
         design_html(design, html)
         written.append(html)
     print(escape("wrote " + ", ".join(str(p) for p in written)))
+    warn_missed(design, args, "plot")
     return 0

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from pymoo_sgr.cli._reach import add_reach_options, warn_missed
 from pymoo_sgr.cli._types import (
     bounded_int,
     non_negative_int,
@@ -47,6 +48,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", "-o", type=Path, metavar="IMAGE",
                    help="histogram image, PNG, SVG or PDF by the suffix (default: "
                    "<DESIGN>_tolerance.png next to DESIGN)")
+    add_reach_options(p)
     p.set_defaults(func=run, _parser=p)
 
 
@@ -64,6 +66,7 @@ def run(args: argparse.Namespace) -> int:
     result = tolerance(design, samples=args.samples, sigma_length=args.sigma_length,
                        sigma_angle=args.sigma_angle, tau=args.tau, seed=args.seed)
     print(result.summary())
+    warn_missed(design, args, "tolerance")
     save_figure(plot_tolerance(result), out, tight=False)
     print(escape(f"wrote {out}"))
     return 0

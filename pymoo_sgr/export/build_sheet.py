@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from pymoo_sgr._atomic import write_text_atomic
-from pymoo_sgr.design import Design
+from pymoo_sgr.design import APPROACH_TOL_DEG, REACH_TOL_CM, Design
 
 #: The build sheet's columns.
 BUILD_SHEET_COLUMNS = ("target", "joint", "distance_from_base_cm", "theta_x_deg",
@@ -45,24 +45,35 @@ def build_sheet_rows(design: Design) -> list[dict[str, Any]]:
     return rows
 
 
-def build_sheet_header(design: Design) -> list[str]:
-    """The comment lines above the table (without the leading ``#``)."""
+def build_sheet_header(design: Design, reach_tol: float = REACH_TOL_CM,
+                       approach_tol: float = APPROACH_TOL_DEG) -> list[str]:
+    """The comment lines above the table (without the leading ``#``): feasibility and
+    violations, how far each target's tip ends from it and its approach error, a WARNING
+    per target missed by more than ``reach_tol`` cm / ``approach_tol`` degrees, and how to
+    read the angles."""
     lines = [f"build sheet for {design.task.name}: "
              + ("feasible" if design.feasible else "INFEASIBLE - do not build it as is")]
     lines += [f"  {v}" for v in design.violations]
+    lines += [f"target {c.target + 1}: tip {c.tip_distance:.2f} cm from the target, last "
+              f"link {c.approach_error:.1f} deg off the approach asked for"
+              for c in design.configurations]
+    lines += [f"WARNING missed {m}" for m in design.missed_targets(reach_tol, approach_tol)]
     lines += textwrap.wrap(ANGLE_CONVENTION, 86)
     return lines
 
 
-def write_build_sheet(design: Design, path: str | os.PathLike[str]) -> Path:
+def write_build_sheet(design: Design, path: str | os.PathLike[str], *,
+                      reach_tol: float = REACH_TOL_CM,
+                      approach_tol: float = APPROACH_TOL_DEG) -> Path:
     """Write the build sheet as CSV (atomically) and return the path.
 
     The table (:func:`build_sheet_rows`) follows comment lines starting with ``#`` that
-    say whether the design is feasible and how to read the angles; read it with
+    say whether the design is feasible, how far each target is missed (a WARNING beyond
+    ``reach_tol`` cm / ``approach_tol`` degrees) and how to read the angles; read it with
     ``pandas.read_csv(path, comment="#")`` or skip those lines before ``csv.DictReader``.
     """
     buf = io.StringIO()
-    for line in build_sheet_header(design):
+    for line in build_sheet_header(design, reach_tol, approach_tol):
         buf.write(f"# {line}\n")
     writer = csv.DictWriter(buf, fieldnames=list(BUILD_SHEET_COLUMNS), lineterminator="\n")
     writer.writeheader()

@@ -7,10 +7,12 @@ Schema 1 (units cm and degrees)::
      "meta": {algorithm, settings, seed, pop_size, n_gen, n_eval, wall_time, versions, ...},
      "x": [...], "psi": [[...]...], "objectives": {IK, LtS, UND, LoS, LEN[, TRAVEL]},
      "penalty": .., "feasible": .., "violations": ["target 2: g7 collides", ..],
+     "missed": {"reach_tol_cm": 0.5, "approach_tol_deg": 5, "targets": ["target 2: ..."]},
      "G": [...], "link_lengths": [...],
      "used_link_lengths": [...],
      "configurations": [{"target": 1, "eps": .., "n_bar": .., "l_cut": .., "reached": ..,
                          "ik": .., "und": .., "feasible": .., "joint_angles": [[θx, θy], ..],
+                         "tip_distance": cm, "approach_error": degrees,
                          "everted_lengths": [...], "nodes": [[x, y, z], ..],
                          "segment": [[x, y, z], [x, y, z]], "constraints": {g1_..: ..}}],
      "visiting_plan": {method, exact, return_home, angle_tol, total, order: [..],
@@ -26,6 +28,10 @@ length stays material. Without it neither key is written.
 ``problem`` has ``"travel": true``.
 
 Targets are numbered from 1 in the file (``Configuration.target`` is 0-based).
+``tip_distance`` (how far the tip ends from the target, cm) and ``approach_error`` (the
+angle between the last link and the approach asked for, degrees) and ``missed`` (the
+targets missed by more than the tolerances the file was written with) are written for the
+reader and not read back: they follow from the nodes and the task.
 ``visiting_plan`` (the open plan of :meth:`Design.visiting_plan`) is written for the
 builder and not read back: it follows from the configurations, and files without it
 load as well.
@@ -42,7 +48,14 @@ from typing import Any
 import numpy as np
 
 from pymoo_sgr._atomic import write_text_atomic
-from pymoo_sgr.design import CONSTRAINTS, Configuration, Design
+from pymoo_sgr.design import (
+    APPROACH_TOL_DEG,
+    CONSTRAINTS,
+    REACH_TOL_CM,
+    Configuration,
+    Design,
+    reach_errors,
+)
 from pymoo_sgr.errors import SGRError, TaskError
 from pymoo_sgr.export._json import jsonable
 from pymoo_sgr.readers import InputError, parse_json, read_text
@@ -57,8 +70,10 @@ class DesignFileError(SGRError, ValueError):
     """A design file that cannot be read: names the file, the field and the problem."""
 
 
-def design_to_dict(design: Design) -> dict[str, Any]:
-    """The design file's content (schema 1) as a JSON-able dict."""
+def design_to_dict(design: Design, *, reach_tol: float = REACH_TOL_CM,
+                   approach_tol: float = APPROACH_TOL_DEG) -> dict[str, Any]:
+    """The design file's content (schema 1) as a JSON-able dict; ``reach_tol`` (cm) and
+    ``approach_tol`` (degrees) decide which targets ``"missed"`` lists."""
     from pymoo_sgr.task.schema import task_to_dict
 
     configs = []
@@ -70,6 +85,7 @@ def design_to_dict(design: Design) -> dict[str, Any]:
             "reached": c.reached, "ik": c.ik, "und": c.und, "feasible": c.feasible,
             "joint_angles": c.joint_angles, "everted_lengths": c.everted_lengths,
             "nodes": c.nodes, "segment": c.segment,
+            "tip_distance": c.tip_distance, "approach_error": c.approach_error,
             "constraints": dict(zip(CONSTRAINTS, c.constraints, strict=True)),
             **({"effective_lengths": reach[c.target]} if reach is not None else {}),
         })
@@ -81,7 +97,10 @@ def design_to_dict(design: Design) -> dict[str, Any]:
         "task": task_to_dict(design.task), "problem": design.problem, "meta": design.meta,
         "x": design.x, "psi": design.psi, "objectives": design.objectives,
         "penalty": design.penalty, "feasible": design.feasible,
-        "violations": list(design.violations), "G": design.G,
+        "violations": list(design.violations),
+        "missed": {"reach_tol_cm": reach_tol, "approach_tol_deg": approach_tol,
+                   "targets": list(design.missed_targets(reach_tol, approach_tol))},
+        "G": design.G,
         "link_lengths": design.link_lengths, "used_link_lengths": design.used_link_lengths,
         "configurations": configs,
         "visiting_plan": design.visiting_plan().to_dict(),
@@ -169,15 +188,19 @@ def design_from_dict(data: Mapping[str, Any], *, verify: bool = False,
         if r.int_(c, "target", p) != i + 1:
             r.add(f"{p}.target", f"expected {i + 1}, got {show(c['target'])}")
         cons = r.get(c, "constraints", p)
+        nodes = r.array(c, "nodes", p, (n + 1, 3))
+        tip, approach = reach_errors(nodes, task.targets[i].position,
+                                     task.targets[i].orientation)
         configs.append(Configuration(
             target=i, joint_angles=r.array(c, "joint_angles", p, (n, 2)),
             everted_lengths=r.array(c, "everted_lengths", p, (n,)),
-            nodes=r.array(c, "nodes", p, (n + 1, 3)), eps=r.int_(c, "eps", p),
+            nodes=nodes, eps=r.int_(c, "eps", p),
             n_bar=r.int_(c, "n_bar", p), l_cut=r.real(c, "l_cut", p),
             reached=r.flag(c, "reached", p), ik=r.real(c, "ik", p),
             und=r.real(c, "und", p),
             constraints=np.array([r.real(cons, k, f"{p}.constraints") for k in CONSTRAINTS]),
             segment=r.array(c, "segment", p, (2, 3)),
+            tip_distance=tip, approach_error=approach,
         ))
     sgr_problem = _check_consistent(task, dict(problem), x, psi, configs, r)  # type: ignore
     objectives = r.get(data, "objectives", "")
@@ -257,9 +280,12 @@ def _verify(design: Design, problem: Any, r: _Reader) -> None:
                                "an incompatible version?")
 
 
-def save_design(design: Design, path: str | os.PathLike[str]) -> Path:
-    """Write the design file (JSON, atomically) and return its path."""
-    text = json.dumps(design_to_dict(design), indent=1, ensure_ascii=False, allow_nan=False)
+def save_design(design: Design, path: str | os.PathLike[str], *,
+                reach_tol: float = REACH_TOL_CM, approach_tol: float = APPROACH_TOL_DEG) -> Path:
+    """Write the design file (JSON, atomically) and return its path (``reach_tol``,
+    ``approach_tol``: see :func:`design_to_dict`)."""
+    text = json.dumps(design_to_dict(design, reach_tol=reach_tol, approach_tol=approach_tol),
+                      indent=1, ensure_ascii=False, allow_nan=False)
     return write_text_atomic(path, text + "\n")
 
 

@@ -7,15 +7,22 @@ from collections.abc import Sequence
 
 from matplotlib.figure import Figure
 
-from ..design import Design
+from ..design import APPROACH_TOL_DEG, REACH_TOL_CM, Design
 from .scene import PlotError, scene_figure
 
 
-def design_caption(design: Design) -> str:
+def design_caption(design: Design, reach_tol: float = REACH_TOL_CM,
+                   approach_tol: float = APPROACH_TOL_DEG) -> str:
     """Two lines: the task and feasibility (and the body radius when material lost in
-    bends is modelled), then the objectives (cm, %)."""
+    bends is modelled, and the targets missed by more than ``reach_tol`` cm /
+    ``approach_tol`` degrees), then the objectives (cm, %)."""
     o = design.objectives
     state = "feasible" if design.feasible else f"INFEASIBLE (penalty {design.penalty:g})"
+    missed = [c for c in design.configurations if c.miss(reach_tol, approach_tol)]
+    if missed:
+        state += ", MISSES " + ", ".join(
+            f"T{c.target + 1} ({c.tip_distance:.2f} cm, {c.approach_error:.1f}° off)"
+            for c in missed)
     if design.task.body_radius:
         state += f", material lost in bends (body radius {design.task.body_radius:g} cm)"
     return (f"{design.task.name}: {state}\n"
@@ -26,7 +33,8 @@ def design_caption(design: Design) -> str:
 def plot_design(design: Design, *, views: Sequence[str] | str = ("iso", "top", "front"),
                 title: str | None = None, figsize: tuple[float, float] | None = None,
                 fig: Figure | None = None, visit_order: bool = False,
-                joint_numbers: bool = True) -> Figure:
+                joint_numbers: bool = True, reach_tol: float = REACH_TOL_CM,
+                approach_tol: float = APPROACH_TOL_DEG) -> Figure:
     """The design in its task: one 3D view per name in ``views`` (see ``scene.VIEWS``;
     by default isometric, top (x–y) and side (x–z, ``"front"``)).
 
@@ -38,13 +46,15 @@ def plot_design(design: Design, *, views: Sequence[str] | str = ("iso", "top", "
     registered with pyplot unless ``fig`` is a pyplot figure): save it with
     ``fig.savefig("design.png")`` (or .svg, .pdf). With ``visit_order`` the targets are
     numbered in the order of the design's visiting plan (``design.visiting_plan()``),
-    which the caption spells out with its total retract + grow length.
+    which the caption spells out with its total retract + grow length. A target missed
+    by more than ``reach_tol`` cm or ``approach_tol`` degrees is named in the caption;
+    the legend gives every target's tip distance and approach error.
     """
     if not isinstance(design, Design):
         raise PlotError(f"design: expected a pymoo_sgr Design, got {type(design).__name__}")
     if not isinstance(visit_order, bool):
         raise PlotError(f"visit_order: expected True or False, got {visit_order!r}")
-    caption = design_caption(design)
+    caption = design_caption(design, reach_tol, approach_tol)
     order = None
     if visit_order:
         plan = design.visiting_plan()

@@ -241,9 +241,11 @@ def draw_scene(ax: Axes, task: Task, configurations: Sequence[Configuration] = (
 
 
 def configuration_label(config: Configuration) -> str:
-    """Legend text of a configuration: target, ε, n̄ and l_n̄ (cm)."""
+    """Legend text of a configuration: target, ε, n̄ and l_n̄ (cm), how far the tip ends
+    from the target (cm) and the approach error (degrees)."""
     text = (f"target {config.target + 1}: ε={config.eps}, n̄={config.n_bar}, "
-            f"l_n̄={config.l_cut:.1f} cm")
+            f"l_n̄={config.l_cut:.1f} cm, tip {config.tip_distance:.2f} cm / "
+            f"{config.approach_error:.1f}° off")
     if not config.reached:
         text += ", unreachable"
     if not config.feasible:
