@@ -29,8 +29,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     q.set_defaults(func=_show)
 
     q = tsub.add_parser("validate", help="check task files",
-                        description="Check task files; prints one line per problem and exits "
-                        "with 1 if any file is invalid.")
+                        description="Check task files; prints one line per problem (and per "
+                        "warning: a valid but doubtful setting, such as z-limits that let the "
+                        "body rise above its home base) and exits with 1 if any file is "
+                        "invalid.")
     q.add_argument("files", metavar="FILE", nargs="+")
     q.set_defaults(func=_validate)
 
@@ -76,6 +78,7 @@ def _show(args: argparse.Namespace) -> int:
 
 def _validate(args: argparse.Namespace) -> int:
     from pymoo_sgr.task import load_task
+    from pymoo_sgr.task.sanity import task_warnings
 
     bad = 0
     for f in args.files:
@@ -87,6 +90,8 @@ def _validate(args: argparse.Namespace) -> int:
                 print(escape(f"{f}: {problem}"))
         else:
             print(f"{escape(f)}: ok ({describe(task)})")
+            for warning in task_warnings(task):
+                print(escape(f"{f}: warning: {warning}"))
     if bad:
         print(f"{bad} of {len(args.files)} task file(s) invalid", file=sys.stderr)
     return 1 if bad else 0

@@ -6,6 +6,7 @@ home base and **z pointing down** (the floor of the paper's tasks is the plane z
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -75,6 +76,18 @@ class Cylinder:
                                   self.radius)
 
 
+#: How far below the home base (cm) the default workspace reaches: the paper's floor lies
+#: 150 cm below its ceiling mount.
+DEFAULT_DROP = 150.0
+
+
+def default_z_limits(home_z: float) -> Pair:
+    """The z-limits of a task that gives none: from the home base's height down to
+    :data:`DEFAULT_DROP` cm below it (z points down), so that no node rises above the
+    mount the robot hangs from."""
+    return (float(home_z), float(home_z) + DEFAULT_DROP)
+
+
 @dataclass(frozen=True)
 class HomeBase:
     """Pose of the robot's base: position (cm) and orientation (rx, ry) in degrees."""
@@ -91,7 +104,9 @@ class Task:
     angle_bounds_y: joint bounds [θmin, θmax] per bending axis in degrees.
     first_joint_fixed / first_joint_angle: the joint at the home base does not steer and
     keeps the fixed (θx, θy). z_limits: [zmin, zmax]; a robot node outside counts as a
-    collision. body_radius: the robot body's radius r in cm (≥ 0); r > 0 turns on the
+    collision; None (the default) is :func:`default_z_limits` of the home base's z:
+    nothing above the mount, down to 150 cm below it (the paper's tasks give their own
+    [-20, 150]). body_radius: the robot body's radius r in cm (≥ 0); r > 0 turns on the
     model of material lost in bends (``pymoo_sgr.material_loss``): a bent link then
     reaches less far than its material length. 0 (the default, the paper's model): none.
     """
@@ -107,8 +122,16 @@ class Task:
     first_joint_fixed: bool = True
     first_joint_angle: Pair = (0.0, 0.0)
     home_base: HomeBase = field(default_factory=HomeBase)
-    z_limits: Pair = (-20.0, 150.0)
+    z_limits: Pair = None  # type: ignore[assignment]  # None: default_z_limits(home z)
     body_radius: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.z_limits is None:
+            home = self.home_base.position if isinstance(self.home_base, HomeBase) else None
+            z = home[2] if isinstance(home, tuple | list) and len(home) == 3 else 0.0
+            if isinstance(z, bool) or not isinstance(z, int | float) or not math.isfinite(z):
+                z = 0.0  # a bad home base: validate_task names it
+            object.__setattr__(self, "z_limits", default_z_limits(z))
 
     @property
     def n_targets(self) -> int:

@@ -20,7 +20,7 @@ import numpy as np
 from ..validation import Problems
 from .model import Target, approach_direction
 
-__all__ = ["SEGMENT_END_TOLERANCE", "check_reach", "check_segment_ends"]
+__all__ = ["SEGMENT_END_TOLERANCE", "check_reach", "check_segment_ends", "task_warnings"]
 
 #: How far (relative to the segment's length) an explicit segment end may lie off the
 #: target's approach line: the original rounded u to 3 decimals (at most 0.0005 per
@@ -89,3 +89,18 @@ def check_reach(p: Problems, f: dict[str, Any], targets: Sequence[Target | None]
                             f"joint is fixed, so that link points along the home base's "
                             f"axis), farther than the other {n - 1} links reach: "
                             f"{n - 1} · {lmax:g} = {(n - 1) * lmax:g} cm")
+
+
+def task_warnings(task: Any) -> list[str]:
+    """Doubtful but valid settings of a (valid) task, one line each: z-limits that let
+    the body rise above its home base (z points down: a smaller z is higher up), which a
+    robot hanging from its mount cannot do."""
+    out = []
+    zmin, zmax = task.z_limits
+    zh = task.home_base.position[2]
+    if zmin < zh:
+        out.append(f"z_limits: [{zmin:g}, {zmax:g}] let the body rise up to {zh - zmin:g} cm "
+                   f"above its home base (z = {zh:g}; z points down), which a robot hanging "
+                   f"from its mount cannot do; use z_limits [{zh:g}, {zmax:g}] (or leave "
+                   "the field out) unless the robot can go there")
+    return out

@@ -18,7 +18,7 @@ from ..errors import TaskError
 from ..validation import MISSING, Problems, is_real, join, show
 from . import builders
 from .checks import bounds, cylinder, finish, home, scalar_fields, target, validate_task
-from .model import Cylinder, Target, Task
+from .model import Cylinder, Target, Task, default_z_limits
 
 __all__ = ["SCHEMA_VERSION", "task_from_dict", "task_to_dict", "validate_task"]
 
@@ -159,6 +159,8 @@ def _fields_from(p: Problems, d: Mapping[str, Any]) -> dict[str, Any]:
     if p.keys("home_base", hb, (), ("position", "orientation")):
         f["home_base"] = home(p, "home_base", hb.get("position", _DEFAULT.home_base.position),
                               hb.get("orientation", _DEFAULT.home_base.orientation))
+    if "z_limits" not in d and f.get("home_base") is not None:
+        f["z_limits"] = default_z_limits(f["home_base"].position[2])  # nothing above the mount
     return f
 
 
