@@ -273,3 +273,34 @@ def tolerance(design: Design, samples: int = DEFAULT_SAMPLES,
     return Tolerance(ik=ik, collides=hit, nominal_ik=np.array([c.ik for c in configs]),
                      samples=samples, sigma_length=sigma_length, sigma_angle=sigma_angle,
                      tau=tau, seed=seed, task_name=task.name)
+
+
+#: The cutting tolerances (σ_L, cm) :func:`cutting_tolerance` chooses from, finest first.
+CUT_SIGMAS = (0.05, 0.1, 0.2, 0.3, 0.5, 1.0, 2.0)
+#: The share of builds that must keep every target within τ for a cutting tolerance.
+CUT_CONFIDENCE = 0.95
+#: Samples per candidate σ_L (the same seed for each: common random numbers).
+CUT_SAMPLES = 400
+
+
+def cutting_tolerance(design: Design, tau: float = DEFAULT_TAU,
+                      confidence: float = CUT_CONFIDENCE, samples: int = CUT_SAMPLES,
+                      seed: int = DEFAULT_SEED) -> float | None:
+    """The coarsest cutting tolerance of :data:`CUT_SIGMAS` (σ_L, cm; joint angles exact)
+    with which at least ``confidence`` of ``samples`` builds keep every target within
+    ``tau`` cm (:meth:`Tolerance.p_within`); None when even the finest does not (a design
+    whose own IK exceeds ``tau`` has none). Cheap: a few thousand perturbed robots."""
+    p = _checks()
+    got = p.number("confidence", confidence, what="a share in (0, 1]")
+    if got is None or not 0 < got <= 1:
+        p.add("confidence", f"expected a share in (0, 1], got {show(confidence)}")
+    if np.any(np.array([c.ik for c in design.configurations]) > tau):
+        return None
+    best = None
+    for sigma in CUT_SIGMAS:
+        result = tolerance(design, samples=samples, sigma_length=sigma, sigma_angle=0.0,
+                           tau=tau, seed=seed)
+        if result.p_within() < confidence:
+            break
+        best = sigma
+    return best

@@ -99,9 +99,9 @@ def test_drawing_is_to_scale_with_every_joint_numbered_and_dimensioned(feasible)
             assert float(g.find(f"{SVG}line").get("x1")) == pytest.approx(x0 + d, abs=1e-3)
             assert f"J{j + 1}" in [t.text for t in g.iter(f"{SVG}text")]
             if j:
-                assert f"J{j + 1}: {d:.2f} cm" in texts  # dimensioned from the base
-            assert f"{lengths[j]:.2f} cm" in texts  # written on its link
-        assert f"end: {lengths.sum():.2f} cm" in texts
+                assert f"J{j + 1}: {d:.1f} cm" in texts  # dimensioned from the base, to 1 mm
+            assert f"{lengths[j]:.1f} cm" in texts  # written on its link
+        assert f"end: {lengths.sum():.1f} cm" in texts
         ratio = "1:1" if scale == 1 else "1:10"
         assert any(f"Scale {ratio}" in t for t in texts)
         bar = root.find(f".//{SVG}g[@id='scale-bar']/{SVG}line")

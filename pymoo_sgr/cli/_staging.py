@@ -17,8 +17,8 @@ from typing import IO
 from pymoo_sgr.names import slug
 
 #: Every file a run may write, in the order the summary lists them.
-OUTPUTS = ("design.json", "cutlist.csv", "build_sheet.csv", "drawing.svg", "design.png",
-           "log.csv", "design.html")
+OUTPUTS = ("design.json", "cutlist.csv", "build_sheet.csv", "drawing.svg", "drawing_a4.pdf",
+           "drawing_letter.pdf", "design.png", "log.csv", "design.html")
 #: The order in which finished files replace the old ones: the design file last, so a
 #: design.json is never newer than the files made from it.
 _PUBLISH_ORDER = (*OUTPUTS[1:], OUTPUTS[0])

@@ -1,5 +1,6 @@
 """``pymoo-sgr optimize TASK``: the search (or one run of a paper algorithm) → design.json,
-cutlist.csv, build_sheet.csv, drawing.svg, design.png, log.csv in an output folder, and
+cutlist.csv, build_sheet.csv, drawing.svg (and drawing_a4.pdf, drawing_letter.pdf: the
+drawing at 1:1 on tiled pages), design.png, log.csv in an output folder, and
 the design summary and its visiting plan on stdout."""
 
 from __future__ import annotations
@@ -42,7 +43,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``optimize`` sub-command."""
     p = sub.add_parser(
         "optimize", help="design a robot for a task (writes design.json, cutlist.csv, "
-        "build_sheet.csv, drawing.svg, design.png, log.csv)",
+        "build_sheet.csv, drawing.svg, drawing_a4.pdf, drawing_letter.pdf, design.png, "
+        "log.csv)",
         description="Optimise a robot design for TASK (a task file or paper:1|2|3). With no "
         "options: the package's search (independent runs on every core, each searching the "
         "link lengths with the paper's GA and refining its best design; see the docs' page "
@@ -232,7 +234,13 @@ def run(args: argparse.Namespace) -> int:
     from pymoo.optimize import minimize
 
     from pymoo_sgr.callbacks import ConvergenceCallback
-    from pymoo_sgr.export import save_design, write_build_sheet, write_cutlist, write_drawing
+    from pymoo_sgr.export import (
+        save_design,
+        write_build_sheet,
+        write_cutlist,
+        write_drawing,
+        write_drawing_pdf,
+    )
     from pymoo_sgr.problem import SGRProblem
     from pymoo_sgr.task import resolve_task
     from pymoo_sgr.versions import versions
@@ -281,6 +289,8 @@ def run(args: argparse.Namespace) -> int:
             write_cutlist(design, stage / "cutlist.csv")
             write_build_sheet(design, stage / "build_sheet.csv", **tol)
             write_drawing(design, stage / "drawing.svg")
+            for paper in ("a4", "letter"):  # the drawing at 1:1 on pages to print and tape
+                write_drawing_pdf(design, stage / f"drawing_{paper}.pdf", paper)
             if not args.no_plot:
                 _plot(design, stage / "design.png", tol)
             if args.html:

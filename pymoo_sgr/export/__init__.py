@@ -1,5 +1,6 @@
 """Export of a Design: the design file (JSON, loads back), the cut list and the build
-sheet (CSV), and the drawing of the body to cut (SVG)."""
+sheet (CSV), and the drawing of the body to cut (SVG, and tiled 1:1 on A4 / letter pages
+as PDF)."""
 
 from .build_sheet import (
     ANGLE_CONVENTION,
@@ -16,7 +17,13 @@ from .design_file import (
     load_design,
     save_design,
 )
-from .drawing import DrawingError, drawing_svg, write_drawing
+from .drawing import (
+    DrawingError,
+    drawing_pdf,
+    drawing_svg,
+    write_drawing,
+    write_drawing_pdf,
+)
 
 __all__ = [
     "ANGLE_CONVENTION",
@@ -28,10 +35,12 @@ __all__ = [
     "cutlist_rows",
     "design_from_dict",
     "design_to_dict",
+    "drawing_pdf",
     "drawing_svg",
     "load_design",
     "save_design",
     "write_build_sheet",
     "write_cutlist",
     "write_drawing",
+    "write_drawing_pdf",
 ]
