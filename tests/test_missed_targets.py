@@ -87,7 +87,7 @@ def test_plot_cli_warns_and_the_caption_names_the_miss(tmp_path, capsys):
     from pymoo_sgr.plot.design import design_caption
 
     d = _tilted_design()
-    assert "MISSES T1 (0.00 cm, 30.0° off)" in design_caption(d)
+    assert "MISSES T1 (tip > 0.5 cm or approach > 5° off" in design_caption(d)
     assert "MISSES" not in design_caption(d, approach_tol=40.0)
     save_design(d, tmp_path / "d.json")
     code, _, err = run_cli(capsys, "plot", str(tmp_path / "d.json"), "-o", str(tmp_path / "d.png"))

@@ -436,3 +436,36 @@ def test_design_html_replaces_the_file_whole_or_not_at_all(tmp_path, rename_fail
         design_html(paper_task(1), out, include_plotlyjs="cdn")
     assert out.read_text(encoding="utf-8") == "the old page"
     assert [p.name for p in tmp_path.iterdir()] == ["design.html"]
+
+
+def test_task3_design_labels_do_not_overlap_at_the_default_size():
+    """design.png of Task 3 (8 targets; in the front view all in line with the eye): no two
+    tick labels of an axis, no two target labels and no target label and tick label of a
+    view overlap (their text boxes, as drawn at the default size)."""
+    import itertools
+
+    from pymoo_sgr.plot.scene import _renderer, axes_texts, text_box
+
+    problem = SGRProblem(paper_task(3))
+    rng = np.random.default_rng(0)
+    design = problem.decode(problem.xl + rng.random(problem.n_var) * (problem.xu - problem.xl))
+    fig = plot_design(design, visit_order=True)
+    renderer = _renderer(fig)
+    n_labels = 0
+    for ax in fig.axes:
+        if not hasattr(ax, "zaxis"):
+            continue
+        ticks, labels = axes_texts(ax)
+        n_labels += len(labels)
+        for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+            boxes = [text_box(t, renderer) for t in axis.get_ticklabels()
+                     if t.get_visible() and t.get_text()]
+            for a, b in itertools.combinations(boxes, 2):
+                assert not a.overlaps(b), (ax.get_title(), "tick labels overlap")
+        tick_boxes = [text_box(t, renderer) for t in ticks]
+        label_boxes = [(t.get_text(), text_box(t, renderer)) for t in labels]
+        for (ta, a), (tb, b) in itertools.combinations(label_boxes, 2):
+            assert not a.overlaps(b), (ta, tb)
+        for text, a in label_boxes:
+            assert not any(a.overlaps(b) for b in tick_boxes), text
+    assert n_labels == 3 * 8  # every target labelled in every view

@@ -20,9 +20,8 @@ def design_caption(design: Design, reach_tol: float = REACH_TOL_CM,
     state = "feasible" if design.feasible else f"INFEASIBLE (penalty {design.penalty:g})"
     missed = [c for c in design.configurations if c.miss(reach_tol, approach_tol)]
     if missed:
-        state += ", MISSES " + ", ".join(
-            f"T{c.target + 1} ({c.tip_distance:.2f} cm, {c.approach_error:.1f}° off)"
-            for c in missed)
+        state += (", MISSES " + ", ".join(f"T{c.target + 1}" for c in missed)
+                  + f" (tip > {reach_tol:g} cm or approach > {approach_tol:g}° off: legend)")
     if design.task.body_radius:
         state += f", material lost in bends (body radius {design.task.body_radius:g} cm)"
     return (f"{design.task.name}: {state}\n"

@@ -17,6 +17,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
+from matplotlib.ticker import MaxNLocator
 
 from ..design import Configuration
 from ..errors import SGRError
@@ -121,6 +122,8 @@ def setup_axes(ax: Axes, bounds: np.ndarray, view: str = "iso") -> None:
             axis.set_label_text("")
         else:
             axis.set_label_text(f"{name} (cm{', down' if name == 'z' else ''})")
+            # few round ticks, so that labels such as "100" "125" "150" do not run together
+            axis.set_major_locator(MaxNLocator(nbins=4, steps=[1, 2, 2.5, 5, 10]))
     name = f"{view} ({_PLANE[view]})" if view in _PLANE else view
     ax.text2D(0.0, 0.0, name, transform=ax.transAxes, fontsize="medium", va="bottom",
               gid="view-name")
@@ -283,7 +286,73 @@ def scene_figure(task: Task, configurations: Sequence[Configuration] = (), *,
                ncols=min(3, len(task.targets) + 2), fontsize="small", frameon=False)
     if title:
         fig.suptitle(title)
+    if numbered:
+        declutter_labels(fig)
     return fig
+
+
+def _renderer(fig: Figure):
+    """A renderer of ``fig`` after laying it out (the figure drawn once, nothing shown)."""
+    fig.draw_without_rendering()
+    return fig.canvas.get_renderer() if hasattr(fig.canvas, "get_renderer") else \
+        fig._get_renderer()
+
+
+def text_box(text, renderer):
+    """The display box of a text of a (3D) axes as last drawn: a 3D text is measured at
+    its projected position (matplotlib's own extent of a 3D text ignores the projection)."""
+    from matplotlib.text import Text
+    from mpl_toolkits.mplot3d import proj3d
+    from mpl_toolkits.mplot3d.art3d import Text3D
+
+    if not isinstance(text, Text3D):
+        return text.get_window_extent(renderer)
+    x, y, _ = proj3d.proj_transform(*text.get_position_3d(), text.axes.M)
+    flat = Text(float(x), float(y), text.get_text(), fontproperties=text.get_fontproperties(),
+                horizontalalignment=text.get_horizontalalignment(),
+                verticalalignment=text.get_verticalalignment(),
+                transform=text.get_transform())
+    flat.set_figure(text.figure)
+    return flat.get_window_extent(renderer)
+
+
+def axes_texts(ax: Axes) -> tuple[list, list]:
+    """(the visible tick labels, the target labels) of a scene axes."""
+    ticks = [t for axis in (ax.xaxis, ax.yaxis, ax.zaxis) for t in axis.get_ticklabels()
+             if t.get_visible() and t.get_text()]
+    labels = [t for t in ax.texts if str(t.get_gid()).startswith("label-")]
+    return ticks, labels
+
+
+def declutter_labels(fig: Figure, rounds: int = 3) -> None:
+    """Move target labels that would overlap a tick label or another target label (in a
+    flat view, targets in line with the eye share a spot) up or down by whole lines, so
+    that every label can be read at the figure's size."""
+    from matplotlib.transforms import ScaledTranslation
+
+    for _ in range(rounds):
+        renderer = _renderer(fig)
+        moved = False
+        for ax in fig.axes:
+            if not hasattr(ax, "zaxis"):
+                continue
+            ticks, labels = axes_texts(ax)
+            placed = [text_box(t, renderer) for t in ticks]
+            for t in labels:
+                box = text_box(t, renderer)
+                step = box.height / fig.dpi  # one line, inches
+                base = t.get_transform()
+                k = 0
+                for k in (0, -1, 1, -2, 2, -3, 3, -4, 4, -5, 5, -6, 6):
+                    shifted = box.translated(0, k * box.height)
+                    if not any(shifted.overlaps(b) for b in placed):
+                        break
+                if k:
+                    t.set_transform(base + ScaledTranslation(0, k * step, fig.dpi_scale_trans))
+                    moved = True
+                placed.append(box.translated(0, k * box.height))
+        if not moved:
+            return
 
 
 def legend_handles(task: Task, configurations: Sequence[Configuration] = ()) -> list:
