@@ -31,9 +31,7 @@ nav:
   - Command line: cli.md
   - How the package is built: architecture.md
   - API reference: api.md
-# the pictures are drawn by the package when the site builds (tools/docs_figures.py)
-hooks:
-  - tools/docs_figures.py
+# the pictures in docs/figures are drawn by the package (python tools/docs_figures.py) and committed
 exclude_docs: |
   data/
 markdown_extensions:

@@ -1,12 +1,15 @@
-"""The pictures of the documentation, drawn by the package when the docs build (a MkDocs
-hook: ``hooks:`` in mkdocs.yml), so they always show what the code draws now.
+"""The pictures of the documentation, drawn by the package: ``python tools/docs_figures.py``
+writes them into ``docs/figures/`` (committed, so that a clone and the repository's page
+show them too) and the README's picture ``docs/images/task1_design.png``;
+``tests/test_docs_figures.py`` fails when a committed picture is no longer what the code
+draws (then run this script again and commit the pictures).
 
 From a stored run of ``pymoo-sgr optimize paper:1 -a ga`` (``docs/data/paper-task-1/``:
 its design file and convergence log) and the paper's tasks: the design, its drawing, the
-convergence, the three tasks, and the concepts page's figure. ``python
-tools/docs_figures.py`` also writes the README's picture (``docs/images/task1_design.png``)
-from a stored run of the default, ``pymoo-sgr optimize paper:1`` (the search:
-``docs/data/paper-task-1-search/``).
+convergence, the three tasks, and the concepts page's figure; the README's from a stored
+run of the default, ``pymoo-sgr optimize paper:1`` (the search:
+``docs/data/paper-task-1-search/``). PNGs are saved without metadata (no version or date),
+so the same drawing gives the same bytes.
 """
 
 from __future__ import annotations
@@ -30,7 +33,7 @@ SEARCH_RUN = ROOT / "docs" / "data" / "paper-task-1-search"
 
 def _png(fig: Figure, dpi: int = 100) -> bytes:
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
+    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight", metadata={"Software": None})
     return buf.getvalue()
 
 
@@ -125,25 +128,24 @@ def concepts_png() -> bytes:
     return _png(fig)
 
 
-#: Site path -> function drawing it.
+def readme_png() -> bytes:
+    return design_png(SEARCH_RUN)
+
+
+#: Path under docs/ -> function drawing it.
 FIGURES: dict[str, Callable[[], bytes]] = {
     "figures/task1_design.png": design_png,
     "figures/task1_drawing.svg": drawing_svg,
     "figures/task1_convergence.png": convergence_png,
     "figures/paper_tasks.png": tasks_png,
     "figures/concepts.png": concepts_png,
+    "images/task1_design.png": readme_png,
 }
 
 
-def on_files(files, config):  # MkDocs hook: add the drawn figures to the site
-    from mkdocs.structure.files import File
-
-    for path, draw in FIGURES.items():
-        files.append(File.generated(config, path, content=draw()))
-    return files
-
-
 if __name__ == "__main__":
-    out = ROOT / "docs" / "images" / "task1_design.png"
-    out.write_bytes(design_png(SEARCH_RUN))
-    print(f"wrote {out}", file=sys.stderr)
+    for path, draw in FIGURES.items():
+        out = ROOT / "docs" / path
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_bytes(draw())
+        print(f"wrote {out}", file=sys.stderr)
