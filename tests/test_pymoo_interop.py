@@ -50,3 +50,8 @@ def test_nsga2_with_the_survival_runs_and_one_design_is_picked_from_its_set():
     best = F[rank_partitioning(F)[0]]
     design = problem.decode(np.atleast_2d(res.X)[rank_partitioning(F)[0]])
     np.testing.assert_allclose(design.F, best)
+    # what docs/pymoo.md says: NSGA2 reports its rank-0 individuals, and with the survival
+    # the rank is Rank Partitioning's: one design, the best of the final population
+    assert np.shape(res.X) == (1, problem.n_var) and len(res.opt) == 1
+    np.testing.assert_array_equal(res.X[0], pop[0].X)
+    assert pop.get("rank")[0] == 0 and np.all(pop.get("rank")[1:] > 0)

@@ -383,7 +383,10 @@ def test_home_base_inside_obstacle():
 def test_home_base_outside_z_limits():
     d = base_dict()
     d["home_base"] = {"position": [0, 0, -30]}
+    d["z_limits"] = [-20, 150]
     assert_problem(d, "home_base.position", "outside z_limits")
+    del d["z_limits"]  # the default follows the home base: [-30, 120]
+    assert task_from_dict(d).z_limits == (-30.0, 120.0)
 
 
 @pytest.mark.parametrize("limits", [[150, -20], [10, 10]])
