@@ -19,11 +19,11 @@ from .plan import ANGLE_TOL, VisitingPlan, plan_visits
 from .task.model import Task, approach_direction
 from .validation import escape
 
-#: How far (cm) the tip may end from its target, and by how much (degrees) the last link
-#: may arrive off the approach asked for, before the target counts as missed (the
-#: defaults of :meth:`Design.missed_targets`, the summaries and ``--reach-tol`` /
-#: ``--approach-tol``).
+#: How far (cm) the tip may end from its target before the target counts as missed (the
+#: default of :meth:`Design.missed_targets`, the summaries and ``--reach-tol``).
 REACH_TOL_CM = 0.5
+#: By how much (degrees) the last link may arrive off the approach asked for before the
+#: target counts as missed (the default of ``--approach-tol``).
 APPROACH_TOL_DEG = 5.0
 
 #: Names of the per-configuration constraints g1..g9 (see the docs' concepts page).
