@@ -68,11 +68,21 @@ def _path(d: Path, task: dict, sid: int, run: int, failed: bool = False) -> Path
     return d / "runs" / task["slug"] / f"s{sid:03d}" / name
 
 
+def _lower_bounds(key: str, n_var: int) -> list[float]:
+    """A valid x (the decision bounds' lower corner) for a record made up for a test."""
+    from pymoo_sgr import SGRProblem
+
+    xl = SGRProblem(paper_task(key)).xl
+    assert xl.size == n_var
+    return xl.tolist()
+
+
 def write_ok(d: Path, task: dict, setting: dict, run: int, F, penalty: float = 0.0,
              **extra: Any) -> None:
     n_var, n_g = _design_sizes(task_to_dict(paper_task(task["key"])))  # as a run writes
     rec = {**_spec(task, setting, run), "status": "ok", "n_eval": 30, "wall_time": 0.5,
-           "attempts": 1, "x": [0.0] * n_var, "F": list(F), "G": [0.0] * n_g,
+           "attempts": 1, "x": _lower_bounds(task["key"], n_var), "F": list(F),
+           "G": [0.0] * n_g,
            "penalty": penalty,
            "feasible": penalty == 0.0,
            "objectives": dict(zip(("IK", "LtS", "UND", "LoS", "LEN"), F, strict=False)),
@@ -165,6 +175,13 @@ def test_best_designs_marks_overall_best(study: Path):
     assert ga["total"] == 11 and ga["feasible"] is True
     t2 = [b for b in best if b["task_key"] == "paper:2"]
     assert len(t2) == 1 and t2[0]["run"] == 2 and t2[0]["overall_best"]
+    # how far the run's design (its x decoded on the manifest's task) misses its targets
+    from pymoo_sgr import SGRProblem
+
+    design = SGRProblem(paper_task(1)).decode(SGRProblem(paper_task(1)).xl)
+    assert ga["max_approach_deg"] == max(c.approach_error for c in design.configurations)
+    assert ga["max_tip_cm"] == max(c.tip_distance for c in design.configurations)
+    assert ga["missed_targets"] == len(design.missed_targets()) > 0
 
 
 def test_top_share_counts_ties_and_normalises(study: Path):

@@ -115,11 +115,14 @@ def best_designs(
 
     Columns: task_key, task_position, algorithm, setting_id, setting_name, run, IK (cm), LtS,
     UND (%), LoS, LEN (cm), penalty, feasible, rank, total, overall_best (rank 1 of the
-    task; several algorithms are marked only when their designs tie exactly).
+    task; several algorithms are marked only when their designs tie exactly), and how far
+    its design misses: max_tip_cm, max_approach_deg (the largest over the targets) and
+    missed_targets (how many are missed by more than 0.5 cm or 5°).
     """
     ranks = global_ranks(data) if ranks is None else ranks
     groups = by_task(ranks)
     out = []
+    reach = _Reach(data)
     for t in data.tasks:
         rows = groups.get(t["key"], [])
         for alg in algorithm_order(r["algorithm"] for r in rows):
@@ -132,8 +135,33 @@ def best_designs(
                 "penalty": best["penalty"], "feasible": best["feasible"],
                 "rank": best["rank"], "total": best["total"],
                 "overall_best": best["rank"] == 1,
+                **reach(t["key"], best.get("x")),
             })
     return out
+
+
+class _Reach:
+    """How far a run's design misses its targets (its x decoded on the manifest's task):
+    the largest tip distance (cm) and approach error (degrees) over the targets and the
+    targets missed by more than the default tolerances (``Design.missed_targets``)."""
+
+    def __init__(self, data: StudyData) -> None:
+        self.data = data
+        self.problems: dict[str, Any] = {}
+
+    def __call__(self, task_key: str, x: Any) -> dict[str, Any]:
+        from pymoo_sgr.problem import SGRProblem
+        from pymoo_sgr.task.schema import task_from_dict
+
+        if x is None:
+            return {"max_tip_cm": None, "max_approach_deg": None, "missed_targets": None}
+        if task_key not in self.problems:
+            entry = next(t for t in self.data.manifest["tasks"] if t["key"] == task_key)
+            self.problems[task_key] = SGRProblem(task_from_dict(entry["task"]))
+        design = self.problems[task_key].decode(np.asarray(x, dtype=float))
+        return {"max_tip_cm": max(c.tip_distance for c in design.configurations),
+                "max_approach_deg": max(c.approach_error for c in design.configurations),
+                "missed_targets": len(design.missed_targets())}
 
 
 def top_cut(total: int, fraction: float) -> int:

@@ -117,6 +117,7 @@ def _row(where: str, rec: Mapping[str, Any]) -> dict[str, Any]:
     row["penalty"] = num(rec["penalty"])
     row["feasible"] = rec["feasible"]
     row["wall_time"] = num(rec.get("wall_time"))
+    row["x"] = rec["x"]  # the decision vector (checked for its size): to decode the design
     return row
 
 

@@ -110,12 +110,21 @@ def _counts_section(data: StudyData) -> list[str]:
     return out
 
 
+def _missed(b: Mapping[str, Any]) -> str:
+    """How many targets the design misses (by more than 0.5 cm or 5°) and its worst tip
+    distance and approach error, e.g. "2 (0.00 / 13.8)"."""
+    if b.get("missed_targets") is None:
+        return ""
+    return (f"{b['missed_targets']} ({b['max_tip_cm']:.2f} / "
+            f"{b['max_approach_deg']:.1f})")
+
+
 def _best_table(best: Sequence[Mapping[str, Any]]) -> str:
     header = ["algorithm", "setting", "run", "IK (cm)", "LtS", "UND (%)", "LoS", "LEN (cm)",
-              "penalty", "rank/total", "feasible"]
+              "penalty", "rank/total", "feasible", "missed (max tip cm / approach °)"]
     rows = [[b["algorithm"], f"{b['setting_id']} {b['setting_name']}", b["run"],
              fmt(b["IK"]), fmt(b["LtS"]), fmt(b["UND"]), fmt(b["LoS"]), fmt(b["LEN"]),
-             fmt(b["penalty"]), f"{b['rank']}/{b['total']}", fmt(b["feasible"])]
+             fmt(b["penalty"]), f"{b['rank']}/{b['total']}", fmt(b["feasible"]), _missed(b)]
             for b in best]
     return markdown_table(header, rows, bold=[bool(b["overall_best"]) for b in best])
 
@@ -223,7 +232,10 @@ def render_report(
                 out += [f"![{what}, {tf.task_key}]({figs[kind]})", ""]
         out += ["### Best design per algorithm", "",
                 "The overall best of the task in **bold** "
-                "(see [best_designs.csv](best_designs.csv)).", "",
+                "(see [best_designs.csv](best_designs.csv)). *missed*: how many targets the "
+                "design misses by more than 0.5 cm (its tip from the target) or 5° (its last "
+                "link off the approach asked for), with the worst of each over its "
+                "targets.", "",
                 _best_table([b for b in best if b["task_key"] == tf.task_key]), ""]
         out += _friedman_section(tf, figs, files, alpha)
         task_shares = [s for s in shares if s["task_key"] == tf.task_key]

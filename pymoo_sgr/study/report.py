@@ -62,7 +62,8 @@ RANK_COLUMNS = ("task_key", "task_position", "setting_id", "algorithm", "setting
                 *OBJECTIVE_COLUMNS, "penalty", "feasible", "rank", "total", "order",
                 "wall_time")
 BEST_COLUMNS = ("task_key", "task_position", "algorithm", "setting_id", "setting_name", "run",
-                *OBJECTIVE_COLUMNS, "penalty", "feasible", "rank", "total", "overall_best")
+                *OBJECTIVE_COLUMNS, "penalty", "feasible", "rank", "total", "overall_best",
+                "max_tip_cm", "max_approach_deg", "missed_targets")
 SHARE_COLUMNS = ("task_key", "task_position", "algorithm", "n_runs", "n_top_total", "n_top",
                  "share", "run_share", "normalised", "in_top_rate")
 PAIR_COLUMNS = ("setting_i", "setting_j", "name_i", "name_j", "mean_rank_i", "mean_rank_j",
