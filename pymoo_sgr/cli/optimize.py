@@ -1,5 +1,6 @@
 """``pymoo-sgr optimize TASK``: the search (or one run of a paper algorithm) → design.json,
-cutlist.csv, build_sheet.csv, drawing.svg, design.png, log.csv in an output folder, and
+cutlist.csv, build_sheet.csv, drawing.svg (and drawing_a4.pdf, drawing_letter.pdf: the
+drawing at 1:1 on tiled pages), design.png, log.csv in an output folder, and
 the design summary and its visiting plan on stdout."""
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from typing import Any
 from pymoo_sgr.algorithms import ALGORITHMS
 from pymoo_sgr.algorithms.bbbc import NOISES
 from pymoo_sgr.cli._display import DISPLAYS, minimize_options
+from pymoo_sgr.cli._reach import add_reach_options, tolerances, warn_missed
 from pymoo_sgr.cli._staging import OUTPUTS, claim_default_dir, locked_out, publish, staging
 from pymoo_sgr.cli._types import (
     bounded_int,
@@ -42,7 +44,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``optimize`` sub-command."""
     p = sub.add_parser(
         "optimize", help="design a robot for a task (writes design.json, cutlist.csv, "
-        "build_sheet.csv, drawing.svg, design.png, log.csv)",
+        "build_sheet.csv, drawing.svg, drawing_a4.pdf, drawing_letter.pdf, design.png, "
+        "log.csv)",
         description="Optimise a robot design for TASK (a task file or paper:1|2|3). With no "
         "options: the package's search (independent runs on every core, each searching the "
         "link lengths with the paper's GA and refining its best design; see the docs' page "
@@ -81,6 +84,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="also write design.html, an interactive 3D view (needs plotly; "
                    "plotly.js is embedded, so the file, about 5 MB, works offline)")
     p.add_argument("--no-plot", action="store_true", help="do not draw design.png")
+    add_reach_options(p)
     p.add_argument("--travel", action="store_true",
                    help="add a sixth objective TRAVEL (cm): the visiting plan's total retract "
                    "+ grow length, ranked after LEN (off by default: the paper's five; with "
@@ -231,7 +235,13 @@ def run(args: argparse.Namespace) -> int:
     from pymoo.optimize import minimize
 
     from pymoo_sgr.callbacks import ConvergenceCallback
-    from pymoo_sgr.export import save_design, write_build_sheet, write_cutlist, write_drawing
+    from pymoo_sgr.export import (
+        save_design,
+        write_build_sheet,
+        write_cutlist,
+        write_drawing,
+        write_drawing_pdf,
+    )
     from pymoo_sgr.problem import SGRProblem
     from pymoo_sgr.task import resolve_task
     from pymoo_sgr.versions import versions
@@ -274,13 +284,16 @@ def run(args: argparse.Namespace) -> int:
                     "wall_time_s": round(wall, 3), "versions": versions(), "command": command,
                 })
                 done = f"{args.gen} generations of {args.pop}, {info['algorithm']}"
-            summary, plan = design.summary(), design.visiting_plan()  # before publishing
-            save_design(design, stage / "design.json")
+            tol = tolerances(args)
+            summary, plan = design.summary(**tol), design.visiting_plan()  # before publishing
+            save_design(design, stage / "design.json", **tol)
             write_cutlist(design, stage / "cutlist.csv")
-            write_build_sheet(design, stage / "build_sheet.csv")
+            write_build_sheet(design, stage / "build_sheet.csv", **tol)
             write_drawing(design, stage / "drawing.svg")
+            for paper in ("a4", "letter"):  # the drawing at 1:1 on pages to print and tape
+                write_drawing_pdf(design, stage / f"drawing_{paper}.pdf", paper)
             if not args.no_plot:
-                _plot(design, stage / "design.png")
+                _plot(design, stage / "design.png", tol)
             if args.html:
                 from pymoo_sgr.plot import design_html
 
@@ -296,6 +309,7 @@ def run(args: argparse.Namespace) -> int:
     if not design.feasible:
         print("pymoo-sgr optimize: warning: the design is INFEASIBLE (do not build it as is): "
               + "; ".join(design.violations), file=sys.stderr)
+    warn_missed(design, args, "optimize")
     return 0
 
 
@@ -324,11 +338,11 @@ def _say_if_compiling(threads: int) -> None:
               file=sys.stderr, flush=True)
 
 
-def _plot(design: Any, path: Path) -> Path:
+def _plot(design: Any, path: Path, tol: dict[str, float]) -> Path:
     import matplotlib
 
     matplotlib.use("Agg")
     from pymoo_sgr.plot import plot_design
     from pymoo_sgr.plot.save import save_figure
 
-    return save_figure(plot_design(design, visit_order=True), path)
+    return save_figure(plot_design(design, visit_order=True, **tol), path)

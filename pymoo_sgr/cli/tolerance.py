@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from pymoo_sgr.cli._reach import add_reach_options, warn_missed
 from pymoo_sgr.cli._types import (
     add_verify_option,
     bounded_int,
@@ -56,6 +57,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "name does not end in _tolerance.<suffix>), e.g. the design's own "
                    "design.png; without it the command refuses")
     add_verify_option(p)
+    add_reach_options(p)
     p.set_defaults(func=run, _parser=p)
 
 
@@ -77,6 +79,7 @@ def run(args: argparse.Namespace) -> int:
     result = tolerance(design, samples=args.samples, sigma_length=args.sigma_length,
                        sigma_angle=args.sigma_angle, tau=args.tau, seed=args.seed)
     print(result.summary())
+    warn_missed(design, args, "tolerance")
     save_figure(plot_tolerance(result), out, tight=False)
     print(escape(f"wrote {out}"))
     return 0
