@@ -38,6 +38,7 @@ _EXPORTS: dict[str, str] = {
     "VisitingPlan": "plan",
     "SGRProblem": "problem",
     **dict.fromkeys(("Tolerance", "tolerance"), "robustness"),
+    **dict.fromkeys(("Statics", "statics"), "weight"),
     **dict.fromkeys(("SearchBudget", "SearchResult", "design_robot"), "search"),
     **dict.fromkeys(("Ranking", "RankPartitioning", "rank_partitioning",
                      "rank_partitioning_better"), "survival.rank_partitioning"),
@@ -66,6 +67,7 @@ __all__ = [
     "SGRProblem",
     "SearchBudget",
     "SearchResult",
+    "Statics",
     "Target",
     "Task",
     "TaskError",
@@ -85,6 +87,7 @@ __all__ = [
     "resolve_task",
     "save_design",
     "save_task",
+    "statics",
     "tolerance",
     "validate_task",
     "wall",
@@ -154,3 +157,4 @@ if TYPE_CHECKING:  # the names as static tools see them
         wall,
         wall_with_hole,
     )
+    from .weight import Statics, statics

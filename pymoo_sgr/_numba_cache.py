@@ -16,6 +16,7 @@ _KERNEL_MODULES = (
     "geometry.py",
     "kinematics.py",
     "material_loss.py",
+    "bending.py",
     "phenotype.py",
     "objectives.py",
     "constraints.py",

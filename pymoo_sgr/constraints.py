@@ -1,9 +1,11 @@
-"""Constraints g1..g9 per configuration and the static penalty.
+"""Constraints g1..g9 (and g10) per configuration and the static penalty.
 
 g1..g4: θε within the joint bounds (deg); g5: room for the gripper on a lone final link
 (cm); g6: no overshoot (flag); g7: collisions and z-limit violations (count, the
 original's walk); g8: steering without collision (flag); g9: shortfall of an
-unreachable configuration (cm). 0 = satisfied, > 0 = violation size.
+unreachable configuration (cm); g10, only when the task gives a pressure: the worst
+bending moment from the robot's own weight over the wrinkling moment, minus 1
+(:mod:`pymoo_sgr.bending`). 0 = satisfied, > 0 = violation size.
 """
 
 from __future__ import annotations
@@ -21,8 +23,28 @@ from .geometry import (
     segment_hits_cylinder,
 )
 
-#: Constraints per configuration; G[:, N_G·i + k − 1] is g_k of target i.
+#: The per-configuration constraints' names in G's column order (see the docs' concepts
+#: page): g1..g9 always, g10 only when the task gives a pressure.
+CONSTRAINT_NAMES: tuple[str, ...] = (
+    "g1_theta_x_min", "g2_theta_x_max", "g3_theta_y_min", "g4_theta_y_max",
+    "g5_gripper_room", "g6_overshoot", "g7_collisions", "g8_steering", "g9_shortfall",
+    "g10_wrinkling",
+)
+#: Constraints per configuration without the wrinkling check; G[:, N_G·i + k − 1] is g_k
+#: of target i (with it, n_constraints(True) per configuration in the same way).
 N_G = 9
+#: 0-based columns, within one configuration's block, of the constraints read by name.
+G_COLLISIONS = CONSTRAINT_NAMES.index("g7_collisions")
+G_STEERING = CONSTRAINT_NAMES.index("g8_steering")
+G_WRINKLING = CONSTRAINT_NAMES.index("g10_wrinkling")
+#: g1..g5 enter the static penalty rounded up (ceil), the later ones as they are.
+N_CEIL = CONSTRAINT_NAMES.index("g6_overshoot")
+
+
+def n_constraints(wrinkling: bool) -> int:
+    """Constraints per configuration: g1..g9, and g10 with the wrinkling check."""
+    return len(CONSTRAINT_NAMES) if wrinkling else N_G
+
 
 #: Degrees within which the steering sweep's stop test needs the exact acos (see
 #: _steer_hits).
@@ -197,7 +219,7 @@ def config_constraints(P, Q, W, ph, t, b, cyls, bounds, lmin, zlim, full_sweep, 
             break
         if Q[k, 2] < zlim[0] or Q[k, 2] > zlim[1]:
             count += 1.0
-    g[6] = count
+    g[G_COLLISIONS] = count
     # g8: steering stubs at joints 2..ε
     hit = False
     for j in range(1, ie + 1):
@@ -210,7 +232,7 @@ def config_constraints(P, Q, W, ph, t, b, cyls, bounds, lmin, zlim, full_sweep, 
         if _steer_hits(Q, j, d1x, d1y, d1z, sweep, lmin, step, cyls, cand):
             hit = True
             break
-    g[7] = 1.0 if hit else 0.0
+    g[G_STEERING] = 1.0 if hit else 0.0
     g[8] = ph[6]
 
 
@@ -218,12 +240,12 @@ def config_constraints(P, Q, W, ph, t, b, cyls, bounds, lmin, zlim, full_sweep, 
 def penalty_terms(g):
     """Σ of the paper's static-penalty terms over the configurations of one individual.
 
-    g: (|t|, 9) g1..g9 per target; term = ceil(g) for g1..g5 and g for g6..g9 (negative
-    values count as 0). The static penalty is R times this sum.
+    g: (|t|, 9) g1..g9 per target (or (|t|, 10) with g10); term = ceil(g) for g1..g5
+    and g for g6..g10 (negative values count as 0). The static penalty is R times this sum.
     """
     total = 0.0
     for k in range(g.shape[0]):
-        for m in range(N_G):
+        for m in range(g.shape[1]):
             v = max(g[k, m], 0.0)
-            total += math.ceil(v) if m < 5 else v
+            total += math.ceil(v) if m < N_CEIL else v
     return total

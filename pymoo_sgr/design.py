@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from .constraints import N_G
+from .constraints import CONSTRAINT_NAMES, N_G
 from .evaluate import Evaluation
 from .material_loss import effective_lengths
 from .objectives import OBJECTIVES, TRAVEL
@@ -18,12 +18,11 @@ from .phenotype import as_built
 from .plan import ANGLE_TOL, VisitingPlan, plan_visits
 from .task.model import Task
 from .validation import escape
+from .weight import Statics, has_statics, statics
 
-#: Names of the per-configuration constraints g1..g9 (see the docs' concepts page).
-CONSTRAINTS: tuple[str, ...] = (
-    "g1_theta_x_min", "g2_theta_x_max", "g3_theta_y_min", "g4_theta_y_max",
-    "g5_gripper_room", "g6_overshoot", "g7_collisions", "g8_steering", "g9_shortfall",
-)
+#: Names of the per-configuration constraints g1..g9 (see the docs' concepts page); a
+#: task with a pressure adds g10_wrinkling (``constraints.CONSTRAINT_NAMES``).
+CONSTRAINTS: tuple[str, ...] = CONSTRAINT_NAMES[:N_G]
 #: What a violated constraint means, in a few words (summaries, files, warnings).
 CONSTRAINT_MEANINGS: dict[str, str] = {
     "g1_theta_x_min": "θx at joint ε below its bound",
@@ -35,6 +34,7 @@ CONSTRAINT_MEANINGS: dict[str, str] = {
     "g7_collisions": "collides",
     "g8_steering": "collides while steering",
     "g9_shortfall": "cannot reach the target",
+    "g10_wrinkling": "wrinkles under its own weight",
 }
 
 
@@ -57,7 +57,7 @@ class Configuration:
         reached: whether the tip reaches the target.
         ik: distance of node ε to the orientation segment (cm).
         und: the undulation in [0, 1].
-        constraints: g1..g9 (0 = satisfied).
+        constraints: g1..g9, and g10 when the task gives a pressure (0 = satisfied).
         segment: (2, 3) the orientation segment (target, far end).
     """
 
@@ -90,8 +90,9 @@ class Configuration:
 
     @property
     def violated(self) -> tuple[str, ...]:
-        """Names (:data:`CONSTRAINTS`) of the constraints this configuration violates."""
-        return tuple(CONSTRAINTS[k] for k in np.flatnonzero(self.constraints > 0))
+        """Names (:data:`CONSTRAINTS`, and g10_wrinkling) of the constraints this
+        configuration violates."""
+        return tuple(CONSTRAINT_NAMES[k] for k in np.flatnonzero(self.constraints > 0))
 
     def __repr__(self) -> str:
         state = "feasible" if self.feasible else "violates " + ",".join(
@@ -114,7 +115,7 @@ class Design:
         link_lengths: (n,) cm, the design lengths l_1..l_n.
         objectives: IK, LtS, UND, LoS, LEN (and TRAVEL, cm, when the problem had it), in
             the problem's column order.
-        G: (9·|t|,) the constraints, target-major.
+        G: (9·|t|,) the constraints, target-major ((10·|t|,) with the wrinkling check).
         penalty: the static penalty.
         configurations: one per target.
         problem: the SGRProblem options it was evaluated with (R, fixed_in_x, ...).
@@ -192,6 +193,11 @@ class Design:
                 f"{v.split('_')[0]} {CONSTRAINT_MEANINGS[v]}" for v in c.violated)
             for c in self.configurations if not c.feasible)
 
+    def statics(self) -> Statics:
+        """Whether it holds its own weight: bending moments, the wrinkling moment, the
+        pressure each configuration needs (:func:`pymoo_sgr.statics`)."""
+        return statics(self)
+
     def objectives_text(self) -> str:
         """The objectives in one line, with units: ``IK 0.000 cm | LtS 6 | UND 25 % | LoS 2 |
         LEN 196.16 cm`` (and ``| TRAVEL … cm`` when the design has it)."""
@@ -236,6 +242,8 @@ class Design:
             lines.append(f"  material lost in bends: on, body radius {self.task.body_radius:g}"
                          " cm (lengths, l_n̄ and LEN are material to cut; the geometry "
                          "uses what the bends leave)")
+        if has_statics(self.task):
+            lines.append(f"  statics: {self.statics().text()}")
         for c in self.configurations:
             th = c.theta_eps
             angles = "θε=— (ε is the tip)" if th is None else f"θε=({th[0]:.2f}, {th[1]:.2f}) deg"
@@ -258,6 +266,7 @@ def decode_design(task: Task, x: np.ndarray, psi: np.ndarray, ev: Evaluation,
     T = task.n_targets
     F, G, penalty = ev.F[0], ev.G[0], float(ev.penalty[0])
     lens = psi[-1]
+    n_g = G.size // T  # 9, or 10 with the wrinkling check
     A, E = as_built(psi[None], ev.eps, ev.theta_eps, ev.nbar, ev.l_cut)
     configs = []
     for i in range(T):
@@ -266,7 +275,7 @@ def decode_design(task: Task, x: np.ndarray, psi: np.ndarray, ev: Evaluation,
             target=i, joint_angles=A[0, i].copy(), everted_lengths=E[0, i].copy(),
             nodes=ev.nodes[0, i].copy(), eps=eps, n_bar=nbar, l_cut=float(ev.l_cut[0, i]),
             reached=bool(ev.reached[0, i]), ik=float(ev.ik[0, i]), und=float(ev.und[0, i]),
-            constraints=G[N_G * i:N_G * (i + 1)].copy(),
+            constraints=G[n_g * i:n_g * (i + 1)].copy(),
             segment=np.stack([np.asarray(task.targets[i].position, float), ends[i]]),
         ))
     return Design(

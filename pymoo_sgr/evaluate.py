@@ -18,7 +18,14 @@ from ._numba_cache import ensure_consistent_cache, kernels_cached
 
 ensure_consistent_cache()
 
-from .constraints import N_G, config_constraints, penalty_terms  # noqa: E402
+from .bending import max_moment, newton_metres, wrinkling_moment  # noqa: E402
+from .constraints import (  # noqa: E402
+    G_WRINKLING,
+    N_G,
+    config_constraints,
+    n_constraints,
+    penalty_terms,
+)
 from .kinematics import forward_kinematics, sincos_deg_array  # noqa: E402
 from .material_loss import effective_lengths_row  # noqa: E402
 from .objectives import objective_row, undulation  # noqa: E402
@@ -29,10 +36,11 @@ from .phenotype import phenotype, round_scale  # noqa: E402
 class Evaluation:
     """Results for N individuals and |t| targets (1-based node and link numbers).
 
-    F (N, 5): IK, LtS, UND, LoS, LEN; G (N, 9·|t|): g1..g9 of each target in turn;
+    F (N, 5): IK, LtS, UND, LoS, LEN; G (N, 9·|t|): g1..g9 of each target in turn (with
+    the wrinkling check (N, 10·|t|): g1..g10);
     penalty (N,): the static penalty R·Σ terms; per configuration (N, |t|): ik (cm), eps,
     nbar, l_cut (cm of material), reached, und in [0, 1], theta_eps (N, |t|, 2) deg, g
-    (N, |t|, 9); nodes (N, |t|, n+1, 3) (or None) the phenotype's nodes q_1..q_{n+1} (cm),
+    (N, |t|, 9 or 10); nodes (N, |t|, n+1, 3) (or None) the phenotype's nodes q_1..q_{n+1} (cm),
     folded links collapsed onto the tip (with material lost in bends consecutive nodes are
     the links' effective lengths apart). ``phenotype`` (N, |t|, 8) holds the kernel's rows (ε,
     IK_i, θx_ε, θy_ε, n̄, l_n̄, shortfall, reached) that the properties read.
@@ -84,7 +92,9 @@ class Scene(NamedTuple):
     node–segment distances to k decimals as the original does (0: exact); full_sweep:
     check the whole steering sweep at joint ε; sweep_step: its step (deg);
     penalty_weight: R of the static penalty R·Σ terms; body_radius: r (cm) of the
-    material lost in bends (``material_loss``), 0 for none (the paper's model).
+    material lost in bends (``material_loss``), 0 for none (the paper's model);
+    wrinkling_moment: the wrinkling moment π p r³ / 2 as a weight's moment (g·cm, see
+    ``bending``), 0 for no wrinkling check (no g10); body_mass (g per cm), tip_mass (g).
     """
 
     targets: np.ndarray
@@ -100,14 +110,21 @@ class Scene(NamedTuple):
     sweep_step: float
     penalty_weight: float
     body_radius: float
+    wrinkling_moment: float = 0.0
+    body_mass: float = 0.0
+    tip_mass: float = 0.0
 
 
 def make_scene(targets: np.ndarray, ends: np.ndarray, cyls: np.ndarray,
                home_position: np.ndarray, home_rotation: np.ndarray, bounds: np.ndarray,
                lmin: float, zlim: np.ndarray, penalty_weight: float = 100.0,
                round_decimals: int | None = 3, full_sweep: bool = False,
-               sweep_step: float = 3.0, body_radius: float = 0.0) -> Scene:
-    """A :class:`Scene` with every array contiguous float64 (see its fields)."""
+               sweep_step: float = 3.0, body_radius: float = 0.0,
+               pressure: float | None = None, body_mass: float = 0.0,
+               tip_mass: float = 0.0) -> Scene:
+    """A :class:`Scene` with every array contiguous float64 (see its fields); a
+    ``pressure`` (kPa) turns on the wrinkling check g10 for a body of radius
+    ``body_radius`` (cm)."""
     def arr(a: np.ndarray) -> np.ndarray:
         return np.ascontiguousarray(a, dtype=np.float64)
 
@@ -116,7 +133,10 @@ def make_scene(targets: np.ndarray, ends: np.ndarray, cyls: np.ndarray,
                  arr(bounds), float(lmin), arr(zlim),
                  round_scale(round_decimals),
                  bool(full_sweep), float(sweep_step), float(penalty_weight),
-                 float(body_radius))
+                 float(body_radius),
+                 0.0 if pressure is None else
+                 float(wrinkling_moment(pressure, body_radius) / newton_metres(1.0)),
+                 float(body_mass), float(tip_mass))
 
 
 class Outputs(NamedTuple):
@@ -147,6 +167,7 @@ def _evaluate_range(lo, hi, x, src, fixed, scene, out):
     round_scale, full_sweep, sweep_step = scene.round_scale, scene.full_sweep, scene.sweep_step
     penalty_weight = scene.penalty_weight
     radius = scene.body_radius
+    wrinkling, body_mass, tip_mass = scene.wrinkling_moment, scene.body_mass, scene.tip_mass
     T = targets.shape[0]
     n = src.shape[1]
     P = np.empty((n + 1, 3))
@@ -162,11 +183,12 @@ def _evaluate_range(lo, hi, x, src, fixed, scene, out):
     t = np.empty(3)
     b = np.empty(3)
     ph = np.empty(8)
-    g = np.empty(N_G)
+    g = np.empty(N_G + 1)
     cand = np.empty(max(cyls.shape[0], 1), dtype=np.int64)
     F, pen, ph_out, und_out, g_out, q_out = (out.F, out.penalty, out.phenotype, out.und,
                                              out.g, out.nodes)
     store_nodes = out.store_nodes
+    n_g = g_out.shape[2]
     # the lengths forward kinematics builds with: E, refilled per configuration, with
     # material lost in bends, else the material lengths L themselves (bound once: an
     # array rebound inside the loops costs reference-count updates)
@@ -197,9 +219,12 @@ def _evaluate_range(lo, hi, x, src, fixed, scene, out):
             und_out[i, k] = undulation(Q, int(ph[0]))
             config_constraints(P, Q, W, ph, t, b, cyls, bounds, lmin, zlim, full_sweep,
                                sweep_step, cand, g)
+            if wrinkling > 0.0:  # g10: the worst bending moment over the wrinkling one
+                g[G_WRINKLING] = max(0.0, max_moment(Q, L, int(ph[4]), ph[5], body_mass,
+                                                     tip_mass) / wrinkling - 1.0)
             for m in range(8):
                 ph_out[i, k, m] = ph[m]
-            for m in range(N_G):
+            for m in range(n_g):
                 g_out[i, k, m] = g[m]
             if store_nodes:
                 for j in range(n + 1):
@@ -242,7 +267,8 @@ def evaluate_population(x: np.ndarray, src: np.ndarray, fixed: np.ndarray, scene
     N = x.shape[0]
     T, n = len(scene.targets), src.shape[1]
     out = Outputs(F=np.empty((N, 5)), penalty=np.empty(N), phenotype=np.empty((N, T, 8)),
-                  und=np.empty((N, T)), g=np.empty((N, T, N_G)),
+                  und=np.empty((N, T)),
+                  g=np.empty((N, T, n_constraints(scene.wrinkling_moment > 0.0))),
                   nodes=np.empty((N, T, n + 1, 3) if store_nodes else (1, 1, n + 1, 3)),
                   store_nodes=bool(store_nodes))
     fixed = np.ascontiguousarray(fixed, dtype=np.float64)

@@ -37,7 +37,7 @@ class Limit:
 
     @property
     def integral(self) -> bool:
-        return float(self.value).is_integer() and self.unit not in ("cm", "deg")
+        return float(self.value).is_integer() and self.unit not in ("cm", "deg", "kPa", "g")
 
 
 #: The limits, by name. Defaults are far above anything the paper's study needs (its tasks
@@ -51,6 +51,8 @@ LIMITS: dict[str, Limit] = {lim.name: lim for lim in (
                                          "expanded (drawing one takes about 0.05 s)"),
     Limit("coordinate", 1e6, "cm", "the magnitude of a coordinate (x, y, z)"),
     Limit("length", 1e6, "cm", "a length (link lengths, radius, height, spacing, ...)"),
+    Limit("pressure", 1e4, "kPa", "an inflation pressure (the task's pressure)"),
+    Limit("mass", 1e6, "g", "a mass (the task's tip_mass; body_mass in g per cm)"),
     Limit("pop_size", 100_000, "individuals", "the population size"),
     Limit("n_gen", 1_000_000, "generations", "the number of generations"),
     Limit("pop_genes", 2 * 10**7, "genes", "population size × genes of the task (the size of "

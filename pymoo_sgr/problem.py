@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 from pymoo.core.problem import Problem
 
-from .constraints import N_G
+from .constraints import n_constraints
 from .design import Design, decode_design
 from .errors import SGRError
 from .evaluate import Evaluation, Scene, evaluate_population, make_scene
@@ -77,7 +77,9 @@ class SGRProblem(Problem):
     TRAVEL (cm): the total retract + grow length of the design's visiting plan (the
     open path from home, exactly :meth:`Design.visiting_plan` ``.total``); the names are
     :attr:`objective_names`. Constraints G (≤ 0 feasible): g1..g9 of every
-    target, target-major: ``G[:, 9*i + k - 1]`` is g_k of target i.
+    target, target-major: ``G[:, 9*i + k - 1]`` is g_k of target i; a task with a
+    ``pressure`` adds g10 (the robot holds its own weight without wrinkling,
+    :func:`pymoo_sgr.statics`) to every target: ``G[:, 10*i + k - 1]``.
     Extra outputs: the static penalty ``sgr_penalty`` (N,) = R·Σ terms, always
     (the ranking reads it from each individual), and, only when asked for, the phenotype
     (:data:`PHENOTYPE_KEYS`): ``sgr_eps`` and ``sgr_n_bar`` (N, |t|) 1-based node/link
@@ -145,7 +147,8 @@ class SGRProblem(Problem):
             lmin=task.length_bounds[0], zlim=np.asarray(task.z_limits, dtype=float),
             penalty_weight=self.R, round_decimals=self.round_decimals,
             full_sweep=self.full_sweep_at_eps, sweep_step=self.sweep_step,
-            body_radius=task.body_radius)
+            body_radius=task.body_radius, pressure=task.pressure,
+            body_mass=task.body_mass, tip_mass=task.tip_mass)
 
         # ψ bounds, then the mask of ψ entries that are decision variables
         lo = np.empty((2 * T + 1, n))
@@ -170,7 +173,7 @@ class SGRProblem(Problem):
         super().__init__(
             n_var=int(self._in_x.sum()),
             n_obj=len(self.objective_names),
-            n_ieq_constr=N_G * T,
+            n_ieq_constr=n_constraints(task.checks_wrinkling) * T,
             xl=lo[self._in_x],
             xu=hi[self._in_x],
             vtype=float,

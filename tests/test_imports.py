@@ -114,11 +114,11 @@ def test_the_cycle_finder_finds_cycles():
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("errors", "limits", "validation", "readers", "options", "names", "versions", "_jit",
      "_malloc", "_numba_cache", "_atomic"),
-    ("kinematics", "material_loss", "objectives", "ordering"),
+    ("kinematics", "material_loss", "bending", "objectives", "ordering"),
     ("task",),
     ("geometry", "constraints", "phenotype", "evaluate", "plan"),
     ("survival",),
-    ("design", "problem", "robustness"),
+    ("design", "problem", "robustness", "weight"),
     ("operators", "output", "callbacks"),
     ("algorithms",),
     ("search",),

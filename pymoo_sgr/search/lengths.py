@@ -15,7 +15,6 @@ from typing import Any
 import numpy as np
 from pymoo.core.problem import Problem
 
-from pymoo_sgr.constraints import N_G
 from pymoo_sgr.objectives import OBJECTIVES
 from pymoo_sgr.search.sampler import ReachSampler
 from pymoo_sgr.survival.rank_partitioning import PENALTY_KEY
@@ -36,7 +35,7 @@ class LinkLengthProblem(Problem):
         full = sampler.split.problem
         lo, hi = full.task.length_bounds
         super().__init__(n_var=full.n_links, n_obj=len(OBJECTIVES),
-                         n_ieq_constr=N_G * full.n_targets, xl=lo, xu=hi, vtype=float,
+                         n_ieq_constr=full.n_ieq_constr, xl=lo, xu=hi, vtype=float,
                          **kwargs)
 
     @property

@@ -18,7 +18,7 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 from pymoo_sgr.algorithms.settings import Setting, known_settings
-from pymoo_sgr.constraints import N_G
+from pymoo_sgr.constraints import n_constraints
 from pymoo_sgr.errors import SGRError, TaskError
 from pymoo_sgr.names import ALGORITHM_NAMES, SLUG_RULE
 from pymoo_sgr.objectives import OBJECTIVES
@@ -268,7 +268,7 @@ def _design_sizes(task: Mapping[str, Any]) -> tuple[int, int]:
     t = task_from_dict(task)
     n, T = t.n_links, t.n_targets
     n_var = (2 * T + 1) * n - (2 * T if t.first_joint_fixed else 0)
-    return n_var, N_G * T
+    return n_var, n_constraints(t.checks_wrinkling) * T
 
 
 def _number_or_null(p: Problems, name: str, v: Any) -> None:

@@ -92,6 +92,40 @@ def body_radius(p: Problems, path: str, v: object) -> float | None:
     return float(v) + 0.0  # type: ignore[arg-type]
 
 
+def non_negative(p: Problems, path: str, v: object, unit: str, magnitude: str
+                 ) -> float | None:
+    """A finite number >= 0 in ``unit`` within limit ``magnitude``, -0.0 read as 0.0."""
+    what = f"a finite number >= 0 ({unit})"
+    if not is_real(v):
+        p.add(path, f"expected {what}, got {show(v)}")
+        return None
+    got = p.number(path, v, what=what, magnitude=magnitude)
+    if got is None:
+        return None
+    if got < 0:
+        p.add(path, f"expected {what}, got {show(v)}")
+        return None
+    return got + 0.0
+
+
+def pressure(p: Problems, path: str, v: object) -> float | None:
+    """The inflation pressure: None (no wrinkling check) or a number > 0 (kPa)."""
+    if v is None:
+        return None
+    what = "a number > 0 (kPa, gauge; leave the key out for no wrinkling check)"
+    if not is_real(v):
+        p.add(path, f"expected {what}, got {show(v)}")
+        return None
+    return p.number(path, v, positive=True, what=what, magnitude="pressure")
+
+
+def _pressure_needs_radius(p: Problems, f: dict[str, Any]) -> None:
+    """A pressure is a wrinkling check of the body's tube: it needs its radius."""
+    if f.get("pressure") is not None and f.get("body_radius") == 0.0:
+        p.add("pressure", "the wrinkling check needs the body's radius: give body_radius "
+                          "> 0 (cm) too")
+
+
 def _radius_fits(p: Problems, f: dict[str, Any]) -> None:
     """A body radius so large that the shortest link, bent to the joint limits, has no
     length left is reported on ``body_radius`` (material_loss.body_radius_problem)."""
@@ -112,7 +146,7 @@ def _radius_fits(p: Problems, f: dict[str, Any]) -> None:
 def scalar_fields(p: Problems, get: Callable[[str], Any], *,
                   integral_n_links: bool) -> dict[str, Any]:
     """name, description, n_links, length_bounds, first_joint_fixed, z_limits,
-    body_radius."""
+    body_radius, pressure, body_mass, tip_mass."""
     return {
         "name": p.string("name", get("name")),
         "description": p.string("description", get("description")),
@@ -122,6 +156,9 @@ def scalar_fields(p: Problems, get: Callable[[str], Any], *,
         "first_joint_fixed": p.boolean("first_joint_fixed", get("first_joint_fixed")),
         "z_limits": bounds(p, "z_limits", get("z_limits"), "z"),
         "body_radius": body_radius(p, "body_radius", get("body_radius")),
+        "pressure": pressure(p, "pressure", get("pressure")),
+        "body_mass": non_negative(p, "body_mass", get("body_mass"), "g per cm", "mass"),
+        "tip_mass": non_negative(p, "tip_mass", get("tip_mass"), "g", "mass"),
     }
 
 
@@ -137,6 +174,7 @@ def finish(p: Problems, f: dict[str, Any], targets: list[Target | None] | None,
     if targets is not None and not targets:
         p.add("targets", "at least one target is required")
     _radius_fits(p, f)
+    _pressure_needs_radius(p, f)
     scan = p.count("obstacles", len(obstacles), "cylinders",
                    "cylinders (walls and boxes expanded)")
     n = f.get("n_links")

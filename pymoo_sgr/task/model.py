@@ -94,6 +94,11 @@ class Task:
     collision. body_radius: the robot body's radius r in cm (≥ 0); r > 0 turns on the
     model of material lost in bends (``pymoo_sgr.material_loss``): a bent link then
     reaches less far than its material length. 0 (the default, the paper's model): none.
+    pressure: the body's inflation pressure p in kPa (gauge, > 0), or None (the default:
+    no wrinkling check). Given, every configuration must hold its own weight: the bending
+    moment at each node stays below the wrinkling moment π p r³ / 2 (constraint g10; it
+    needs body_radius r > 0). body_mass: g per cm of everted body (≥ 0); tip_mass: g at
+    the tip (the tip mount or gripper, ≥ 0); both 0 by default (``pymoo_sgr.statics``).
     """
 
     targets: tuple[Target, ...]
@@ -109,8 +114,17 @@ class Task:
     home_base: HomeBase = field(default_factory=HomeBase)
     z_limits: Pair = (-20.0, 150.0)
     body_radius: float = 0.0
+    pressure: float | None = None
+    body_mass: float = 0.0
+    tip_mass: float = 0.0
 
     @property
     def n_targets(self) -> int:
         """Number of targets |t| (one robot configuration per target)."""
         return len(self.targets)
+
+    @property
+    def checks_wrinkling(self) -> bool:
+        """True when the task gives a ``pressure``: each configuration then has the
+        constraint g10 (it must hold its own weight without wrinkling)."""
+        return self.pressure is not None

@@ -30,6 +30,7 @@ _TOP_REQUIRED = ("version", "targets")
 _TOP_OPTIONAL = (
     "name", "description", "n_links", "length_bounds", "angle_bounds", "first_joint_fixed",
     "first_joint_angle", "home_base", "z_limits", "obstacles", "body_radius",
+    "pressure", "body_mass", "tip_mass",
 )
 _CYLINDER_KEYS = ("x", "y", "z_base", "radius", "height")
 # compound obstacle entries: key -> (required keys, optional keys)
@@ -202,8 +203,9 @@ def _same(a: tuple[float, ...], b: tuple[float, ...]) -> bool:
 def task_to_dict(task: Task) -> dict[str, Any]:
     """The file schema's dict form of a (validated) task; obstacles as plain cylinders.
 
-    Every key is written, except ``body_radius`` when it is 0 (the default: a task without
-    material loss keeps the dict, and so the hash, it had before the key existed).
+    Every key is written, except ``body_radius``, ``body_mass`` and ``tip_mass`` when they
+    are 0 and ``pressure`` when it is None (the defaults: a task without material loss or
+    statics keeps the dict, and so the hash, it had before the keys existed).
     ``task_from_dict(task_to_dict(t)) == t`` exactly, floats included.
 
     Raises:
@@ -225,6 +227,9 @@ def task_to_dict(task: Task) -> dict[str, Any]:
                       "orientation": list(t.home_base.orientation)},
         "z_limits": list(t.z_limits),
         **({"body_radius": t.body_radius} if t.body_radius else {}),
+        **({"pressure": t.pressure} if t.pressure is not None else {}),
+        **({"body_mass": t.body_mass} if t.body_mass else {}),
+        **({"tip_mass": t.tip_mass} if t.tip_mass else {}),
         "targets": [],
         "obstacles": [{k: getattr(c, k) for k in _CYLINDER_KEYS} for c in t.obstacles],
     }
