@@ -20,7 +20,10 @@ rounded as the design's own evaluation rounds it (its ``round_decimals``), and w
 the configuration collides — a link touching an obstacle or a node outside the z-limits
 (g7), or a steering stub touching one (g8), checked exactly as the evaluation checks
 them. With σ_L = σ_θ = 0 every sample is the design itself: its own IK values and
-collisions.
+collisions. When the task gives a ``pressure``, each sample's configuration is also
+checked for its weight (:mod:`pymoo_sgr.bending`: its worst bending moment over the
+wrinkling moment, from the perturbed nodes and everted lengths): ``Tolerance.ratio`` and
+the share of built robots that hold, :attr:`Tolerance.p_holds`.
 
 Random numbers: the seed's ``numpy.random.SeedSequence`` spawns two streams, each read
 by ``numpy.random.default_rng``: the first draws the length errors (samples × n), the
@@ -36,7 +39,8 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from .constraints import N_G, config_constraints
+from .bending import max_moment
+from .constraints import G_COLLISIONS, G_STEERING, N_G, config_constraints
 from .design import Design
 from .errors import SGRError
 from .kinematics import forward_kinematics, sincos_deg_array
@@ -70,6 +74,10 @@ class Tolerance:
         samples, sigma_length, sigma_angle, tau, seed: the analysis' settings
             (``tau`` is the default of :meth:`p_within`).
         task_name: the design's task.
+        ratio: (samples, |t|) the worst bending moment of that sample's configuration over
+            the wrinkling moment (> 1: it wrinkles under its weight), when the task gives
+            a pressure; None otherwise.
+        pressure: the task's pressure (kPa), or None.
     """
 
     ik: np.ndarray
@@ -81,6 +89,8 @@ class Tolerance:
     tau: float
     seed: int
     task_name: str = "task"
+    ratio: np.ndarray | None = None
+    pressure: float | None = None
 
     @property
     def collision_free(self) -> np.ndarray:
@@ -91,6 +101,19 @@ class Tolerance:
     def p_collision_free(self) -> float:
         """The share of samples in which no configuration collides."""
         return float(np.mean(self.collision_free))
+
+    @property
+    def holds(self) -> np.ndarray | None:
+        """(samples,) True where every configuration of the sample holds its weight (None
+        without a pressure)."""
+        return None if self.ratio is None else np.all(self.ratio <= 1.0, axis=1)
+
+    @property
+    def p_holds(self) -> float | None:
+        """The share of built robots (samples) in which every configuration holds its
+        weight without wrinkling; None when the task gives no pressure."""
+        holds = self.holds
+        return None if holds is None else float(np.mean(holds))
 
     def p_within(self, tau: float | None = None) -> float:
         """The share of samples in which every target's IK is at most ``tau`` cm
@@ -123,6 +146,8 @@ class Tolerance:
         lines += [f"  P(every target within {self.tau:g} cm) = {self.p_within():.4f}",
                   f"  P(no collision)                = {self.p_collision_free:.4f}",
                   f"  P(both)                        = {both:.4f}"]
+        if self.p_holds is not None:
+            lines.append(f"  P(holds its weight at {self.pressure:g} kPa) = {self.p_holds:.4f}")
         return "\n".join(lines)
 
     __str__ = summary
@@ -149,8 +174,10 @@ def _integer(v: Any, name: str, minimum: int, maximum: str | None = None) -> int
 
 
 @njit(cache=True, nogil=True)
-def _sample_kernel(A, E, full, L, dL, dA, first, eps, nbar, scene, ik, hit):
-    """Samples first..first+len(dA)−1: ik and hit (samples, |t|) for the perturbed robots.
+def _sample_kernel(A, E, full, L, dL, dA, first, eps, nbar, scene, ik, hit, ratio):
+    """Samples first..first+len(dA)−1: ik, hit and ratio (samples, |t|) for the perturbed
+    robots (ratio: the worst bending moment over the wrinkling moment, written only when
+    the scene has a wrinkling check).
 
     A (|t|, n, 2), E (|t|, n): the design as built (material); full (|t|, n): link fully
     everted; L (n,) material lengths; dL (samples, n) and dA (block, |t|, n, 2) the
@@ -165,6 +192,7 @@ def _sample_kernel(A, E, full, L, dL, dA, first, eps, nbar, scene, ik, hit):
     bounds, zlim, lmin = scene.bounds, scene.zlim, scene.lmin
     round_scale, full_sweep, sweep_step = scene.round_scale, scene.full_sweep, scene.sweep_step
     radius = scene.body_radius
+    wrinkling, body_mass, tip_mass = scene.wrinkling_moment, scene.body_mass, scene.tip_mass
     ang = np.empty((2 * T, n))
     S = np.empty((2 * T, n))
     C = np.empty((2 * T, n))
@@ -219,7 +247,10 @@ def _sample_kernel(A, E, full, L, dL, dA, first, eps, nbar, scene, ik, hit):
             ph[7] = 1.0
             config_constraints(P, P, W, ph, t, b, cyls, bounds, lmin, zlim, full_sweep,
                                sweep_step, cand, g)
-            hit[s, k] = g[6] > 0.0 or g[7] > 0.0
+            hit[s, k] = g[G_COLLISIONS] > 0.0 or g[G_STEERING] > 0.0
+            if wrinkling > 0.0:  # the perturbed robot's weight on its perturbed nodes
+                ratio[s, k] = max_moment(P, Ek, nbar[k], Ek[nbar[k] - 1], body_mass,
+                                         tip_mass) / wrinkling
 
 
 def tolerance(design: Design, samples: int = DEFAULT_SAMPLES,
@@ -263,13 +294,15 @@ def tolerance(design: Design, samples: int = DEFAULT_SAMPLES,
     dL = sigma_length * rng_length.standard_normal((samples, n))
     ik = np.empty((samples, T))
     hit = np.empty((samples, T), dtype=np.bool_)
+    ratio = np.empty((samples, T) if task.checks_wrinkling else (1, 1))
     scene = options.scene
     for first in range(0, samples, _BLOCK):
         size = min(_BLOCK, samples - first)
         dA = sigma_angle * rng_angle.standard_normal((size, T, n, 2))
         if task.first_joint_fixed:
             dA[:, :, 0, :] = 0.0  # the mount at the home base does not steer
-        _sample_kernel(A, E, full, L, dL, dA, first, eps, nbar, scene, ik, hit)
+        _sample_kernel(A, E, full, L, dL, dA, first, eps, nbar, scene, ik, hit, ratio)
     return Tolerance(ik=ik, collides=hit, nominal_ik=np.array([c.ik for c in configs]),
                      samples=samples, sigma_length=sigma_length, sigma_angle=sigma_angle,
-                     tau=tau, seed=seed, task_name=task.name)
+                     tau=tau, seed=seed, task_name=task.name,
+                     ratio=ratio if task.checks_wrinkling else None, pressure=task.pressure)

@@ -11,10 +11,21 @@ from typing import Any
 
 from pymoo_sgr._atomic import write_text_atomic
 from pymoo_sgr.design import Design
+from pymoo_sgr.weight import has_statics
 
 #: The build sheet's columns.
 BUILD_SHEET_COLUMNS = ("target", "joint", "distance_from_base_cm", "theta_x_deg",
                        "theta_y_deg", "everted_cm")
+#: The columns added when the task gives a pressure or masses: the bending moment at the
+#: joint from the weight beyond it (N·m) and the pressure the configuration needs (kPa,
+#: the same on every row of a target).
+STATICS_COLUMNS = ("moment_nm", "pressure_needed_kpa")
+
+
+def build_sheet_columns(design: Design) -> tuple[str, ...]:
+    """The columns of this design's build sheet (with :data:`STATICS_COLUMNS` when its task
+    gives a pressure, a body_mass or a tip_mass)."""
+    return BUILD_SHEET_COLUMNS + (STATICS_COLUMNS if has_statics(design.task) else ())
 
 #: How to read the angles (the build sheet's header comment; the docs' concepts page
 #: draws it).
@@ -31,10 +42,13 @@ ANGLE_CONVENTION = (
 
 
 def build_sheet_rows(design: Design) -> list[dict[str, Any]]:
-    """One row per target and joint 1..(links to manufacture), in :data:`BUILD_SHEET_COLUMNS`
-    order: the joint's distance from the home base along the robot (cm), its angles as
-    built for that target (deg) and how much of the link after it is everted (cm)."""
+    """One row per target and joint 1..(links to manufacture), in
+    :func:`build_sheet_columns` order: the joint's distance from the home base along the
+    robot (cm), its angles as built for that target (deg) and how much of the link after
+    it is everted (cm); with statics, the moment at the joint (N·m) and the pressure the
+    target's configuration needs (kPa)."""
     dist = design.joint_distances
+    st = design.statics() if has_statics(design.task) else None
     rows = []
     for c in design.configurations:
         for j in range(design.n_used_links):
@@ -42,6 +56,10 @@ def build_sheet_rows(design: Design) -> list[dict[str, Any]]:
             rows.append(dict(zip(BUILD_SHEET_COLUMNS, (
                 c.target + 1, j + 1, round(float(dist[j]), 4), round(float(ax), 4),
                 round(float(ay), 4), round(float(c.everted_lengths[j]), 4)), strict=True)))
+            if st is not None:
+                rows[-1].update(zip(STATICS_COLUMNS, (
+                    round(float(st.moment[c.target, j]), 6),
+                    round(float(st.pressure_needed[c.target]), 4)), strict=True))
     return rows
 
 
@@ -50,6 +68,8 @@ def build_sheet_header(design: Design) -> list[str]:
     lines = [f"build sheet for {design.task.name}: "
              + ("feasible" if design.feasible else "INFEASIBLE - do not build it as is")]
     lines += [f"  {v}" for v in design.violations]
+    if has_statics(design.task):
+        lines.append(f"statics: {design.statics().text()}")
     lines += textwrap.wrap(ANGLE_CONVENTION, 86)
     return lines
 
@@ -64,7 +84,8 @@ def write_build_sheet(design: Design, path: str | os.PathLike[str]) -> Path:
     buf = io.StringIO()
     for line in build_sheet_header(design):
         buf.write(f"# {line}\n")
-    writer = csv.DictWriter(buf, fieldnames=list(BUILD_SHEET_COLUMNS), lineterminator="\n")
+    writer = csv.DictWriter(buf, fieldnames=list(build_sheet_columns(design)),
+                            lineterminator="\n")
     writer.writeheader()
     writer.writerows(build_sheet_rows(design))
     return write_text_atomic(path, buf.getvalue())

@@ -22,6 +22,12 @@ With material lost in bends (the task's ``body_radius`` > 0) the file also holds
 configuration its ``"effective_lengths"`` (how far each link reaches as bent); every other
 length stays material. Without it neither key is written.
 
+A task with a ``pressure`` has g10_wrinkling among each configuration's constraints (and
+10 per target in G). A task with a pressure, a body_mass or a tip_mass adds ``"statics"``
+(:meth:`pymoo_sgr.Statics.to_dict`: the moments per node in N·m, the wrinkling moment,
+whether each configuration holds and the pressure it needs in kPa); like the visiting
+plan it is written for the builder and not read back.
+
 ``objectives`` holds the problem's objectives: the paper's five, and TRAVEL (cm) when
 ``problem`` has ``"travel": true``.
 
@@ -42,11 +48,13 @@ from typing import Any
 import numpy as np
 
 from pymoo_sgr._atomic import write_text_atomic
-from pymoo_sgr.design import CONSTRAINTS, Configuration, Design
+from pymoo_sgr.constraints import CONSTRAINT_NAMES, n_constraints
+from pymoo_sgr.design import Configuration, Design
 from pymoo_sgr.errors import SGRError, TaskError
 from pymoo_sgr.export._json import jsonable
 from pymoo_sgr.readers import InputError, parse_json, read_text
 from pymoo_sgr.validation import Problems, escape, join, show
+from pymoo_sgr.weight import has_statics
 
 #: The design-file schema version this package reads and writes.
 DESIGN_SCHEMA_VERSION = 1
@@ -62,6 +70,7 @@ def design_to_dict(design: Design) -> dict[str, Any]:
     from pymoo_sgr.task.schema import task_to_dict
 
     configs = []
+    names = _constraint_names(design.task)
     radius = design.task.body_radius
     reach = design.effective_lengths if radius else None
     for c in design.configurations:
@@ -70,7 +79,7 @@ def design_to_dict(design: Design) -> dict[str, Any]:
             "reached": c.reached, "ik": c.ik, "und": c.und, "feasible": c.feasible,
             "joint_angles": c.joint_angles, "everted_lengths": c.everted_lengths,
             "nodes": c.nodes, "segment": c.segment,
-            "constraints": dict(zip(CONSTRAINTS, c.constraints, strict=True)),
+            "constraints": dict(zip(names, c.constraints, strict=True)),
             **({"effective_lengths": reach[c.target]} if reach is not None else {}),
         })
     # material lost in bends: lengths are material, the note says with which radius
@@ -85,7 +94,13 @@ def design_to_dict(design: Design) -> dict[str, Any]:
         "link_lengths": design.link_lengths, "used_link_lengths": design.used_link_lengths,
         "configurations": configs,
         "visiting_plan": design.visiting_plan().to_dict(),
+        **({"statics": design.statics().to_dict()} if has_statics(design.task) else {}),
     })
+
+
+def _constraint_names(task: Any) -> tuple[str, ...]:
+    """g1..g9, and g10 when the task gives a pressure (the names of G's columns)."""
+    return CONSTRAINT_NAMES[:n_constraints(task.checks_wrinkling)]
 
 
 class _Reader(Problems):
@@ -158,7 +173,8 @@ def design_from_dict(data: Mapping[str, Any], *, verify: bool = False,
     meta = r.mapping("meta", {} if meta is None else meta)  # [] or "" is no mapping
     x = r.array(data, "x", "", (None,))
     psi = r.array(data, "psi", "", (2 * T + 1, n))
-    G = r.array(data, "G", "", (len(CONSTRAINTS) * T,))
+    names = _constraint_names(task)
+    G = r.array(data, "G", "", (len(names) * T,))
     raw_configs = r.get(data, "configurations", "")
     if not isinstance(raw_configs, list) or len(raw_configs) != T:
         r.add("configurations", f"expected a list of {T} configurations (one per target), "
@@ -176,7 +192,7 @@ def design_from_dict(data: Mapping[str, Any], *, verify: bool = False,
             n_bar=r.int_(c, "n_bar", p), l_cut=r.real(c, "l_cut", p),
             reached=r.flag(c, "reached", p), ik=r.real(c, "ik", p),
             und=r.real(c, "und", p),
-            constraints=np.array([r.real(cons, k, f"{p}.constraints") for k in CONSTRAINTS]),
+            constraints=np.array([r.real(cons, k, f"{p}.constraints") for k in names]),
             segment=r.array(c, "segment", p, (2, 3)),
         ))
     sgr_problem = _check_consistent(task, dict(problem), x, psi, configs, r)  # type: ignore

@@ -8,19 +8,23 @@ from collections.abc import Sequence
 from matplotlib.figure import Figure
 
 from ..design import Design
+from ..weight import has_statics
 from .scene import PlotError, scene_figure
+from .statics import draw_moment_ratios
 
 
 def design_caption(design: Design) -> str:
     """Two lines: the task and feasibility (and the body radius when material lost in
-    bends is modelled), then the objectives (cm, %)."""
+    bends is modelled), then the objectives (cm, %); a third, when the task gives a
+    pressure or masses, with the statics (``Statics.text``)."""
     o = design.objectives
     state = "feasible" if design.feasible else f"INFEASIBLE (penalty {design.penalty:g})"
     if design.task.body_radius:
         state += f", material lost in bends (body radius {design.task.body_radius:g} cm)"
     return (f"{design.task.name}: {state}\n"
             f"IK {o['IK']:.3f} cm | LtS {o['LtS']:.0f} | UND {o['UND']:.0f} % | "
-            f"LoS {o['LoS']:.0f} | LEN {o['LEN']:.2f} cm")
+            f"LoS {o['LoS']:.0f} | LEN {o['LEN']:.2f} cm"
+            + (f"\n{design.statics().text()}" if has_statics(design.task) else ""))
 
 
 def plot_design(design: Design, *, views: Sequence[str] | str = ("iso", "top", "front"),
@@ -38,7 +42,10 @@ def plot_design(design: Design, *, views: Sequence[str] | str = ("iso", "top", "
     registered with pyplot unless ``fig`` is a pyplot figure): save it with
     ``fig.savefig("design.png")`` (or .svg, .pdf). With ``visit_order`` the targets are
     numbered in the order of the design's visiting plan (``design.visiting_plan()``),
-    which the caption spells out with its total retract + grow length.
+    which the caption spells out with its total retract + grow length. When the task
+    gives a ``pressure``, each everted link is also banded in the colour of its root
+    node's bending moment over the wrinkling moment (:func:`pymoo_sgr.statics`), with a
+    colour bar, and the caption says whether the design holds its weight.
     """
     if not isinstance(design, Design):
         raise PlotError(f"design: expected a pymoo_sgr Design, got {type(design).__name__}")
@@ -51,9 +58,12 @@ def plot_design(design: Design, *, views: Sequence[str] | str = ("iso", "top", "
         order = plan.order
         caption += ("\nvisiting order " + " → ".join(f"T{i + 1}" for i in order)
                     + f" ({plan.total:.2f} cm of retract + grow)")
-    return scene_figure(design.task, design.configurations, views=views,
-                        title=f"{title}\n{caption}" if title else caption,
-                        figsize=figsize, fig=fig, order=order, joint_numbers=joint_numbers)
+    fig = scene_figure(design.task, design.configurations, views=views,
+                       title=f"{title}\n{caption}" if title else caption,
+                       figsize=figsize, fig=fig, order=order, joint_numbers=joint_numbers)
+    if design.task.checks_wrinkling:
+        draw_moment_ratios(fig, design, design.statics())
+    return fig
 
 
 def design_png(design: Design, dpi: int = 80) -> bytes:

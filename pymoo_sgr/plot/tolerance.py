@@ -50,5 +50,8 @@ def plot_tolerance(result: Tolerance, *, figsize: tuple[float, float] = (11.0, 4
     cum.legend(fontsize="small", loc="lower right")
     fig.suptitle(f"{result.task_name}: {result.samples} samples, σ_L = "
                  f"{result.sigma_length:g} cm, σ_θ = {result.sigma_angle:g} deg; "
-                 f"P(no collision) = {result.p_collision_free:.3f}")
+                 f"P(no collision) = {result.p_collision_free:.3f}"
+                 + ("" if result.p_holds is None else
+                    f"; P(holds its weight at {result.pressure:g} kPa) = "
+                    f"{result.p_holds:.3f}"))
     return fig

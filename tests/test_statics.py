@@ -1,0 +1,265 @@
+"""Statics: the weight of the body and the tip against the wrinkling moment.
+
+A straight horizontal robot against the closed form, a property test against a plain
+implementation (with and without material lost in bends), the task keys and their bad
+inputs, G's shape, and the outputs a builder reads."""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from pymoo_sgr import SGRProblem, Target, Task, TaskError, paper_task, statics, validate_task
+from pymoo_sgr.bending import GRAVITY, max_moment, wrinkling_moment
+from pymoo_sgr.constraints import CONSTRAINT_NAMES, G_WRINKLING, N_G
+from pymoo_sgr.material_loss import built_nodes, largest_body_radius
+from pymoo_sgr.task import task_from_dict, task_to_dict
+from test_properties import tasks
+
+# --- a straight horizontal robot: the closed form ------------------------------------------
+
+L_TOTAL = 100.0  # cm from the home base to the target, along +x
+
+
+def _horizontal(body_mass: float, tip_mass: float, pressure: float | None = 10.0,
+                radius: float = 2.0) -> tuple[SGRProblem, np.ndarray]:
+    """Three 40 cm links grow straight along +x from the home base (turned by ry = 90°);
+    the target at (100, 0, 0) is approached along +x, so link 3 is everted 20 cm."""
+    task = validate_task(Task(
+        targets=(Target(position=(L_TOTAL, 0.0, 0.0), orientation=(0.0, 90.0),
+                        segment_end=(60.0, 0.0, 0.0)),),
+        n_links=3, length_bounds=(10.0, 50.0), body_radius=radius, pressure=pressure,
+        body_mass=body_mass, tip_mass=tip_mass,
+        home_base=dataclasses.replace(Task(targets=()).home_base, orientation=(0.0, 90.0))))
+    p = SGRProblem(task)
+    return p, np.array([0.0, 0.0, 0.0, 0.0, 40.0, 40.0, 40.0])  # θx_2,3, θy_2,3, l_1..3
+
+
+@pytest.mark.parametrize("mu, mt", [(0.3, 20.0), (0.0, 50.0), (1.0, 0.0)])
+def test_straight_horizontal_robot_matches_the_closed_form(mu, mt):
+    p, x = _horizontal(mu, mt)
+    d = p.decode(x)
+    c = d.configurations[0]
+    assert c.eps == 3 and c.n_bar == 3 and c.l_cut == pytest.approx(20.0)
+    np.testing.assert_allclose(c.nodes[:, 0], [0, 40, 80, 100], atol=1e-9)
+    s = statics(d)
+    # M_k = g·(m_t·(L − x_k) + μ·(L − x_k)²/2): masses in kg, levers in m
+    lever = (L_TOTAL - np.array([0.0, 40.0, 80.0])) / 100.0
+    expected = GRAVITY * (mt / 1e3 * lever + mu * 100.0 / 1e3 * lever ** 2 / 2.0)
+    np.testing.assert_allclose(s.moment[0], expected, rtol=1e-9)
+    base = GRAVITY * (mt / 1e3 * 1.0 + mu * 100 / 1e3 * 1.0 ** 2 / 2)  # L = 1 m
+    assert s.moment[0, 0] == pytest.approx(base, rel=1e-9)
+    # the wrinkling moment π p r³ / 2 (p in Pa, r in m), the ratio and the pressure needed
+    limit = math.pi * 10e3 * 0.02 ** 3 / 2.0
+    assert s.limit == pytest.approx(limit, rel=1e-12)
+    assert s.ratio[0] == pytest.approx(base / limit, rel=1e-9)
+    assert s.pressure_needed[0] == pytest.approx(2 * base / (math.pi * 0.02 ** 3) / 1e3,
+                                                 rel=1e-9)
+    assert s.worst_node[0] == 1
+    # the kernel's g10: the worst ratio − 1, violated (0.3 g/cm + 20 g at 1 m need 30 kPa)
+    g10 = c.constraints[G_WRINKLING]
+    assert g10 == pytest.approx(max(0.0, base / limit - 1.0), rel=1e-9)
+    assert bool(s.holds[0]) == (g10 <= 0) == (s.pressure_needed[0] <= 10.0)
+    assert ("g10_wrinkling" in c.violated) == (g10 > 0)
+
+
+def test_enough_pressure_holds_and_the_summary_says_so():
+    p, x = _horizontal(0.3, 20.0, pressure=40.0)  # needs 2·0.343/(π·8e-6) Pa ≈ 27.3 kPa
+    d = p.decode(x)
+    s = statics(d)
+    assert d.feasible and s.holds_all and s.ratio[0] == pytest.approx(27.3 / 40, abs=2e-3)
+    assert ("statics: holds its weight at 40 kPa: worst node 1 of target 1 at 68 % of the "
+            "wrinkling moment; needs ≥ 27.3 kPa") in d.summary()
+    p, x = _horizontal(0.3, 20.0, pressure=20.0)
+    d = p.decode(x)
+    assert not d.feasible and d.violations == (
+        "target 1: g10 wrinkles under its own weight",)
+    assert "statics: WRINKLES at 20 kPa: worst node 1 of target 1 at 137 %" in d.summary()
+    # g10 enters the static penalty as g6..g9 do: R·(ratio − 1)
+    assert d.penalty == pytest.approx(100 * (27.3134 / 20 - 1), rel=1e-4)
+
+
+def test_masses_without_pressure_report_the_pressure_needed_and_change_nothing():
+    p, x = _horizontal(0.3, 20.0, pressure=None)
+    d = p.decode(x)
+    assert p.n_ieq_constr == N_G and d.G.shape == (N_G,)
+    s = statics(d)
+    assert s.limit is None and s.ratio is None and s.holds is None
+    assert s.pressure_needed[0] == pytest.approx(27.3134, rel=1e-4)
+    assert "statics: largest bending moment 0.343 N·m (node 1 of target 1); needs ≥ 27.3 kPa" \
+        in d.summary()
+
+
+# --- against a plain implementation ------------------------------------------------------
+
+def _plain_moments(nodes: np.ndarray, everted: np.ndarray, n_bar: int, mu: float,
+                   mt: float) -> np.ndarray:
+    """M_k (N·m), k = 1..n, written out as the model reads, with loops."""
+    n = len(everted)
+    out = np.zeros(n)
+    tip = nodes[n_bar]
+    for k in range(n_bar):
+        qk = nodes[k]
+        sx = sy = 0.0
+        for j in range(k, n_bar):
+            m = mu * everted[j] / 1e3                      # kg
+            mid = (nodes[j] + nodes[j + 1]) / 2.0
+            sx += m * (mid[0] - qk[0]) / 100.0               # kg·m
+            sy += m * (mid[1] - qk[1]) / 100.0
+        sx += mt / 1e3 * (tip[0] - qk[0]) / 100.0
+        sy += mt / 1e3 * (tip[1] - qk[1]) / 100.0
+        out[k] = GRAVITY * math.hypot(sx, sy)
+    return out
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+                                                                  HealthCheck.filter_too_much])
+@given(task=tasks(), loss=st.booleans(), f=st.floats(0.05, 0.9), mu=st.floats(0.0, 2.0),
+       mt=st.floats(0.0, 200.0), seed=st.integers(0, 2**32 - 1))
+def test_statics_match_a_plain_implementation(task, loss, f, mu, mt, seed):
+    lmin = task.length_bounds[0]
+    wx, wy = max(map(abs, task.angle_bounds_x)), max(map(abs, task.angle_bounds_y))
+    radius = f * largest_body_radius(lmin, wx, wy) if loss else 0.0
+    # a tiny pressure makes every loaded configuration violate g10 by ratio − 1, so the
+    # kernel's worst ratio can be read back from G
+    task = validate_task(dataclasses.replace(task, body_radius=radius, body_mass=mu,
+                                             tip_mass=mt,
+                                             pressure=1e-6 if loss else None))
+    p = SGRProblem(task)
+    X = np.random.default_rng(seed).uniform(p.xl, p.xu, (3, p.n_var))
+    ev = p.evaluation(X)
+    assert ev.G.shape == (3, (N_G + loss) * task.n_targets)
+    for i in range(len(X)):
+        d = p.decode(X[i])
+        s = statics(d)
+        for c in d.configurations:
+            # the nodes as built: rebuilt from the angles and the material they match
+            np.testing.assert_allclose(
+                built_nodes(c.joint_angles, c.everted_lengths, radius,
+                            task.home_base.position, task.home_base.orientation),
+                c.nodes, atol=1e-9)
+            plain = _plain_moments(c.nodes, c.everted_lengths, c.n_bar, mu, mt)
+            np.testing.assert_allclose(s.moment[c.target], plain, rtol=1e-9, atol=1e-12)
+            worst = plain.max()
+            # the kernel's form (g·cm, converted)
+            got = max_moment(np.ascontiguousarray(c.nodes), d.link_lengths, c.n_bar,
+                             c.l_cut, mu, mt) * GRAVITY * 1e-5
+            assert got == pytest.approx(worst, rel=1e-9, abs=1e-12)
+            if loss:
+                limit = wrinkling_moment(1e-6, radius)
+                ratio = worst / limit
+                assert s.ratio[c.target] == pytest.approx(ratio, rel=1e-9, abs=1e-9)
+                assert ev.g[i, c.target, G_WRINKLING] == pytest.approx(
+                    max(0.0, ratio - 1.0), rel=1e-9, abs=1e-9)
+                assert s.pressure_needed[c.target] == pytest.approx(
+                    2 * worst / (math.pi * (radius / 100) ** 3) / 1e3, rel=1e-9, abs=1e-12)
+
+
+# --- the task keys ------------------------------------------------------------------------
+
+def _file(**extra) -> dict:
+    return {**task_to_dict(paper_task(1)), **extra}
+
+
+def test_keys_round_trip_and_are_left_out_when_absent():
+    d = _file(body_radius=2.5, pressure=8, body_mass=0.1, tip_mass=5)
+    t = task_from_dict(d)
+    assert (t.pressure, t.body_mass, t.tip_mass) == (8.0, 0.1, 5.0)
+    assert task_from_dict(task_to_dict(t)) == t
+    assert {"pressure", "body_mass", "tip_mass"}.isdisjoint(task_to_dict(paper_task(1)))
+    # without a pressure: G keeps its shape (the paper's g1..g9 per target)
+    assert SGRProblem(dataclasses.replace(t, pressure=None)).n_ieq_constr == N_G * 2
+    assert SGRProblem(t).n_ieq_constr == len(CONSTRAINT_NAMES) * 2
+
+
+@pytest.mark.parametrize("extra, message", [
+    ({"pressure": 8}, "pressure: the wrinkling check needs the body's radius: give "
+                      "body_radius > 0 (cm) too"),
+    ({"pressure": 0, "body_radius": 2}, "pressure: expected a number > 0 (kPa"),
+    ({"pressure": -3, "body_radius": 2}, "pressure: expected a number > 0 (kPa"),
+    ({"pressure": "10", "body_radius": 2}, "pressure: expected a number > 0 (kPa"),
+    ({"pressure": True, "body_radius": 2}, "pressure: expected a number > 0 (kPa"),
+    ({"pressure": math.inf, "body_radius": 2}, "pressure: expected a number > 0 (kPa"),
+    ({"pressure": 1e9, "body_radius": 2}, "pressure: 1000000000.0 is larger in magnitude "
+                                          "than 10000 kPa"),
+    ({"body_mass": -0.1}, "body_mass: expected a finite number >= 0 (g per cm), got -0.1"),
+    ({"body_mass": math.nan}, "body_mass: expected a finite number >= 0 (g per cm)"),
+    ({"tip_mass": "heavy"}, "tip_mass: expected a finite number >= 0 (g), got 'heavy'"),
+    ({"tip_mass": False}, "tip_mass: expected a finite number >= 0 (g), got False"),
+    ({"tip_mas": 5}, "tip_mas: unknown key (did you mean 'tip_mass'?)"),
+])
+def test_bad_values_name_the_key(extra, message):
+    with pytest.raises(TaskError) as exc:
+        task_from_dict(_file(**extra))
+    assert any(message in prob for prob in exc.value.problems), exc.value.problems
+
+
+def test_task_objects_are_checked_the_same_way():
+    with pytest.raises(TaskError, match="pressure: the wrinkling check needs"):
+        validate_task(dataclasses.replace(paper_task(1), pressure=5.0))
+    with pytest.raises(TaskError, match="tip_mass: expected a finite number >= 0"):
+        validate_task(dataclasses.replace(paper_task(1), tip_mass=-1.0))
+
+
+# --- what a builder reads -------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def loaded_design():
+    p, x = _horizontal(0.3, 20.0, pressure=40.0)
+    return p.decode(x)
+
+
+def test_build_sheet_and_design_file_show_the_pressure_needed(loaded_design, tmp_path):
+    from pymoo_sgr import load_design, save_design, write_build_sheet
+
+    sheet = write_build_sheet(loaded_design, tmp_path / "build_sheet.csv")
+    text = sheet.read_text()
+    assert "# statics: holds its weight at 40 kPa" in text
+    rows = list(csv.DictReader(line for line in text.splitlines() if not line.startswith("#")))
+    assert {r["pressure_needed_kpa"] for r in rows} == {"27.3136"}
+    assert float(rows[0]["moment_nm"]) == pytest.approx(0.343233, rel=1e-5)
+    path = save_design(loaded_design, tmp_path / "design.json")
+    data = json.loads(path.read_text())
+    st_ = data["statics"]
+    assert st_["pressure_kpa"] == 40.0 and st_["holds"] is True
+    assert st_["configurations"][0]["pressure_needed_kpa"] == pytest.approx(27.3134, rel=1e-5)
+    assert data["configurations"][0]["constraints"]["g10_wrinkling"] == 0.0
+    back = load_design(path, verify=True)
+    assert back.G.shape == (10,) and statics(back).holds_all
+
+
+def test_plot_colours_links_by_moment_ratio(loaded_design):
+    from pymoo_sgr.plot import plot_design
+
+    fig = plot_design(loaded_design, views="top")
+    bands = [a for ax in fig.axes for a in ax.lines if (a.get_gid() or "").startswith("moment-")]
+    assert [b.get_gid() for b in bands] == ["moment-0-1", "moment-0-2", "moment-0-3"]
+    ratios = statics(loaded_design).node_ratio[0]
+    assert ratios[0] > ratios[1] > ratios[2]  # the base carries most
+    assert bands[0].get_color() != bands[2].get_color()
+    assert "holds its weight at 40 kPa" in fig._suptitle.get_text()
+
+
+def test_tolerance_reports_the_share_that_holds(loaded_design):
+    from pymoo_sgr import tolerance
+
+    exact = tolerance(loaded_design, samples=4, sigma_length=0.0, sigma_angle=0.0)
+    np.testing.assert_allclose(exact.ratio, statics(loaded_design).ratio[None].repeat(4, 0),
+                               rtol=1e-9)
+    assert exact.p_holds == 1.0
+    # built with 5 mm / 2° errors, some robots bend more; near the limit some wrinkle
+    p, x = _horizontal(0.3, 20.0, pressure=27.5)
+    t = tolerance(p.decode(x), samples=400, sigma_length=0.5, sigma_angle=2.0)
+    assert 0.0 < t.p_holds < 1.0
+    assert f"P(holds its weight at 27.5 kPa) = {t.p_holds:.4f}" in t.summary()
+    # without a pressure there is nothing to report
+    p, x = _horizontal(0.3, 20.0, pressure=None)
+    t = tolerance(p.decode(x), samples=4)
+    assert t.ratio is None and t.p_holds is None and "holds" not in t.summary()
