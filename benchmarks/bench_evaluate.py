@@ -3,8 +3,11 @@
 Prints the median wall time of ``problem.evaluate`` on populations of random genotypes,
 on one core (numba kernels; first-call compilation excluded). Issue target: Task 3,
 N = 500 ≤ 15 ms. Last, the same evaluation with material lost in bends (body radius
-r = 2 cm) against r = 0, timed alternately, CPU and wall time (target: ratio ≤ 1.3).
-Run: ``python benchmarks/bench_evaluate.py [--repeat 21] [--material-loss-only]``.
+r = 2 cm) against r = 0, timed alternately, CPU and wall time (target: ratio ≤ 1.3); and
+the same with the wrinkling check g10 on (pressure 10 kPa, body mass 0.1 g/cm, tip 5 g,
+r = 2 cm) against off (r = 2 cm alone), timed alternately (target: ratio ≤ 1.3).
+Run: ``python benchmarks/bench_evaluate.py [--repeat 21] [--material-loss-only]
+[--statics-only]``.
 """
 
 from __future__ import annotations
@@ -113,8 +116,14 @@ def material_loss_ms(task: Task, n: int, rounds: int, radius: float = 2.0,
     {"cpu": (r=0, r>0), "wall": (r=0, r>0)}: the calling thread's CPU time (what the
     kernel costs, little disturbed by other processes on a loaded machine) and the wall
     time."""
-    plain = SGRProblem(task)
-    lossy = SGRProblem(dataclasses.replace(task, body_radius=radius))
+    return alternate_ms(task, dataclasses.replace(task, body_radius=radius), n, rounds, seed)
+
+
+def alternate_ms(task_a: Task, task_b: Task, n: int, rounds: int,
+                 seed: int = 0) -> dict[str, tuple[float, float]]:
+    """Median ms of one evaluate() of ``task_a``'s and ``task_b``'s problems (same n_var)
+    on the same N random genotypes, timed alternately (see :func:`material_loss_ms`)."""
+    plain, lossy = SGRProblem(task_a), SGRProblem(task_b)
     X = np.random.default_rng(seed).uniform(plain.xl, plain.xu, (n, plain.n_var))
     for p in (plain, lossy):
         p.evaluate(X[:2])  # compile / load the cached kernels
@@ -145,6 +154,24 @@ def material_loss_table(repeat: int) -> None:
     print("load average after: " + ", ".join(f"{v:.2f}" for v in os.getloadavg()))
 
 
+def statics_table(repeat: int) -> None:
+    """g10 off (r = 2 cm) against on (10 kPa, 0.1 g/cm, 5 g) on the paper tasks, N = 500."""
+    print(f"\nwrinkling check g10: median ms of one evaluate(), N = 500, r = 2 cm without "
+          f"and with pressure 10 kPa, body 0.1 g/cm, tip 5 g, timed alternately "
+          f"({3 * repeat} rounds); load average before: "
+          + ", ".join(f"{v:.2f}" for v in os.getloadavg()))
+    print(f"{'task':>6} {'cpu off':>8} {'cpu on':>8} {'ratio':>6} {'wall off':>9} "
+          f"{'wall on':>9} {'ratio':>6}")
+    for k in (1, 2, 3):
+        off = dataclasses.replace(paper_task(k), body_radius=2.0)
+        on = dataclasses.replace(off, pressure=10.0, body_mass=0.1, tip_mass=5.0)
+        m = alternate_ms(off, on, 500, 3 * repeat)
+        (c0, c1), (w0, w1) = m["cpu"], m["wall"]
+        print(f"{k:>6} {c0:>8.2f} {c1:>8.2f} {c1 / c0:>6.3f} {w0:>9.2f} {w1:>9.2f} "
+              f"{w1 / w0:>6.3f}")
+    print("load average after: " + ", ".join(f"{v:.2f}" for v in os.getloadavg()))
+
+
 def scaled_task(base: Task, n_targets: int, n_links: int, n_obstacles: int) -> Task:
     """Task 3 with |t|, n and |o| changed (targets and obstacles repeated / cut)."""
     targets = (base.targets * 4)[:n_targets]
@@ -161,9 +188,14 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=21)
     ap.add_argument("--material-loss-only", action="store_true",
                     help="only the r = 0 / r = 2 cm comparison")
+    ap.add_argument("--statics-only", action="store_true",
+                    help="only the wrinkling check off / on comparison")
     args = ap.parse_args()
     if args.material_loss_only:
         material_loss_table(args.repeat)
+        return
+    if args.statics_only:
+        statics_table(args.repeat)
         return
     print("paper tasks: median time of one evaluate() of N random genotypes (ms)")
     print(f"{'task':>6} {'|t|':>4} {'|o|':>4} {'n_var':>6} {'N=100':>8} {'N=500':>8}"
@@ -193,6 +225,7 @@ def main() -> None:
         linear = (N / 500) * (T / 4) * (n / 20) * (o / 16)
         print(f"{N:>6} {T:>4} {n:>4} {o:>4} {ms:>8.2f} {ms / ref:>6.2f} {linear:>7.2f}")
     material_loss_table(args.repeat)
+    statics_table(args.repeat)
 
 
 if __name__ == "__main__":
