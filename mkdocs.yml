@@ -21,6 +21,7 @@ nav:
       - A small study: notebooks/small_study.ipynb
   - Task files: task_files.md
   - Material lost in bends: material_loss.md
+  - Holding its own weight: statics.md
   - Rank Partitioning: rank_partitioning.md
   - Algorithms: algorithms.md
   - The search: search.md

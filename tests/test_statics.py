@@ -263,3 +263,46 @@ def test_tolerance_reports_the_share_that_holds(loaded_design):
     p, x = _horizontal(0.3, 20.0, pressure=None)
     t = tolerance(p.decode(x), samples=4)
     assert t.ratio is None and t.p_holds is None and "holds" not in t.summary()
+
+
+# --- the search and the paper's GA on a paper task ----------------------------------------
+
+#: Paper Task 2 with a 2.5 cm tube of 0.1 g/cm and a 5 g tip: the designs found without a
+#: pressure need up to 8.2–8.35 kPa, so at 8 kPa the check is active, and satisfiable.
+PAPER_STATICS = {"body_radius": 2.5, "body_mass": 0.1, "tip_mass": 5.0}
+PRESSURE = 8.0
+
+
+@pytest.fixture(scope="module")
+def task2() -> Task:
+    return validate_task(dataclasses.replace(paper_task(2), **PAPER_STATICS))
+
+
+def _holds(design, pressure: float) -> None:
+    s = statics(design)
+    assert design.feasible and s.holds_all, (design.violations, s.pressure_needed)
+    assert s.max_pressure_needed <= pressure
+    assert f"statics: holds its weight at {pressure:g} kPa" in design.summary()
+
+
+def test_the_default_search_returns_a_design_that_holds(task2):
+    from pymoo_sgr import design_robot
+
+    free = design_robot(task2, seed=1, workers=1, budget="tiny").design
+    assert statics(free).max_pressure_needed > PRESSURE  # the check is active
+    task = dataclasses.replace(task2, pressure=PRESSURE)
+    _holds(design_robot(task, seed=1, workers=1, budget="tiny").design, PRESSURE)
+
+
+def test_the_paper_ga_returns_a_design_that_holds(task2):
+    from pymoo.optimize import minimize
+
+    from pymoo_sgr import paper_settings
+
+    def run(task):
+        p = SGRProblem(task)
+        res = minimize(p, paper_settings()[0].build(pop_size=100), ("n_gen", 100), seed=2)
+        return p.decode(res.X)
+
+    assert statics(run(task2)).max_pressure_needed > PRESSURE
+    _holds(run(dataclasses.replace(task2, pressure=PRESSURE)), PRESSURE)
