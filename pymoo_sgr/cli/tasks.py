@@ -43,15 +43,19 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def describe(task: Any) -> str:
-    """One line: name, targets, obstacles, link budget, bounds and (when not 0) the body
-    radius (cm, degrees)."""
+    """One line: name, targets, obstacles, link budget, bounds and (when given) the body
+    radius, pressure and masses (cm, degrees, kPa, g)."""
     lo, hi = task.length_bounds
     return (f"{escape(task.name)}: {task.n_targets} targets, {len(task.obstacles)} cylinders, "
             f"{task.n_links} links of {lo:g}–{hi:g} cm, joints θx {task.angle_bounds_x[0]:g}"
             f"..{task.angle_bounds_x[1]:g}°, θy {task.angle_bounds_y[0]:g}.."
             f"{task.angle_bounds_y[1]:g}°"
             + (f", body radius {task.body_radius:g} cm (material lost in bends)"
-               if task.body_radius else ""))
+               if task.body_radius else "")
+            + (f", pressure {task.pressure:g} kPa (must hold its weight)"
+               if task.pressure is not None else "")
+            + (f", body {task.body_mass:g} g/cm" if task.body_mass else "")
+            + (f", tip {task.tip_mass:g} g" if task.tip_mass else ""))
 
 
 def _list(args: argparse.Namespace) -> int:
