@@ -306,3 +306,22 @@ def test_the_paper_ga_returns_a_design_that_holds(task2):
 
     assert statics(run(task2)).max_pressure_needed > PRESSURE
     _holds(run(dataclasses.replace(task2, pressure=PRESSURE)), PRESSURE)
+
+
+def test_the_command_line_reads_the_keys_and_writes_the_pressure_needed(tmp_path, capsys):
+    from conftest import run_cli
+    from pymoo_sgr.task import save_task
+
+    task = dataclasses.replace(paper_task(1), name="weighty", pressure=30.0, **PAPER_STATICS)
+    save_task(task, tmp_path / "weighty.yaml")
+    code, out, _ = run_cli(capsys, "tasks", "validate", str(tmp_path / "weighty.yaml"))
+    assert code == 0 and "pressure 30 kPa (must hold its weight)" in out
+    code, out, _ = run_cli(capsys, "optimize", str(tmp_path / "weighty.yaml"), "-a", "ga",
+                           "--pop", "8", "--gen", "3", "--out", str(tmp_path / "o"),
+                           "--display", "none", "--no-plot")
+    assert code == 0 and "statics: " in out and "kPa" in out
+    sheet = (tmp_path / "o" / "build_sheet.csv").read_text()
+    assert "pressure_needed_kpa" in sheet and "# statics: " in sheet
+    data = json.loads((tmp_path / "o" / "design.json").read_text())
+    assert data["task"]["pressure"] == 30.0 and "statics" in data
+    assert len(data["G"]) == 10 * 2
