@@ -46,6 +46,11 @@ def n_constraints(wrinkling: bool) -> int:
     return len(CONSTRAINT_NAMES) if wrinkling else N_G
 
 
+def constraint_names(wrinkling: bool) -> tuple[str, ...]:
+    """The names of one configuration's constraints, in G's column order."""
+    return CONSTRAINT_NAMES[:n_constraints(wrinkling)]
+
+
 #: Degrees within which the steering sweep's stop test needs the exact acos (see
 #: _steer_hits).
 _SWEEP_MARGIN = 1e-4

@@ -48,7 +48,7 @@ from typing import Any
 import numpy as np
 
 from pymoo_sgr._atomic import write_text_atomic
-from pymoo_sgr.constraints import CONSTRAINT_NAMES, n_constraints
+from pymoo_sgr.constraints import constraint_names
 from pymoo_sgr.design import Configuration, Design
 from pymoo_sgr.errors import SGRError, TaskError
 from pymoo_sgr.export._json import jsonable
@@ -70,7 +70,7 @@ def design_to_dict(design: Design) -> dict[str, Any]:
     from pymoo_sgr.task.schema import task_to_dict
 
     configs = []
-    names = _constraint_names(design.task)
+    names = constraint_names(design.task.checks_wrinkling)
     radius = design.task.body_radius
     reach = design.effective_lengths if radius else None
     for c in design.configurations:
@@ -97,10 +97,6 @@ def design_to_dict(design: Design) -> dict[str, Any]:
         **({"statics": design.statics().to_dict()} if has_statics(design.task) else {}),
     })
 
-
-def _constraint_names(task: Any) -> tuple[str, ...]:
-    """g1..g9, and g10 when the task gives a pressure (the names of G's columns)."""
-    return CONSTRAINT_NAMES[:n_constraints(task.checks_wrinkling)]
 
 
 class _Reader(Problems):
@@ -173,7 +169,7 @@ def design_from_dict(data: Mapping[str, Any], *, verify: bool = False,
     meta = r.mapping("meta", {} if meta is None else meta)  # [] or "" is no mapping
     x = r.array(data, "x", "", (None,))
     psi = r.array(data, "psi", "", (2 * T + 1, n))
-    names = _constraint_names(task)
+    names = constraint_names(task.checks_wrinkling)
     G = r.array(data, "G", "", (len(names) * T,))
     raw_configs = r.get(data, "configurations", "")
     if not isinstance(raw_configs, list) or len(raw_configs) != T:
