@@ -325,3 +325,23 @@ def test_the_command_line_reads_the_keys_and_writes_the_pressure_needed(tmp_path
     data = json.loads((tmp_path / "o" / "design.json").read_text())
     assert data["task"]["pressure"] == 30.0 and "statics" in data
     assert len(data["G"]) == 10 * 2
+
+
+def test_masses_alone_leave_every_number_as_it_was():
+    """Without a pressure the masses only add outputs: F, G and the penalty bit for bit."""
+    plain = SGRProblem(paper_task(3))
+    heavy = SGRProblem(dataclasses.replace(paper_task(3), body_mass=0.4, tip_mass=50.0))
+    X = np.random.default_rng(5).uniform(plain.xl, plain.xu, (20, plain.n_var))
+    a, b = plain.evaluation(X), heavy.evaluation(X)
+    for name in ("F", "G", "penalty"):
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+    assert heavy.scene.wrinkling_moment == 0.0
+
+
+def test_a_study_expects_ten_constraints_per_target_with_a_pressure():
+    from pymoo_sgr.study.checks import _design_sizes
+
+    d = task_to_dict(dataclasses.replace(paper_task(2), pressure=8.0, **PAPER_STATICS))
+    n_var, n_g = _design_sizes(d)
+    assert n_g == 10 * 4 and n_var == SGRProblem(task_from_dict(d)).n_var
+    assert _design_sizes(task_to_dict(paper_task(2)))[1] == 9 * 4
