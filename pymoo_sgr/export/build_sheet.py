@@ -12,10 +12,21 @@ from typing import Any
 from pymoo_sgr._atomic import write_text_atomic
 from pymoo_sgr.design import APPROACH_TOL_DEG, REACH_TOL_CM, Design
 from pymoo_sgr.output_text import csv_comment, shown
+from pymoo_sgr.weight import has_statics
 
 #: The build sheet's columns.
 BUILD_SHEET_COLUMNS = ("target", "joint", "distance_from_base_cm", "theta_x_deg",
                        "theta_y_deg", "everted_cm")
+#: The columns added when the task gives a pressure or masses: the bending moment at the
+#: joint from the weight beyond it (N·m) and the pressure the configuration needs (kPa,
+#: the same on every row of a target).
+STATICS_COLUMNS = ("moment_nm", "pressure_needed_kpa")
+
+
+def build_sheet_columns(design: Design) -> tuple[str, ...]:
+    """The columns of this design's build sheet (with :data:`STATICS_COLUMNS` when its task
+    gives a pressure, a body_mass or a tip_mass)."""
+    return BUILD_SHEET_COLUMNS + (STATICS_COLUMNS if has_statics(design.task) else ())
 
 #: How to read the angles (the build sheet's header comment; the docs' concepts page
 #: draws it).
@@ -32,10 +43,13 @@ ANGLE_CONVENTION = (
 
 
 def build_sheet_rows(design: Design) -> list[dict[str, Any]]:
-    """One row per target and joint 1..(links to manufacture), in :data:`BUILD_SHEET_COLUMNS`
-    order: the joint's distance from the home base along the robot (cm), its angles as
-    built for that target (deg) and how much of the link after it is everted (cm)."""
+    """One row per target and joint 1..(links to manufacture), in
+    :func:`build_sheet_columns` order: the joint's distance from the home base along the
+    robot (cm), its angles as built for that target (deg) and how much of the link after
+    it is everted (cm); with statics, the moment at the joint (N·m) and the pressure the
+    target's configuration needs (kPa)."""
     dist = design.joint_distances
+    st = design.statics() if has_statics(design.task) else None
     rows = []
     for c in design.configurations:
         for j in range(design.n_used_links):
@@ -43,6 +57,10 @@ def build_sheet_rows(design: Design) -> list[dict[str, Any]]:
             rows.append(dict(zip(BUILD_SHEET_COLUMNS, (
                 c.target + 1, j + 1, round(float(dist[j]), 4), round(float(ax), 4),
                 round(float(ay), 4), round(float(c.everted_lengths[j]), 4)), strict=True)))
+            if st is not None:
+                rows[-1].update(zip(STATICS_COLUMNS, (
+                    round(float(st.moment[c.target, j]), 6),
+                    round(float(st.pressure_needed[c.target]), 4)), strict=True))
     return rows
 
 
@@ -59,6 +77,8 @@ def build_sheet_header(design: Design, reach_tol: float = REACH_TOL_CM,
               f"link {c.approach_error:.1f} deg off the approach asked for"
               for c in design.configurations]
     lines += [f"WARNING missed {m}" for m in design.missed_targets(reach_tol, approach_tol)]
+    if has_statics(design.task):
+        lines.append(f"statics: {design.statics().text()}")
     lines += textwrap.wrap(ANGLE_CONVENTION, 86)
     return lines
 
@@ -76,7 +96,8 @@ def write_build_sheet(design: Design, path: str | os.PathLike[str], *,
     buf = io.StringIO()
     for line in build_sheet_header(design, reach_tol, approach_tol):
         buf.write(f"# {csv_comment(line)}\n")
-    writer = csv.DictWriter(buf, fieldnames=list(BUILD_SHEET_COLUMNS), lineterminator="\n")
+    writer = csv.DictWriter(buf, fieldnames=list(build_sheet_columns(design)),
+                            lineterminator="\n")
     writer.writeheader()
     writer.writerows(build_sheet_rows(design))
     return write_text_atomic(path, buf.getvalue())

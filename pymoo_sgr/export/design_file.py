@@ -24,6 +24,12 @@ With material lost in bends (the task's ``body_radius`` > 0) the file also holds
 configuration its ``"effective_lengths"`` (how far each link reaches as bent); every other
 length stays material. Without it neither key is written.
 
+A task with a ``pressure`` has g10_wrinkling among each configuration's constraints (and
+10 per target in G). A task with a pressure, a body_mass or a tip_mass adds ``"statics"``
+(:meth:`pymoo_sgr.Statics.to_dict`: the moments per node in N·m, the wrinkling moment,
+whether each configuration holds and the pressure it needs in kPa); like the visiting
+plan it is written for the builder and not read back.
+
 ``objectives`` holds the problem's objectives: the paper's five, and TRAVEL (cm) when
 ``problem`` has ``"travel": true``.
 
@@ -48,9 +54,9 @@ from typing import Any
 import numpy as np
 
 from pymoo_sgr._atomic import write_text_atomic
+from pymoo_sgr.constraints import constraint_names
 from pymoo_sgr.design import (
     APPROACH_TOL_DEG,
-    CONSTRAINTS,
     REACH_TOL_CM,
     Configuration,
     Design,
@@ -60,6 +66,7 @@ from pymoo_sgr.errors import SGRError, TaskError
 from pymoo_sgr.export._json import jsonable
 from pymoo_sgr.readers import InputError, parse_json, read_text
 from pymoo_sgr.validation import Problems, escape, join, show
+from pymoo_sgr.weight import has_statics
 
 #: The design-file schema version this package reads and writes.
 DESIGN_SCHEMA_VERSION = 1
@@ -77,6 +84,7 @@ def design_to_dict(design: Design, *, reach_tol: float = REACH_TOL_CM,
     from pymoo_sgr.task.schema import task_to_dict
 
     configs = []
+    names = constraint_names(design.task.checks_wrinkling)
     radius = design.task.body_radius
     reach = design.effective_lengths if radius else None
     for c in design.configurations:
@@ -86,7 +94,7 @@ def design_to_dict(design: Design, *, reach_tol: float = REACH_TOL_CM,
             "joint_angles": c.joint_angles, "everted_lengths": c.everted_lengths,
             "nodes": c.nodes, "segment": c.segment,
             "tip_distance": c.tip_distance, "approach_error": c.approach_error,
-            "constraints": dict(zip(CONSTRAINTS, c.constraints, strict=True)),
+            "constraints": dict(zip(names, c.constraints, strict=True)),
             **({"effective_lengths": reach[c.target]} if reach is not None else {}),
         })
     # material lost in bends: lengths are material, the note says with which radius
@@ -104,7 +112,9 @@ def design_to_dict(design: Design, *, reach_tol: float = REACH_TOL_CM,
         "link_lengths": design.link_lengths, "used_link_lengths": design.used_link_lengths,
         "configurations": configs,
         "visiting_plan": design.visiting_plan().to_dict(),
+        **({"statics": design.statics().to_dict()} if has_statics(design.task) else {}),
     })
+
 
 
 class _Reader(Problems):
@@ -181,7 +191,8 @@ def design_from_dict(data: Mapping[str, Any], *, verify: bool = True,
     meta = r.mapping("meta", {} if meta is None else meta)  # [] or "" is no mapping
     x = r.array(data, "x", "", (None,))
     psi = r.array(data, "psi", "", (2 * T + 1, n))
-    G = r.array(data, "G", "", (len(CONSTRAINTS) * T,))
+    names = constraint_names(task.checks_wrinkling)
+    G = r.array(data, "G", "", (len(names) * T,))
     raw_configs = r.get(data, "configurations", "")
     if not isinstance(raw_configs, list) or len(raw_configs) != T:
         r.add("configurations", f"expected a list of {T} configurations (one per target), "
@@ -202,7 +213,7 @@ def design_from_dict(data: Mapping[str, Any], *, verify: bool = True,
             n_bar=r.int_(c, "n_bar", p), l_cut=r.real(c, "l_cut", p, minimum=0.0),
             reached=r.flag(c, "reached", p), ik=r.real(c, "ik", p, minimum=0.0),
             und=r.real(c, "und", p, minimum=0.0, maximum=100.0),
-            constraints=np.array([r.real(cons, k, f"{p}.constraints") for k in CONSTRAINTS]),
+            constraints=np.array([r.real(cons, k, f"{p}.constraints") for k in names]),
             segment=r.array(c, "segment", p, (2, 3)),
             tip_distance=tip, approach_error=approach,
         ))
