@@ -78,9 +78,11 @@ class Scene(NamedTuple):
     """What the kernel needs to know of a task and the problem's options, as arrays.
 
     targets, ends: (|t|, 3) targets and the far ends of their orientation segments (cm);
-    cyls: (|o|, 5) obstacles from ``geometry.cylinder_array``; home_position (3,),
-    home_rotation (3, 3): the home base; bounds: (θx_min, θx_max, θy_min, θy_max) deg;
-    lmin: the shortest link (cm); zlim: (zmin, zmax); round_scale: 10**k to round
+    cyls: (|o|, 5) obstacles as the collision checks see them (``geometry.
+    collision_cylinders``: grown by the task's body radius + clearance); home_position
+    (3,), home_rotation (3, 3): the home base; bounds: (θx_min, θx_max, θy_min, θy_max)
+    deg; lmin: the shortest link (cm); zlim: (zmin, zmax) the z-range the nodes must keep
+    (``geometry.collision_z_limits``: narrowed by the same margin); round_scale: 10**k to round
     node–segment distances to k decimals as the original does (0: exact); full_sweep:
     check the whole steering sweep at joint ε; sweep_step: its step (deg);
     penalty_weight: R of the static penalty R·Σ terms; body_radius: r (cm) of the

@@ -28,6 +28,34 @@ def cylinder_array(task: Task) -> np.ndarray:
     return np.array(rows, dtype=np.float64).reshape(-1, 5)
 
 
+def inflate_cylinders(cyls: np.ndarray, margin: float) -> np.ndarray:
+    """The obstacle array grown by ``margin`` d (cm): radius R + d and the z-range widened
+    by d at both ends. A centre line touching the grown cylinder comes within d of the
+    obstacle (at the rims this is conservative: the set within d of a cylinder has
+    rounded edges there, the grown cylinder square ones). d = 0: ``cyls`` itself."""
+    if not margin:
+        return cyls
+    out = np.array(cyls, dtype=np.float64, copy=True).reshape(-1, 5)
+    out[:, CYL_R] += margin
+    out[:, CYL_ZTOP] -= margin
+    out[:, CYL_ZBOT] += margin
+    return out
+
+
+def collision_cylinders(task: Task) -> np.ndarray:
+    """The obstacles as the collision checks see them: :func:`cylinder_array` grown by the
+    task's ``collision_margin`` (body radius + clearance; see :func:`inflate_cylinders`)."""
+    return inflate_cylinders(cylinder_array(task), task.collision_margin)
+
+
+def collision_z_limits(task: Task) -> np.ndarray:
+    """(zmin + d, zmax − d): the z-range the robot's nodes must keep (d the task's
+    ``collision_margin``; the task's ``z_limits`` themselves when d = 0)."""
+    zmin, zmax = task.z_limits
+    d = task.collision_margin
+    return np.array([zmin + d, zmax - d] if d else [zmin, zmax], dtype=np.float64)
+
+
 @kernel(inline="always")
 def _xy_clear(ax, ay, bx, by, r):
     """True if the 2-D segment a→b (coordinates relative to a cylinder's axis) stays

@@ -11,7 +11,7 @@ from .constraints import N_G
 from .design import Design, decode_design
 from .errors import SGRError
 from .evaluate import Evaluation, Scene, evaluate_population, make_scene
-from .geometry import cylinder_array, orientation_segments
+from .geometry import collision_cylinders, collision_z_limits, orientation_segments
 from .kinematics import rotation_xy
 from .objectives import objective_names
 from .options import RANGES
@@ -90,7 +90,9 @@ class SGRProblem(Problem):
     A task with ``body_radius`` r > 0 is evaluated with the material lost in bends
     (:mod:`pymoo_sgr.material_loss`): x still holds material link lengths, but every
     distance (nodes, IK, re-aim, growth, UND, collisions, steering) uses the effective
-    lengths the bends leave; ``sgr_l_cut`` and LEN stay material (what to cut).
+    lengths the bends leave; ``sgr_l_cut`` and LEN stay material (what to cut). Its
+    collision checks (g7, g8) keep the body, and the task's ``clearance`` on top, away
+    from the obstacles and the z-limits (:attr:`~pymoo_sgr.Task.collision_margin`).
 
     Options:
         R: static penalty weight (paper: 100).
@@ -138,11 +140,11 @@ class SGRProblem(Problem):
         self._ends = orientation_segments(task)
         self._scene = make_scene(
             targets=np.array([t.position for t in task.targets], dtype=float),
-            ends=self._ends, cyls=cylinder_array(task),
+            ends=self._ends, cyls=collision_cylinders(task),
             home_position=np.asarray(task.home_base.position, dtype=float),
             home_rotation=rotation_xy(*task.home_base.orientation),
             bounds=np.array([*task.angle_bounds_x, *task.angle_bounds_y], dtype=float),
-            lmin=task.length_bounds[0], zlim=np.asarray(task.z_limits, dtype=float),
+            lmin=task.length_bounds[0], zlim=collision_z_limits(task),
             penalty_weight=self.R, round_decimals=self.round_decimals,
             full_sweep=self.full_sweep_at_eps, sweep_step=self.sweep_step,
             body_radius=task.body_radius)

@@ -36,8 +36,9 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from .constraints import N_G, config_constraints
+from .constraints import N_G, _steer_hits, config_constraints
 from .design import Design
+from .geometry import segment_hits_cylinder
 from .errors import SGRError
 from .kinematics import forward_kinematics, sincos_deg_array
 from .material_loss import effective_lengths_row
@@ -70,6 +71,11 @@ class Tolerance:
         samples, sigma_length, sigma_angle, tau, seed: the analysis' settings
             (``tau`` is the default of :meth:`p_within`).
         task_name: the design's task.
+        cause: (samples, |t|) integers, what each colliding configuration hits first (in
+            the order of the checks): obstacle k (0-based, a link touches it: 0..|o|−1),
+            |o| a node above the upper z-limit, |o| + 1 one below the lower (the floor
+            side), |o| + 2 + k a steering stub touching obstacle k; −1 where the
+            configuration does not collide (None when not recorded).
     """
 
     ik: np.ndarray
@@ -81,6 +87,7 @@ class Tolerance:
     tau: float
     seed: int
     task_name: str = "task"
+    cause: np.ndarray | None = None
 
     @property
     def collision_free(self) -> np.ndarray:
@@ -148,14 +155,50 @@ def _integer(v: Any, name: str, minimum: int, maximum: str | None = None) -> int
     return _checks().integer(name, v, minimum, maximum)  # type: ignore[return-value]
 
 
+#: Codes of :attr:`Tolerance.cause` beyond the obstacle numbers 0..|o|−1 (a link touches
+#: that obstacle): a node above the upper z-limit / below the lower (the floor), and a
+#: steering stub touching obstacle k is |o| + 2 + k; −1 where the sample does not collide.
+CAUSE_NONE = -1
+
+
 @njit(cache=True, nogil=True)
-def _sample_kernel(A, E, full, L, dL, dA, first, eps, nbar, scene, ik, hit):
+def _collision_cause(Q, W, ph, t, cyls, zlim, lmin, full_sweep, step, cand):
+    """What a colliding configuration hits first in the order of the checks (the g7
+    walk over links 1..n̄, then the g8 steering stubs): see :data:`CAUSE_NONE`."""
+    n_o = cyls.shape[0]
+    nbar = int(ph[4])
+    for k in range(nbar):
+        for o in range(n_o):
+            if segment_hits_cylinder(Q[k, 0], Q[k, 1], Q[k, 2], Q[k + 1, 0], Q[k + 1, 1],
+                                     Q[k + 1, 2], cyls, o):
+                return o
+        if Q[k, 2] < zlim[0]:
+            return n_o
+        if Q[k, 2] > zlim[1]:
+            return n_o + 1
+    ie = int(ph[0]) - 1
+    for j in range(1, ie + 1):
+        if j < ie:
+            d1x, d1y, d1z = Q[j + 1, 0] - Q[j, 0], Q[j + 1, 1] - Q[j, 1], Q[j + 1, 2] - Q[j, 2]
+            sweep = True
+        else:
+            d1x, d1y, d1z = t[0] - Q[j, 0], t[1] - Q[j, 1], t[2] - Q[j, 2]
+            sweep = full_sweep
+        for o in range(n_o):
+            if _steer_hits(Q, j, d1x, d1y, d1z, sweep, lmin, step, cyls[o:o + 1], cand):
+                return n_o + 2 + o
+    return CAUSE_NONE
+
+
+@njit(cache=True, nogil=True)
+def _sample_kernel(A, E, full, L, dL, dA, first, eps, nbar, scene, ik, hit, cause):
     """Samples first..first+len(dA)−1: ik and hit (samples, |t|) for the perturbed robots.
 
     A (|t|, n, 2), E (|t|, n): the design as built (material); full (|t|, n): link fully
     everted; L (n,) material lengths; dL (samples, n) and dA (block, |t|, n, 2) the
     errors; scene: the task and the design's evaluation options (``evaluate.Scene``) —
-    with its body radius > 0, each perturbed link reaches its effective length.
+    with its body radius > 0, each perturbed link reaches its effective length; cause
+    (samples, |t|) int: what a colliding configuration hits (:func:`_collision_cause`).
     """
     T, n = A.shape[0], A.shape[1]
     # the scene's fields as locals, once (as in evaluate._evaluate_range: an array read
@@ -220,6 +263,53 @@ def _sample_kernel(A, E, full, L, dL, dA, first, eps, nbar, scene, ik, hit):
             config_constraints(P, P, W, ph, t, b, cyls, bounds, lmin, zlim, full_sweep,
                                sweep_step, cand, g)
             hit[s, k] = g[6] > 0.0 or g[7] > 0.0
+            cause[s, k] = CAUSE_NONE if not hit[s, k] else _collision_cause(
+                P, W, ph, t, cyls, zlim, lmin, full_sweep, sweep_step, cand)
+
+
+@dataclass(frozen=True, eq=False)
+class BuiltDesign:
+    """A design as the sample kernel reads it: as-built angles A (|t|, n, 2) and everted
+    lengths E (|t|, n), ``full`` (links fully everted), material lengths L (n,), ε and n̄
+    per target, and the scene of the design's own evaluation options (with the task's
+    collision margin). :meth:`run` measures perturbed copies of it."""
+
+    A: np.ndarray
+    E: np.ndarray
+    full: np.ndarray
+    L: np.ndarray
+    eps: np.ndarray
+    nbar: np.ndarray
+    scene: Any
+    first_joint_fixed: bool
+
+    @classmethod
+    def of(cls, design: Design) -> BuiltDesign:
+        configs = design.configurations
+        A = np.ascontiguousarray(np.stack([c.joint_angles for c in configs]), dtype=float)
+        E = np.ascontiguousarray(np.stack([c.everted_lengths for c in configs]), dtype=float)
+        L = np.ascontiguousarray(design.link_lengths, dtype=float)
+        return cls(A=A, E=E, full=E >= L, L=L,
+                   eps=np.array([c.eps for c in configs], dtype=np.int64),
+                   nbar=np.array([c.n_bar for c in configs], dtype=np.int64),
+                   scene=SGRProblem(design.task, **design.problem).scene,
+                   first_joint_fixed=design.task.first_joint_fixed)
+
+    def allocate(self, samples: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Empty (ik, hit, cause) arrays for ``samples`` copies."""
+        T = self.A.shape[0]
+        return (np.empty((samples, T)), np.empty((samples, T), dtype=np.bool_),
+                np.empty((samples, T), dtype=np.int64))
+
+    def run(self, dL: np.ndarray, dA: np.ndarray, first: int, ik: np.ndarray,
+            hit: np.ndarray, cause: np.ndarray) -> None:
+        """Copies first..first+len(dA)−1 with length errors dL[first + r] (cm) and angle
+        errors dA[r] (|t|, n, 2) (deg) into ik, hit and cause (see :class:`Tolerance`).
+        A fixed first joint is the mount at the home base: its errors are set to 0."""
+        if self.first_joint_fixed:
+            dA[:, :, 0, :] = 0.0  # the mount at the home base does not steer
+        _sample_kernel(self.A, self.E, self.full, self.L, dL, dA, first, self.eps,
+                       self.nbar, self.scene, ik, hit, cause)
 
 
 def tolerance(design: Design, samples: int = DEFAULT_SAMPLES,
@@ -248,28 +338,18 @@ def tolerance(design: Design, samples: int = DEFAULT_SAMPLES,
     sigma_angle = _non_negative(sigma_angle, "sigma_angle", "angle")
     tau = _non_negative(tau, "tau")
     seed = _integer(seed, "seed", 0)
-    task = design.task
-    options = SGRProblem(task, **design.problem)  # the design's own evaluation options
-    configs = design.configurations
-    T, n = task.n_targets, task.n_links
-    A = np.ascontiguousarray(np.stack([c.joint_angles for c in configs]), dtype=float)
-    E = np.ascontiguousarray(np.stack([c.everted_lengths for c in configs]), dtype=float)
-    L = np.ascontiguousarray(design.link_lengths, dtype=float)
-    full = E >= L
-    eps = np.array([c.eps for c in configs], dtype=np.int64)
-    nbar = np.array([c.n_bar for c in configs], dtype=np.int64)
+    built = BuiltDesign.of(design)
+    T, n = built.A.shape[0], built.A.shape[1]
     rng_length, rng_angle = (np.random.default_rng(s)
                              for s in np.random.SeedSequence(seed).spawn(2))
     dL = sigma_length * rng_length.standard_normal((samples, n))
-    ik = np.empty((samples, T))
-    hit = np.empty((samples, T), dtype=np.bool_)
-    scene = options.scene
+    ik, hit, cause = built.allocate(samples)
     for first in range(0, samples, _BLOCK):
         size = min(_BLOCK, samples - first)
         dA = sigma_angle * rng_angle.standard_normal((size, T, n, 2))
-        if task.first_joint_fixed:
-            dA[:, :, 0, :] = 0.0  # the mount at the home base does not steer
-        _sample_kernel(A, E, full, L, dL, dA, first, eps, nbar, scene, ik, hit)
+        built.run(dL, dA, first, ik, hit, cause)
+    configs = design.configurations
+    task = design.task
     return Tolerance(ik=ik, collides=hit, nominal_ik=np.array([c.ik for c in configs]),
                      samples=samples, sigma_length=sigma_length, sigma_angle=sigma_angle,
-                     tau=tau, seed=seed, task_name=task.name)
+                     tau=tau, seed=seed, task_name=task.name, cause=cause)

@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from pymoo_sgr import SGRProblem, Target, Task, TaskError, paper_task, validate_task
@@ -255,8 +255,15 @@ def test_invariants_with_material_loss(task, f, seed):
     lmin = task.length_bounds[0]
     wx = max(map(abs, task.angle_bounds_x))
     wy = max(map(abs, task.angle_bounds_y))
-    task = validate_task(dataclasses.replace(
-        task, body_radius=f * largest_body_radius(lmin, wx, wy)))
+    r = f * largest_body_radius(lmin, wx, wy)
+    # the body keeps r from the z-limits and the obstacles: a home base within r of them
+    # is an invalid task (every configuration would collide), so keep the limits r away
+    hz, (z0, z1) = task.home_base.position[2], task.z_limits
+    try:
+        task = validate_task(dataclasses.replace(
+            task, body_radius=r, z_limits=(min(z0, hz - r - 1.0), max(z1, hz + r + 1.0))))
+    except TaskError:
+        assume(False)  # an obstacle within r of the home base
     p = SGRProblem(task)
     rng = np.random.default_rng(seed)
     X = rng.uniform(p.xl, p.xu, (6, p.n_var))
@@ -379,8 +386,10 @@ def test_radius_leaving_no_length():
         task_from_dict(_file(body_radius=30, length_bounds=[25, 70]))
     # tighter joints leave more: ±10° allows a radius beyond the link itself
     assert largest_body_radius(25.0, 10.0, 10.0) > 25.0
+    # (z-limits 30 cm above the home base: a body of radius 26 must keep 26 cm from them)
     validate_task(dataclasses.replace(paper_task(1), angle_bounds_x=(-10.0, 10.0),
-                                      angle_bounds_y=(-10.0, 10.0), body_radius=26.0))
+                                      angle_bounds_y=(-10.0, 10.0), body_radius=26.0,
+                                      z_limits=(-30.0, 150.0)))
 
 
 def test_cli_shows_and_validates_the_radius(tmp_path, capsys):

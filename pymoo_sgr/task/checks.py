@@ -14,7 +14,7 @@ from typing import Any
 
 from ..errors import TaskError
 from ..validation import Problems, is_real, join, show
-from .model import Cylinder, HomeBase, Pair, Target, Task, Vec3
+from .model import Cylinder, HomeBase, Pair, Target, Task, Vec3, in_closed_cylinder
 from .sanity import check_reach, check_segment_ends
 
 __all__ = ["bounds", "cylinder", "finish", "home", "scalar_fields", "target", "validate_task"]
@@ -80,7 +80,7 @@ def home(p: Problems, path: str, position: object, orientation: object) -> HomeB
 
 
 def body_radius(p: Problems, path: str, v: object) -> float | None:
-    """The body radius: a finite number >= 0 (cm), -0.0 read as 0.0."""
+    """The body radius (or the clearance): a finite number >= 0 (cm), -0.0 read as 0.0."""
     if not (is_real(v) and p.number(path, v, what="a finite number >= 0 (cm)",
                                    magnitude="length") is not None):
         if not is_real(v):
@@ -109,10 +109,32 @@ def _radius_fits(p: Problems, f: dict[str, Any]) -> None:
         p.add("body_radius", problem)
 
 
+def _margin_fits(p: Problems, f: dict[str, Any], obstacles: list[tuple[str, Cylinder]]
+                 ) -> None:
+    """With a collision margin d = body_radius + clearance > 0, a home base within d of
+    the z-limits or of an obstacle makes every configuration collide (its first link
+    starts there): reported on ``home_base.position``."""
+    r, c, zl, hb = (f.get(k) for k in ("body_radius", "clearance", "z_limits", "home_base"))
+    if r is None or c is None or not r + c or hb is None:
+        return
+    d = r + c
+    what = f"body_radius + clearance = {d:g} cm"
+    z = hb.position[2]
+    if zl is not None and zl[0] <= z <= zl[1] and not zl[0] + d <= z <= zl[1] - d:
+        p.add("home_base.position", f"z = {z:g} lies within {what} of z_limits "
+                                    f"[{zl[0]:g}, {zl[1]:g}]: every configuration collides")
+    for lab, o in obstacles:
+        if not o.contains(hb.position) and in_closed_cylinder(
+                hb.position, o.x, o.y, o.z_base - o.height - d, o.z_base + d, o.radius + d):
+            p.add("home_base.position", f"{show(list(hb.position))} lies within {what} of "
+                                        f"{lab} ({_describe(o)}): every configuration collides")
+            break
+
+
 def scalar_fields(p: Problems, get: Callable[[str], Any], *,
                   integral_n_links: bool) -> dict[str, Any]:
     """name, description, n_links, length_bounds, first_joint_fixed, z_limits,
-    body_radius."""
+    body_radius, clearance."""
     return {
         "name": p.string("name", get("name")),
         "description": p.string("description", get("description")),
@@ -122,6 +144,7 @@ def scalar_fields(p: Problems, get: Callable[[str], Any], *,
         "first_joint_fixed": p.boolean("first_joint_fixed", get("first_joint_fixed")),
         "z_limits": bounds(p, "z_limits", get("z_limits"), "z"),
         "body_radius": body_radius(p, "body_radius", get("body_radius")),
+        "clearance": body_radius(p, "clearance", get("clearance")),
     }
 
 
@@ -158,6 +181,7 @@ def finish(p: Problems, f: dict[str, Any], targets: list[Target | None] | None,
             more = f" (and {len(hits) - 1} more)" if len(hits) > 1 else ""
             p.add(path, f"{show(list(pt))} lies inside {hits[0][0]} "
                         f"({_describe(hits[0][1])}){more}")
+    _margin_fits(p, f, obstacles if scan else [])
     if targets:
         check_segment_ends(p, targets)
         check_reach(p, f, targets)

@@ -94,6 +94,8 @@ class Task:
     collision. body_radius: the robot body's radius r in cm (≥ 0); r > 0 turns on the
     model of material lost in bends (``pymoo_sgr.material_loss``): a bent link then
     reaches less far than its material length. 0 (the default, the paper's model): none.
+    The body's radius also counts in every collision check, with ``clearance`` (cm, ≥ 0,
+    default 0), a safety margin on top: see :attr:`collision_margin`.
     """
 
     targets: tuple[Target, ...]
@@ -109,6 +111,16 @@ class Task:
     home_base: HomeBase = field(default_factory=HomeBase)
     z_limits: Pair = (-20.0, 150.0)
     body_radius: float = 0.0
+    clearance: float = 0.0
+
+    @property
+    def collision_margin(self) -> float:
+        """d = body_radius + clearance (cm): how far the robot's centre line must stay from
+        every obstacle's surface and from the z-limits. Every collision check (g7, g8, the
+        tolerance analysis, the plots) tests the centre line against each obstacle grown by
+        d — radius R + d, its z-range widened by d at both ends — and a node is outside the
+        z-limits when z < zmin + d or z > zmax − d. 0 (the default): the paper's lines."""
+        return self.body_radius + self.clearance
 
     @property
     def n_targets(self) -> int:
