@@ -41,8 +41,10 @@ _EXPORTS: dict[str, str] = {
     **dict.fromkeys(("SearchBudget", "SearchResult", "design_robot"), "search"),
     **dict.fromkeys(("Ranking", "RankPartitioning", "rank_partitioning",
                      "rank_partitioning_better"), "survival.rank_partitioning"),
-    **dict.fromkeys(("Cylinder", "HomeBase", "Target", "Task", "box_around", "load_task",
-                     "paper_task", "resolve_task", "save_task", "validate_task", "wall",
+    "advise": "advice",
+    **dict.fromkeys(("Cylinder", "Fabrication", "HomeBase", "Target", "Task", "box_around",
+                     "load_task", "paper_task", "resolve_task", "save_task", "validate_task",
+                     "wall",
                      "wall_with_hole"), "task"),
 }
 
@@ -58,6 +60,7 @@ __all__ = [
     "ConvergenceCallback",
     "Cylinder",
     "Design",
+    "Fabrication",
     "HomeBase",
     "RankPartitioning",
     "Ranking",
@@ -72,6 +75,7 @@ __all__ = [
     "Tolerance",
     "VisitingPlan",
     "__version__",
+    "advise",
     "approach_direction",
     "box_around",
     "design_robot",
@@ -116,6 +120,7 @@ def __dir__() -> list[str]:
 
 
 if TYPE_CHECKING:  # the names as static tools see them
+    from .advice import advise
     from .algorithms import BBBC, DE, GA, PSO, Setting, paper_settings
     from .callbacks import ConvergenceCallback
     from .design import CONSTRAINTS, Configuration, Design
@@ -142,6 +147,7 @@ if TYPE_CHECKING:  # the names as static tools see them
     )
     from .task import (
         Cylinder,
+        Fabrication,
         HomeBase,
         Target,
         Task,

@@ -232,6 +232,9 @@ class Design:
             f"  links to manufacture ({self.n_used_links}): "
             + ", ".join(f"{v:.2f}" for v in self.used_link_lengths) + " cm",
         ]
+        robust = self.meta.get("robust") if isinstance(self.meta, dict) else None
+        if isinstance(robust, dict) and "p_no_collision" in robust:  # the robust search's
+            lines.append(_robust_line(robust))
         if self.task.body_radius:
             lines.append(f"  material lost in bends: on, body radius {self.task.body_radius:g}"
                          " cm (lengths, l_n̄ and LEN are material to cut; the geometry "
@@ -248,6 +251,15 @@ class Design:
             )
         lines += self.angle_lines()
         return "\n".join(lines)
+
+
+def _robust_line(r: dict[str, Any]) -> str:
+    """The summary's line on a robust search's design (its ``meta.robust``)."""
+    verdict = "reaches" if r.get("reached") else "is BELOW"
+    return (f"  P(no collision) = {r['p_no_collision']:.4f} when cut to ± "
+            f"{r['sigma_length']:g} cm and steered to ± {r['sigma_angle']:g} deg (1 σ; "
+            f"{r['samples']} copies, seed {r['seed']}): {verdict} the target "
+            f"{r['p_target']:g}")
 
 
 def decode_design(task: Task, x: np.ndarray, psi: np.ndarray, ev: Evaluation,

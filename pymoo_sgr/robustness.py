@@ -38,8 +38,8 @@ from numba import njit
 
 from .constraints import N_G, _steer_hits, config_constraints
 from .design import Design
-from .geometry import segment_hits_cylinder
 from .errors import SGRError
+from .geometry import segment_hits_cylinder
 from .kinematics import forward_kinematics, sincos_deg_array
 from .material_loss import effective_lengths_row
 from .phenotype import segment_distances

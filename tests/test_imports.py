@@ -118,7 +118,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("task",),
     ("geometry", "constraints", "phenotype", "evaluate", "plan"),
     ("survival",),
-    ("design", "problem", "robustness"),
+    ("design", "problem", "robustness", "advice"),
     ("operators", "output", "callbacks"),
     ("algorithms",),
     ("search",),

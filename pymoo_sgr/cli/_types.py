@@ -84,6 +84,17 @@ def non_negative_magnitude(magnitude: str) -> Callable[[str], float]:
     return parse
 
 
+def open_probability(text: str) -> float:
+    """A probability in the open interval (0, 1)."""
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a probability, got {text!r}") from None
+    if not 0.0 < v < 1.0:
+        raise argparse.ArgumentTypeError(f"expected a probability in (0, 1), got {text!r}")
+    return v
+
+
 def probability_or_dynamic(text: str) -> float | str:
     """A probability in [0, 1] or the word 'dynamic'."""
     if text == "dynamic":

@@ -20,6 +20,8 @@ from pymoo_sgr.cli._staging import OUTPUTS, claim_default_dir, publish, staging
 from pymoo_sgr.cli._types import (
     bounded_int,
     non_negative_int,
+    non_negative_magnitude,
+    open_probability,
     positive_int_or_auto,
     probability_or_dynamic,
 )
@@ -90,6 +92,20 @@ def register(sub: argparse._SubParsersAction) -> None:
     g.add_argument("--workers", type=positive_int_or_auto, default="auto", metavar="K",
                    help="processes for the search's runs: an integer or 'auto' (one per "
                    "core, the default); the design does not depend on it")
+    g.add_argument("--robust", action="store_true",
+                   help="a design that keeps clear of the obstacles when built with cutting "
+                   "and steering errors: P(no collision) >= --p-no-collision, the best such "
+                   "design by Rank Partitioning (or the most robust one found, with its P); "
+                   "one to four searches with growing safety margins")
+    g.add_argument("--sigma-length", type=non_negative_magnitude("length"), metavar="CM",
+                   help="with --robust: standard deviation of each link's cut length in cm "
+                   "(default: the task's fabrication.sigma_length, else 0.5)")
+    g.add_argument("--sigma-angle", type=non_negative_magnitude("angle"), metavar="DEG",
+                   help="with --robust: standard deviation of each steered joint angle in "
+                   "degrees, per axis (default: the task's fabrication.sigma_angle, else 1)")
+    g.add_argument("--p-no-collision", type=open_probability, metavar="P",
+                   help="with --robust: the probability of no collision to reach "
+                   "(default 0.99), estimated from 10000 built copies")
     g = p.add_argument_group("GA")
     g.add_argument("--alpha", type=float,
                    help=f"BLX-α, in {range_text('alpha')} (default 0.5)")
@@ -169,6 +185,11 @@ def _search_mode(args: argparse.Namespace, given: dict[str, Any]) -> tuple[None,
     wrong += [f"--{k}" for k in ("pop", "gen") if getattr(args, k) is not None]
     wrong += ["--threads"] if args.threads != "auto" else []
     wrong += ["--travel"] if args.travel else []
+    given_robust = [f"--{k.replace('_', '-')}" for k in _ROBUST_OPTIONS
+                    if getattr(args, k) is not None]
+    if given_robust and not args.robust:
+        args._parser.error(", ".join(given_robust) + " need" + ("" if len(given_robust) > 1
+                           else "s") + " --robust")
     if wrong:
         args._parser.error(", ".join(wrong) + (" apply" if len(wrong) > 1 else " applies")
                            + " to a paper algorithm (--algorithm or --setting); the search's "
@@ -176,10 +197,16 @@ def _search_mode(args: argparse.Namespace, given: dict[str, Any]) -> tuple[None,
     return None, {"algorithm": SEARCH_NAME}
 
 
+#: The robust search's options besides --robust (dest names).
+_ROBUST_OPTIONS = ("sigma_length", "sigma_angle", "p_no_collision")
+
+
 def _paper_mode(args: argparse.Namespace) -> None:
     """Defaults of a paper algorithm run; the search's options are usage errors."""
     wrong = [f"--{k}" for k, default in (("budget", "default"), ("workers", "auto"))
              if getattr(args, k) != default]
+    wrong += ["--robust"] if args.robust else []
+    wrong += [f"--{k.replace('_', '-')}" for k in _ROBUST_OPTIONS if getattr(args, k) is not None]
     if wrong:
         args._parser.error(", ".join(wrong) + (" apply" if len(wrong) > 1 else " applies")
                            + " to the search only, not with --algorithm or --setting")
@@ -305,12 +332,21 @@ def _search(args: argparse.Namespace, task: Any, log_path: Path) -> tuple[Any, f
     progress = (None if args.display == "none" else
                 ProgressPrinter(stream=sys.stdout, bar=False) if args.display == "table" else
                 ProgressPrinter(bar={"progress": True, "lines": False}.get(args.display)))
+    robust = None
+    if args.robust:
+        robust = {k: v for k, v in (("sigma_length", args.sigma_length),
+                                    ("sigma_angle", args.sigma_angle),
+                                    ("p_no_collision", args.p_no_collision)) if v is not None}
     result = design_robot(task, seed=args.seed, workers=args.workers, budget=args.budget,
-                          progress=progress)
+                          progress=progress, robust=robust)
     write_log(result.log, log_path)
     p = result.provenance
     done = (f"the search: {len(p['runs'])} runs on {p['workers']} worker"
             f"{'s' if p['workers'] != 1 else ''}, best run {p['best_run']}")
+    if "robust" in p:
+        tries = p["robust"]["tries"]
+        done = (f"the robust search: {len(tries)} margin scale{'s' if len(tries) != 1 else ''}"
+                f" tried, each {done[len('the search: '):]}")
     return result.design, p["wall_time_s"], done
 
 

@@ -77,8 +77,8 @@ def best_run(runs: list[RunResult] | tuple[RunResult, ...], ranking: Ranking | N
 
 def design_robot(task: Task | str, seed: int = 1, workers: int | str = "auto",
                  budget: str | SearchBudget = "default",
-                 progress: bool | Callable[[SearchProgress], Any] | None = None
-                 ) -> SearchResult:
+                 progress: bool | Callable[[SearchProgress], Any] | None = None,
+                 robust: Any = None) -> SearchResult:
     """Design a robot for ``task`` with the package's strongest search.
 
     The search runs ``budget.runs`` independent runs and returns the best design by Rank
@@ -100,6 +100,9 @@ def design_robot(task: Task | str, seed: int = 1, workers: int | str = "auto",
         progress: None/False (quiet), True (pymoo's progress bar on stderr; a line every
             tenth of the work when stderr is not a terminal) or a callable
             receiving :class:`SearchProgress` snapshots.
+        robust: None/False (the plain search), True or a mapping (sigma_length cm,
+            sigma_angle deg, p_no_collision, samples) for a design that keeps clear of
+            the obstacles when built with those errors (:mod:`pymoo_sgr.search.robust`).
 
     Returns:
         :class:`SearchResult`: ``.design`` (a :class:`~pymoo_sgr.Design`, provenance in
@@ -112,6 +115,11 @@ def design_robot(task: Task | str, seed: int = 1, workers: int | str = "auto",
     show = _progress(progress)
     task = resolve_task(task)
     problem = SGRProblem(task)  # validates the task before any work
+    if robust is not None and robust is not False:
+        from pymoo_sgr.search.robust import resolve_robust, robust_search
+
+        return robust_search(task, resolve_robust(robust, task), seed, design_robot,
+                             workers=workers, budget=budget, progress=progress)
     root = np.random.SeedSequence(int(seed))
     seeds = [np.random.SeedSequence(root.entropy, spawn_key=(i,)) for i in range(budget.runs)]
     tracker = None if show is None else ProgressTracker(budget.runs, budget.steps, show)

@@ -7,7 +7,7 @@ Units: cm and degrees everywhere; z points down (the paper's floor is z = 150).
 from ..errors import SGRError, TaskError
 from .builders import BOX_SIDES, box_around, wall, wall_with_hole
 from .io import dumps_task, load_task, loads_task, save_task, task_format
-from .model import Cylinder, HomeBase, Target, Task
+from .model import Cylinder, Fabrication, HomeBase, Target, Task
 from .paper import (
     PAPER_TASK_IDS,
     is_paper_spec,
@@ -23,6 +23,7 @@ __all__ = [
     "PAPER_TASK_IDS",
     "SCHEMA_VERSION",
     "Cylinder",
+    "Fabrication",
     "HomeBase",
     "SGRError",
     "Target",

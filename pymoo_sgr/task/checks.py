@@ -9,12 +9,21 @@ size limits, stale segment ends and targets out of reach: :mod:`.sanity`) and bu
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from typing import Any
 
 from ..errors import TaskError
 from ..validation import Problems, is_real, join, show
-from .model import Cylinder, HomeBase, Pair, Target, Task, Vec3, in_closed_cylinder
+from .model import (
+    Cylinder,
+    Fabrication,
+    HomeBase,
+    Pair,
+    Target,
+    Task,
+    Vec3,
+    in_closed_cylinder,
+)
 from .sanity import check_reach, check_segment_ends
 
 __all__ = ["bounds", "cylinder", "finish", "home", "scalar_fields", "target", "validate_task"]
@@ -79,17 +88,36 @@ def home(p: Problems, path: str, position: object, orientation: object) -> HomeB
     return None if pos is None or ori is None else HomeBase(pos, ori)  # type: ignore
 
 
-def body_radius(p: Problems, path: str, v: object) -> float | None:
-    """The body radius (or the clearance): a finite number >= 0 (cm), -0.0 read as 0.0."""
-    if not (is_real(v) and p.number(path, v, what="a finite number >= 0 (cm)",
-                                   magnitude="length") is not None):
+def body_radius(p: Problems, path: str, v: object, unit: str = "cm",
+                magnitude: str = "length") -> float | None:
+    """The body radius (or the clearance, a σ of the fabrication): a finite number >= 0
+    (in ``unit``, within the ``magnitude`` limit), -0.0 read as 0.0."""
+    what = f"a finite number >= 0 ({unit})"
+    if not (is_real(v) and p.number(path, v, what=what, magnitude=magnitude) is not None):
         if not is_real(v):
-            p.add(path, f"expected a finite number >= 0 (cm), got {show(v)}")
+            p.add(path, f"expected {what}, got {show(v)}")
         return None
     if v < 0:  # type: ignore[operator]
-        p.add(path, f"expected a finite number >= 0 (cm), got {show(v)}")
+        p.add(path, f"expected {what}, got {show(v)}")
         return None
     return float(v) + 0.0  # type: ignore[arg-type]
+
+
+def fabrication(p: Problems, path: str, v: object) -> Fabrication | None:
+    """None, or the building precision: a Fabrication or a mapping with the optional keys
+    sigma_length (cm) and sigma_angle (deg), each a finite number >= 0."""
+    if v is None:
+        return None
+    if isinstance(v, Fabrication):
+        v = {"sigma_length": v.sigma_length, "sigma_angle": v.sigma_angle}
+    if not p.keys(path, v, (), ("sigma_length", "sigma_angle")):
+        return None
+    assert isinstance(v, Mapping)
+    sl = body_radius(p, join(path, "sigma_length"),
+                     v.get("sigma_length", Fabrication.sigma_length))
+    sa = body_radius(p, join(path, "sigma_angle"), v.get("sigma_angle", Fabrication.sigma_angle),
+                     "deg", "angle")
+    return None if sl is None or sa is None else Fabrication(sl, sa)
 
 
 def _radius_fits(p: Problems, f: dict[str, Any]) -> None:
@@ -134,7 +162,7 @@ def _margin_fits(p: Problems, f: dict[str, Any], obstacles: list[tuple[str, Cyli
 def scalar_fields(p: Problems, get: Callable[[str], Any], *,
                   integral_n_links: bool) -> dict[str, Any]:
     """name, description, n_links, length_bounds, first_joint_fixed, z_limits,
-    body_radius, clearance."""
+    body_radius, clearance, fabrication."""
     return {
         "name": p.string("name", get("name")),
         "description": p.string("description", get("description")),
@@ -145,6 +173,7 @@ def scalar_fields(p: Problems, get: Callable[[str], Any], *,
         "z_limits": bounds(p, "z_limits", get("z_limits"), "z"),
         "body_radius": body_radius(p, "body_radius", get("body_radius")),
         "clearance": body_radius(p, "clearance", get("clearance")),
+        "fabrication": fabrication(p, "fabrication", get("fabrication")),
     }
 
 

@@ -84,6 +84,17 @@ class HomeBase:
 
 
 @dataclass(frozen=True)
+class Fabrication:
+    """How precisely the robot is built (cm, degrees, 1 σ of normal errors): each link's
+    length is cut off by σ_L (``sigma_length``), each steered joint angle is off by σ_θ
+    (``sigma_angle``, per axis). The robust search and the tolerance analysis default to
+    a task's own; the package's defaults are 0.5 cm and 1 degree."""
+
+    sigma_length: float = 0.5
+    sigma_angle: float = 1.0
+
+
+@dataclass(frozen=True)
 class Task:
     """A design task.
 
@@ -95,7 +106,8 @@ class Task:
     model of material lost in bends (``pymoo_sgr.material_loss``): a bent link then
     reaches less far than its material length. 0 (the default, the paper's model): none.
     The body's radius also counts in every collision check, with ``clearance`` (cm, ≥ 0,
-    default 0), a safety margin on top: see :attr:`collision_margin`.
+    default 0), a safety margin on top: see :attr:`collision_margin`. fabrication: the
+    task's building precision (:class:`Fabrication`) or None (the package's defaults).
     """
 
     targets: tuple[Target, ...]
@@ -112,6 +124,7 @@ class Task:
     z_limits: Pair = (-20.0, 150.0)
     body_radius: float = 0.0
     clearance: float = 0.0
+    fabrication: Fabrication | None = None
 
     @property
     def collision_margin(self) -> float:

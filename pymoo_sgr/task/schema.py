@@ -30,7 +30,7 @@ _TOP_REQUIRED = ("version", "targets")
 _TOP_OPTIONAL = (
     "name", "description", "n_links", "length_bounds", "angle_bounds", "first_joint_fixed",
     "first_joint_angle", "home_base", "z_limits", "obstacles", "body_radius",
-    "clearance",
+    "clearance", "fabrication",
 )
 _CYLINDER_KEYS = ("x", "y", "z_base", "radius", "height")
 # compound obstacle entries: key -> (required keys, optional keys)
@@ -203,8 +203,9 @@ def _same(a: tuple[float, ...], b: tuple[float, ...]) -> bool:
 def task_to_dict(task: Task) -> dict[str, Any]:
     """The file schema's dict form of a (validated) task; obstacles as plain cylinders.
 
-    Every key is written, except ``body_radius`` and ``clearance`` when they are 0 (the
-    defaults: such a task keeps the dict, and so the hash, it had before the keys existed).
+    Every key is written, except ``body_radius`` and ``clearance`` when they are 0 and
+    ``fabrication`` when it is None (the defaults: such a task keeps the dict, and so the
+    hash, it had before the keys existed).
     ``task_from_dict(task_to_dict(t)) == t`` exactly, floats included.
 
     Raises:
@@ -227,6 +228,9 @@ def task_to_dict(task: Task) -> dict[str, Any]:
         "z_limits": list(t.z_limits),
         **({"body_radius": t.body_radius} if t.body_radius else {}),
         **({"clearance": t.clearance} if t.clearance else {}),
+        **({"fabrication": {"sigma_length": t.fabrication.sigma_length,
+                            "sigma_angle": t.fabrication.sigma_angle}}
+           if t.fabrication is not None else {}),
         "targets": [],
         "obstacles": [{k: getattr(c, k) for k in _CYLINDER_KEYS} for c in t.obstacles],
     }
