@@ -33,7 +33,9 @@ DEFAULT_P = 0.99
 #: Copies per probability estimate in the bisection (at most the analysis' samples).
 ADVICE_SAMPLES = 4000
 #: Bisection steps on the error scale (a factor of 2 in 5 steps: about 2 %).
-_STEPS = 9
+_STEPS = 5
+#: Copies per kernel call of the bisection (it stops once too many collide).
+_CHUNK = 500
 #: The largest error scale tried (× the analysed σ).
 _MAX_SCALE = 64.0
 
@@ -199,10 +201,20 @@ def advise(design: Design, result: Tolerance, p: float = DEFAULT_P,
     zL = rng_length.standard_normal((S, n))
     zA = rng_angle.standard_normal((S, T, n, 2))
     ik, hit, cause = built.allocate(S)
+    allowed = (1.0 - p) * S  # more colliding copies than this: P < p
 
     def p_clear(sl: float, sa: float) -> float:
-        built.run(sl * zL, sa * zA, 0, ik, hit, cause)
-        return float(np.mean(~hit.any(axis=1)))
+        """P(no collision) at these errors; in chunks, stopping (with an estimate below
+        p) as soon as too many copies collide."""
+        dL = sl * zL
+        bad = 0
+        for first in range(0, S, _CHUNK):
+            last = min(first + _CHUNK, S)
+            built.run(dL, sa * zA[first:last], first, ik, hit, cause)
+            bad += int(hit[first:last].any(axis=1).sum())
+            if bad > allowed:
+                return min(p, 1.0 - bad / S) - 1e-12
+        return 1.0 - bad / S
 
     big_l, big_a = limit("length"), MAX_ANGLE
     unit_l = result.sigma_length or 0.5

@@ -44,12 +44,13 @@ from .kinematics import forward_kinematics, sincos_deg_array
 from .material_loss import effective_lengths_row
 from .phenotype import segment_distances
 from .problem import SGRProblem
+from .task.model import Fabrication
 from .validation import Problems, escape, is_real, show
 
 #: The defaults of :func:`tolerance` (cm, degrees), shared with the command line.
 DEFAULT_SAMPLES = 10_000
-DEFAULT_SIGMA_LENGTH = 0.5
-DEFAULT_SIGMA_ANGLE = 1.0
+DEFAULT_SIGMA_LENGTH = Fabrication.sigma_length
+DEFAULT_SIGMA_ANGLE = Fabrication.sigma_angle
 DEFAULT_TAU = 0.5
 DEFAULT_SEED = 0
 #: Samples per block of angle errors (bounds the memory; results do not depend on it).

@@ -5,10 +5,12 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from pymoo_sgr.advice import DEFAULT_P
 from pymoo_sgr.cli._types import (
     bounded_int,
     non_negative_int,
     non_negative_magnitude,
+    open_probability,
 )
 from pymoo_sgr.robustness import (
     DEFAULT_SAMPLES,
@@ -28,20 +30,27 @@ def register(sub: argparse._SubParsersAction) -> None:
         "link's length off by N(0, σ_L) (cut once, shared by all configurations), every "
         "steered joint angle off by N(0, σ_θ) (per configuration, joint and axis). Prints per "
         "target the IK median and 95th percentile, the probability that every target is "
-        "within τ and that no configuration collides, and draws the IK histograms.")
+        "within τ and that no configuration collides, and draws the IK histograms. Then "
+        "what to do: per target what its collisions hit and the joint and link its IK is "
+        "most sensitive to, and how precisely to cut and steer to keep P(no collision) "
+        "above --p-no-collision. σ_L and σ_θ default to the task's fabrication, else "
+        f"{DEFAULT_SIGMA_LENGTH} cm and {DEFAULT_SIGMA_ANGLE} deg.")
     p.add_argument("design", metavar="DESIGN", type=Path, help="design.json")
     p.add_argument("--samples", type=bounded_int("samples"), default=DEFAULT_SAMPLES, metavar="S",
                    help=f"robots to draw (default {DEFAULT_SAMPLES})")
-    p.add_argument("--sigma-length", type=non_negative_magnitude("length"),
-                   default=DEFAULT_SIGMA_LENGTH, metavar="CM",
+    p.add_argument("--sigma-length", type=non_negative_magnitude("length"), metavar="CM",
                    help="standard deviation of each link's length in cm "
-                   f"(default {DEFAULT_SIGMA_LENGTH})")
-    p.add_argument("--sigma-angle", type=non_negative_magnitude("angle"),
-                   default=DEFAULT_SIGMA_ANGLE, metavar="DEG",
+                   f"(default: the task's fabrication, else {DEFAULT_SIGMA_LENGTH})")
+    p.add_argument("--sigma-angle", type=non_negative_magnitude("angle"), metavar="DEG",
                    help="standard deviation of each joint angle in degrees, "
-                   f"per axis (default {DEFAULT_SIGMA_ANGLE})")
+                   f"per axis (default: the task's fabrication, else {DEFAULT_SIGMA_ANGLE})")
     p.add_argument("--tau", type=non_negative_magnitude("length"), default=DEFAULT_TAU,
                    metavar="CM", help=f"IK in cm a target must be within (default {DEFAULT_TAU})")
+    p.add_argument("--p-no-collision", type=open_probability, default=DEFAULT_P, metavar="P",
+                   help="the probability of no collision the advice keeps "
+                   f"(default {DEFAULT_P})")
+    p.add_argument("--no-advice", action="store_true",
+                   help="print the analysis only (the advice takes a few seconds more)")
     p.add_argument("--seed", type=non_negative_int, default=DEFAULT_SEED,
                    help=f"random seed, an integer >= 0 (default {DEFAULT_SEED})")
     p.add_argument("--out", "-o", type=Path, metavar="IMAGE",
@@ -60,10 +69,18 @@ def run(args: argparse.Namespace) -> int:
 
     default = args.design.with_name(f"{args.design.stem}_tolerance.png")
     out = image_path(args._parser, args.out or default, "--out")
+    from pymoo_sgr.advice import advise
+    from pymoo_sgr.task import Fabrication
+
     design = load_design(args.design)
-    result = tolerance(design, samples=args.samples, sigma_length=args.sigma_length,
-                       sigma_angle=args.sigma_angle, tau=args.tau, seed=args.seed)
+    fab = design.task.fabrication or Fabrication()
+    sl = fab.sigma_length if args.sigma_length is None else args.sigma_length
+    sa = fab.sigma_angle if args.sigma_angle is None else args.sigma_angle
+    result = tolerance(design, samples=args.samples, sigma_length=sl, sigma_angle=sa,
+                       tau=args.tau, seed=args.seed)
     print(result.summary())
+    if not args.no_advice:
+        print(advise(design, result, p=args.p_no_collision).summary())
     save_figure(plot_tolerance(result), out, tight=False)
     print(escape(f"wrote {out}"))
     return 0
