@@ -205,3 +205,21 @@ def test_a_home_base_within_the_margin_is_one_error():
                                         r"\+ clearance = 4 cm of obstacles\[0\]"):
         validate_task(replace(_straight_past_pillar(50.0), clearance=4.0, obstacles=(
             Cylinder(x=14.0, y=0.0, z_base=150.0, radius=12.0, height=150.0),)))
+
+
+def test_the_scene_plot_draws_the_grown_obstacles():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from pymoo_sgr.plot import plot_design
+
+    def gids(design):
+        fig = plot_design(design)
+        out = {a.get_gid() for ax in fig.axes for a in ax.get_children()}
+        plt.close(fig)
+        return out
+
+    assert "margin-0" in gids(_straight(_straight_past_pillar(5.0, 0.0, 2.0)))
+    assert "margin-0" not in gids(_straight(_straight_past_pillar(5.0)))

@@ -149,9 +149,22 @@ def draw_cylinder(ax: Axes, cyl: Cylinder, *, gid: str | None = None, n: int = 3
 
 
 def draw_obstacles(ax: Axes, task: Task) -> list:
-    """Every obstacle of the task (gids ``obstacle-K``)."""
-    return [a for k, o in enumerate(task.obstacles)
-            for a in draw_cylinder(ax, o, gid=f"obstacle-{k}")]
+    """Every obstacle of the task (gids ``obstacle-K``) and, when the task keeps a
+    collision margin d (body radius + clearance), the grown cylinder the collision checks
+    use as dotted rims and edges (gids ``margin-K``)."""
+    artists = [a for k, o in enumerate(task.obstacles)
+               for a in draw_cylinder(ax, o, gid=f"obstacle-{k}")]
+    d = task.collision_margin
+    if d:
+        th = np.linspace(0.0, 2.0 * np.pi, 36)
+        for k, o in enumerate(task.obstacles):
+            z_top, z_base = o.z_range
+            cx, cy = o.x + (o.radius + d) * np.cos(th), o.y + (o.radius + d) * np.sin(th)
+            for z in (z_top - d, z_base + d):
+                line, = ax.plot(cx, cy, np.full(th.size, z), color=_style.OBSTACLE_COLOR,
+                                linestyle=":", linewidth=0.8, gid=f"margin-{k}")
+                artists.append(line)
+    return artists
 
 
 def draw_targets(ax: Axes, task: Task, segments: np.ndarray, arrow: float, *,
