@@ -42,8 +42,10 @@ _EXPORTS: dict[str, str] = {
     **dict.fromkeys(("SearchBudget", "SearchResult", "design_robot"), "search"),
     **dict.fromkeys(("Ranking", "RankPartitioning", "rank_partitioning",
                      "rank_partitioning_better"), "survival.rank_partitioning"),
-    **dict.fromkeys(("Cylinder", "HomeBase", "Target", "Task", "box_around", "load_task",
-                     "paper_task", "resolve_task", "save_task", "validate_task", "wall",
+    "advise": "advice",
+    **dict.fromkeys(("Cylinder", "Fabrication", "HomeBase", "Target", "Task", "box_around",
+                     "load_task", "paper_task", "resolve_task", "save_task", "validate_task",
+                     "wall",
                      "wall_with_hole"), "task"),
 }
 
@@ -59,6 +61,7 @@ __all__ = [
     "ConvergenceCallback",
     "Cylinder",
     "Design",
+    "Fabrication",
     "HomeBase",
     "RankPartitioning",
     "Ranking",
@@ -74,6 +77,7 @@ __all__ = [
     "Tolerance",
     "VisitingPlan",
     "__version__",
+    "advise",
     "approach_direction",
     "box_around",
     "design_robot",
@@ -119,6 +123,7 @@ def __dir__() -> list[str]:
 
 
 if TYPE_CHECKING:  # the names as static tools see them
+    from .advice import advise
     from .algorithms import BBBC, DE, GA, PSO, Setting, paper_settings
     from .callbacks import ConvergenceCallback
     from .design import CONSTRAINTS, Configuration, Design
@@ -145,6 +150,7 @@ if TYPE_CHECKING:  # the names as static tools see them
     )
     from .task import (
         Cylinder,
+        Fabrication,
         HomeBase,
         Target,
         Task,

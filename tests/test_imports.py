@@ -118,7 +118,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("task",),
     ("geometry", "constraints", "phenotype", "evaluate", "plan"),
     ("survival",),
-    ("design", "problem", "robustness", "weight"),
+    ("design", "problem", "robustness", "weight", "advice"),
     ("operators", "output", "callbacks"),
     ("algorithms",),
     ("search",),

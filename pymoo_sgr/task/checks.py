@@ -9,12 +9,21 @@ size limits, stale segment ends and targets out of reach: :mod:`.sanity`) and bu
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from typing import Any
 
 from ..errors import TaskError
 from ..validation import Problems, is_real, join, show
-from .model import Cylinder, HomeBase, Pair, Target, Task, Vec3
+from .model import (
+    Cylinder,
+    Fabrication,
+    HomeBase,
+    Pair,
+    Target,
+    Task,
+    Vec3,
+    in_closed_cylinder,
+)
 from .sanity import check_reach, check_segment_ends
 
 __all__ = ["bounds", "cylinder", "finish", "home", "scalar_fields", "target", "validate_task"]
@@ -79,15 +88,17 @@ def home(p: Problems, path: str, position: object, orientation: object) -> HomeB
     return None if pos is None or ori is None else HomeBase(pos, ori)  # type: ignore
 
 
-def body_radius(p: Problems, path: str, v: object) -> float | None:
-    """The body radius: a finite number >= 0 (cm), -0.0 read as 0.0."""
-    if not (is_real(v) and p.number(path, v, what="a finite number >= 0 (cm)",
-                                   magnitude="length") is not None):
+def body_radius(p: Problems, path: str, v: object, unit: str = "cm",
+                magnitude: str = "length") -> float | None:
+    """The body radius (or the clearance, a σ of the fabrication): a finite number >= 0
+    (in ``unit``, within the ``magnitude`` limit), -0.0 read as 0.0."""
+    what = f"a finite number >= 0 ({unit})"
+    if not (is_real(v) and p.number(path, v, what=what, magnitude=magnitude) is not None):
         if not is_real(v):
-            p.add(path, f"expected a finite number >= 0 (cm), got {show(v)}")
+            p.add(path, f"expected {what}, got {show(v)}")
         return None
     if v < 0:  # type: ignore[operator]
-        p.add(path, f"expected a finite number >= 0 (cm), got {show(v)}")
+        p.add(path, f"expected {what}, got {show(v)}")
         return None
     return float(v) + 0.0  # type: ignore[arg-type]
 
@@ -124,6 +135,21 @@ def _pressure_needs_radius(p: Problems, f: dict[str, Any]) -> None:
     if f.get("pressure") is not None and f.get("body_radius") == 0.0:
         p.add("pressure", "the wrinkling check needs the body's radius: give body_radius "
                           "> 0 (cm) too")
+def fabrication(p: Problems, path: str, v: object) -> Fabrication | None:
+    """None, or the building precision: a Fabrication or a mapping with the optional keys
+    sigma_length (cm) and sigma_angle (deg), each a finite number >= 0."""
+    if v is None:
+        return None
+    if isinstance(v, Fabrication):
+        v = {"sigma_length": v.sigma_length, "sigma_angle": v.sigma_angle}
+    if not p.keys(path, v, (), ("sigma_length", "sigma_angle")):
+        return None
+    assert isinstance(v, Mapping)
+    sl = body_radius(p, join(path, "sigma_length"),
+                     v.get("sigma_length", Fabrication.sigma_length))
+    sa = body_radius(p, join(path, "sigma_angle"), v.get("sigma_angle", Fabrication.sigma_angle),
+                     "deg", "angle")
+    return None if sl is None or sa is None else Fabrication(sl, sa)
 
 
 def _radius_fits(p: Problems, f: dict[str, Any]) -> None:
@@ -143,10 +169,32 @@ def _radius_fits(p: Problems, f: dict[str, Any]) -> None:
         p.add("body_radius", problem)
 
 
+def _margin_fits(p: Problems, f: dict[str, Any], obstacles: list[tuple[str, Cylinder]]
+                 ) -> None:
+    """With a collision margin d = body_radius + clearance > 0, a home base within d of
+    the z-limits or of an obstacle makes every configuration collide (its first link
+    starts there): reported on ``home_base.position``."""
+    r, c, zl, hb = (f.get(k) for k in ("body_radius", "clearance", "z_limits", "home_base"))
+    if r is None or c is None or not r + c or hb is None:
+        return
+    d = r + c
+    what = f"body_radius + clearance = {d:g} cm"
+    z = hb.position[2]
+    if zl is not None and zl[0] <= z <= zl[1] and not zl[0] + d <= z <= zl[1] - d:
+        p.add("home_base.position", f"z = {z:g} lies within {what} of z_limits "
+                                    f"[{zl[0]:g}, {zl[1]:g}]: every configuration collides")
+    for lab, o in obstacles:
+        if not o.contains(hb.position) and in_closed_cylinder(
+                hb.position, o.x, o.y, o.z_base - o.height - d, o.z_base + d, o.radius + d):
+            p.add("home_base.position", f"{show(list(hb.position))} lies within {what} of "
+                                        f"{lab} ({_describe(o)}): every configuration collides")
+            break
+
+
 def scalar_fields(p: Problems, get: Callable[[str], Any], *,
                   integral_n_links: bool) -> dict[str, Any]:
     """name, description, n_links, length_bounds, first_joint_fixed, z_limits,
-    body_radius, pressure, body_mass, tip_mass."""
+    body_radius, pressure, body_mass, tip_mass, clearance, fabrication."""
     return {
         "name": p.string("name", get("name")),
         "description": p.string("description", get("description")),
@@ -159,6 +207,8 @@ def scalar_fields(p: Problems, get: Callable[[str], Any], *,
         "pressure": pressure(p, "pressure", get("pressure")),
         "body_mass": non_negative(p, "body_mass", get("body_mass"), "g per cm", "mass"),
         "tip_mass": non_negative(p, "tip_mass", get("tip_mass"), "g", "mass"),
+        "clearance": body_radius(p, "clearance", get("clearance")),
+        "fabrication": fabrication(p, "fabrication", get("fabrication")),
     }
 
 
@@ -196,6 +246,7 @@ def finish(p: Problems, f: dict[str, Any], targets: list[Target | None] | None,
             more = f" (and {len(hits) - 1} more)" if len(hits) > 1 else ""
             p.add(path, f"{show(list(pt))} lies inside {hits[0][0]} "
                         f"({_describe(hits[0][1])}){more}")
+    _margin_fits(p, f, obstacles if scan else [])
     if targets:
         check_segment_ends(p, targets)
         check_reach(p, f, targets)

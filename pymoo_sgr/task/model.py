@@ -97,6 +97,17 @@ class HomeBase:
 
 
 @dataclass(frozen=True)
+class Fabrication:
+    """How precisely the robot is built (cm, degrees, 1 σ of normal errors): each link's
+    length is cut off by σ_L (``sigma_length``), each steered joint angle is off by σ_θ
+    (``sigma_angle``, per axis). The robust search and the tolerance analysis default to
+    a task's own; the package's defaults are 0.5 cm and 1 degree."""
+
+    sigma_length: float = 0.5
+    sigma_angle: float = 1.0
+
+
+@dataclass(frozen=True)
 class Task:
     """A design task.
 
@@ -114,6 +125,9 @@ class Task:
     moment at each node stays below the wrinkling moment π p r³ / 2 (constraint g10; it
     needs body_radius r > 0). body_mass: g per cm of everted body (≥ 0); tip_mass: g at
     the tip (the tip mount or gripper, ≥ 0); both 0 by default (``pymoo_sgr.statics``).
+    The body's radius also counts in every collision check, with ``clearance`` (cm, ≥ 0,
+    default 0), a safety margin on top: see :attr:`collision_margin`. fabrication: the
+    task's building precision (:class:`Fabrication`) or None (the package's defaults).
     """
 
     targets: tuple[Target, ...]
@@ -132,6 +146,17 @@ class Task:
     pressure: float | None = None
     body_mass: float = 0.0
     tip_mass: float = 0.0
+    clearance: float = 0.0
+    fabrication: Fabrication | None = None
+
+    @property
+    def collision_margin(self) -> float:
+        """d = body_radius + clearance (cm): how far the robot's centre line must stay from
+        every obstacle's surface and from the z-limits. Every collision check (g7, g8, the
+        tolerance analysis, the plots) tests the centre line against each obstacle grown by
+        d — radius R + d, its z-range widened by d at both ends — and a node is outside the
+        z-limits when z < zmin + d or z > zmax − d. 0 (the default): the paper's lines."""
+        return self.body_radius + self.clearance
 
     def __post_init__(self) -> None:
         if self.z_limits is None:
