@@ -2,6 +2,7 @@
 
     python benchmarks/bench_quality.py [--tasks 1 2 3] [--seeds 1 2 3] [--workers auto]
         [--budget default] [--body-radius R]
+    python benchmarks/bench_quality.py --random K --seed S [--task-seeds T ...]
 
 For each paper task: one paper GA run, ``pymoo-sgr optimize paper:K --setting 4`` (α =
 0.5, dynamic mutation, N = G = 500, seed 1), timed before and after the task's search
@@ -20,19 +21,34 @@ With ``--body-radius R`` (cm) the tasks are the paper's with material lost in be
 search row is compared with the task's GA run instead: both designs are printed, and
 "≥ GA run" says whether Rank Partitioning ranks the search's design at or above the GA
 run's (seed 1; the better-ranked of the two GA commands' designs, which are the same).
+
+With ``--random K --seed S`` the tasks are K generated ones (``pymoo-sgr tasks random
+--seed T`` for T = S, S + 1, …, S + K − 1; or the seeds given by ``--task-seeds``), and
+on each, in one process and one after the other, one paper GA run (setting 4, N = G =
+500, seed 1) and the search with ``--workers`` (default here 1; seed 1), each timed
+around the call alone (numba threads, BLAS threads: 1, so each side uses one core; the
+two alternate, so the machine's load weighs on both alike). Per task: both designs,
+which Rank Partitioning ranks higher (">=" when the GA's is not ranked above the
+search's), the wall-time ratio (search / GA) and the load; at the end the share of tasks
+where the search ranks at or above the GA and the worst ratio. Targets: at or above the
+GA on all but at most one task in 30, ratio <= 3 on every task.
 """
 
 from __future__ import annotations
 
-import argparse
-import json
 import os
-import subprocess
-import sys
-import tempfile
-import time
-from dataclasses import replace
-from pathlib import Path
+
+for _var in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")  # one core per side (before numpy and numba load)
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+from dataclasses import replace  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).parent))
 
@@ -43,6 +59,8 @@ from pymoo_sgr.task import dumps_task  # noqa: E402
 
 #: The ratio the search must stay within: wall time over one paper GA run.
 MAX_RATIO = 5.0
+#: On generated tasks (workers=1 against one GA run on one core): at most this ratio.
+MAX_RANDOM_RATIO = 3.0
 
 
 def timed_cli(*argv: str) -> tuple[float, dict]:
@@ -114,6 +132,65 @@ def body_radius_rows(args: argparse.Namespace) -> bool:
     return ok
 
 
+def _design_text(d) -> str:
+    o = d.objectives
+    state = "feasible" if d.feasible else f"INFEASIBLE (penalty {d.penalty:.4g})"
+    return (f"{o['IK']:.3f} / {o['LtS']:.0f} / {o['UND']:.0f} % / {o['LoS']:.0f} / "
+            f"{o['LEN']:.2f} {state}")
+
+
+def random_rows(args: argparse.Namespace) -> bool:
+    """The search against one paper GA run on generated tasks (see the module docstring)."""
+    from pymoo.optimize import minimize
+
+    from pymoo_sgr.algorithms import known_settings
+    from pymoo_sgr.cli.tasks import describe
+    from pymoo_sgr.problem import SGRProblem
+    from pymoo_sgr.search import design_robot
+    from pymoo_sgr.task.random import random_task
+
+    seeds = args.task_seeds or list(range(args.seed, args.seed + args.random))
+    workers = 1 if args.workers == "auto" else int(args.workers)
+    print(f"cores: {os.cpu_count()}, search: workers={workers} budget={args.budget} seed 1; "
+          f"GA: setting 4, N = G = 500, seed 1; task seeds {seeds}")
+    # compile / load the numba kernels once, outside the timings
+    design_robot("paper:1", seed=1, workers=1, budget="tiny")
+    warm = SGRProblem(random_task(seeds[0]))
+    minimize(warm, known_settings()[4].build(pop_size=10), ("n_gen", 2), seed=1)
+    print(f"uptime at the start: {os.popen('uptime').read().strip()}", flush=True)
+    at_or_above, ratios = 0, []
+    for ts in seeds:
+        task = random_task(ts)
+        problem = SGRProblem(task)
+        load = os.getloadavg()[0]
+        t0 = time.perf_counter()
+        res = minimize(problem, known_settings()[4].build(pop_size=500), ("n_gen", 500), seed=1)
+        ga_wall = time.perf_counter() - t0
+        ga = problem.decode(res.X)
+        t0 = time.perf_counter()
+        result = design_robot(task, seed=1, workers=workers, budget=args.budget)
+        wall = time.perf_counter() - t0
+        d = result.design
+        F, G = ([x.objectives[k] for k in OBJECTIVES] for x in (d, ga))
+        ga_better = rank_partitioning_better(G, F, ga.penalty, d.penalty)
+        search_better = rank_partitioning_better(F, G, d.penalty, ga.penalty)
+        at_or_above += not ga_better
+        ratios.append(wall / ga_wall)
+        fb = result.provenance["fallback"]
+        note = ("fallback GA chosen" if fb.get("chosen") else "fallback GA ran"
+                if fb.get("ran") else "")
+        print(f"task seed {ts}: {describe(task)}\n"
+              f"    GA     {_design_text(ga)}  {ga_wall:.1f} s\n"
+              f"    search {_design_text(d)}  {wall:.1f} s  {note}\n"
+              f"    {'search > GA' if search_better else 'NO: GA > search' if ga_better else 'tie'}"
+              f"  ratio {wall / ga_wall:.2f}  load {load:.1f}", flush=True)
+    n = len(seeds)
+    print(f"search at or above the GA: {at_or_above} of {n} ({100 * at_or_above / n:.0f} %); "
+          f"worst ratio {max(ratios):.2f}")
+    print(f"uptime at the end: {os.popen('uptime').read().strip()}")
+    return at_or_above >= n - n // 30 and max(ratios) <= MAX_RANDOM_RATIO
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--tasks", type=int, nargs="+", default=[1, 2, 3])
@@ -123,7 +200,15 @@ def main() -> int:
     ap.add_argument("--body-radius", type=float, default=0.0, metavar="R",
                     help="the paper's tasks with this body radius (cm), compared with "
                          "one paper GA run")
+    ap.add_argument("--random", type=int, metavar="K", default=0,
+                    help="K generated tasks instead of the paper's (see the docstring)")
+    ap.add_argument("--seed", type=int, default=1, metavar="S",
+                    help="first task seed of --random (default 1)")
+    ap.add_argument("--task-seeds", type=int, nargs="+", metavar="T",
+                    help="the generated tasks' seeds, instead of S .. S + K - 1")
     args = ap.parse_args()
+    if args.random or args.task_seeds:
+        return 0 if random_rows(args) else 1
     if not args.body_radius >= 0.0:  # NaN too
         ap.error(f"--body-radius: expected a radius >= 0 cm, got {args.body_radius:g}")
 

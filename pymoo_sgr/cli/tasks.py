@@ -1,4 +1,5 @@
-"""``pymoo-sgr tasks list|show|validate|plot``: the paper tasks and any task file."""
+"""``pymoo-sgr tasks list|show|validate|plot|random``: the paper tasks, any task file,
+and random test tasks."""
 
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ from pymoo_sgr.validation import escape
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``tasks`` sub-command and its own sub-commands."""
-    p = sub.add_parser("tasks", help="list, show, validate or plot tasks",
+    p = sub.add_parser("tasks", help="list, show, validate, plot or draw random tasks",
                        description="The paper's tasks and task files (cm, degrees).")
     tsub = p.add_subparsers(dest="tasks_command", metavar="ACTION", required=True)
 
@@ -40,6 +41,21 @@ def register(sub: argparse._SubParsersAction) -> None:
     q.add_argument("task", metavar="TASK")
     q.add_argument("--out", "-o", type=Path, help="image file (default <task name>.png)")
     q.set_defaults(func=_plot, _parser=q)
+
+    q = tsub.add_parser("random", help="a random test task",
+                        description="Draw a random task (1-6 targets, 4-17 links, random "
+                        "bounds, home-base tilt, cylinders and z-limits; some without any "
+                        "feasible design) from SEED and print it as a task file, or write "
+                        "it to --out. The same seed always gives the same task.")
+    q.add_argument("--seed", type=int, default=1, metavar="S",
+                   help="an integer >= 0 (default 1)")
+    q.add_argument("--targets", type=int, metavar="N", help="exactly N targets (1-20)")
+    q.add_argument("--links", type=int, metavar="N", help="exactly N links (3-40)")
+    q.add_argument("--out", "-o", type=Path, metavar="FILE",
+                   help="task file to write (.yaml, .yml or .json)")
+    q.add_argument("--format", choices=("yaml", "json"), default="yaml",
+                   help="format printed without --out (default yaml)")
+    q.set_defaults(func=_random, _parser=q)
 
 
 def describe(task: Any) -> str:
@@ -90,6 +106,31 @@ def _validate(args: argparse.Namespace) -> int:
     if bad:
         print(f"{bad} of {len(args.files)} task file(s) invalid", file=sys.stderr)
     return 1 if bad else 0
+
+
+def _random(args: argparse.Namespace) -> int:
+    from pymoo_sgr.task import dumps_task, save_task, task_format
+    from pymoo_sgr.task.random import random_task
+
+    parser: argparse.ArgumentParser = args._parser
+    if args.out is not None:
+        try:
+            task_format(args.out)
+        except TaskError as exc:
+            parser.error(f"--out {escape(str(args.out))}: {exc.problems[0]}")
+    try:
+        task = random_task(args.seed, targets=args.targets, links=args.links)
+    except TaskError as exc:
+        flags = {"seed": "--seed", "targets": "--targets", "links": "--links"}
+        name, _, rest = exc.problems[0].partition(": ")
+        parser.error(f"{flags.get(name, name)}: {rest}")
+    print(describe(task), file=sys.stderr)
+    if args.out is None:
+        sys.stdout.write(dumps_task(task, args.format))
+    else:
+        save_task(task, args.out)
+        print(f"wrote {escape(str(args.out))}")
+    return 0
 
 
 def _plot(args: argparse.Namespace) -> int:

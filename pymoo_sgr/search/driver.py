@@ -11,9 +11,10 @@ from typing import Any
 import numpy as np
 
 from pymoo_sgr.design import Design
-from pymoo_sgr.objectives import OBJECTIVES
+from pymoo_sgr.objectives import COUNT_OBJECTIVES, OBJECTIVES
 from pymoo_sgr.problem import SGRProblem
-from pymoo_sgr.search.budget import SearchBudget, SearchError, resolve_budget
+from pymoo_sgr.search.budget import FALLBACK_SETTING, SearchBudget, SearchError, resolve_budget
+from pymoo_sgr.search.fallback import needs_fallback, run_fallback
 from pymoo_sgr.search.log import search_log
 from pymoo_sgr.search.parallel import run_all
 from pymoo_sgr.search.progress import ProgressPrinter, ProgressTracker, SearchProgress
@@ -23,6 +24,8 @@ from pymoo_sgr.task import Task, resolve_task
 
 #: The name of the search in provenance records and default folder names.
 SEARCH_NAME = "search"
+#: The log's ``stage`` of the fallback GA's design, when it is the result.
+FALLBACK_STAGE = "fallback"
 
 
 @dataclass(frozen=True)
@@ -124,12 +127,33 @@ def design_robot(task: Task | str, seed: int = 1, workers: int | str = "auto",
 
     t0 = time.perf_counter()
     runs = run_all(task, seeds, budget, n_workers, on_report)
-    wall = time.perf_counter() - t0
     if tracker is not None:  # runs that stopped early
         for r in runs:
             tracker.finished(r.index)
     win = best_run(runs)
     log = search_log(runs, task.n_targets)
+    x = runs[win].x
+    fallback: dict[str, Any] = {"needed": False}
+    best = runs[win]
+    if needs_fallback(best.F, best.penalty, bool(problem.decode(best.x).feasible)):
+        fallback = {"needed": True, "ran": budget.fallback_gen > 0}
+        if budget.fallback_gen > 0:
+            fb = run_fallback(problem, int(seed), budget)
+            chosen = bool(Ranking().better(None, scored(fb.F, fb.penalty),
+                                           scored(best.F, best.penalty))[0])
+            fallback.update({"setting_id": FALLBACK_SETTING, "pop_size": budget.fallback_pop,
+                             "n_gen": budget.fallback_gen, "seed": int(seed),
+                             "designs_evaluated": fb.designs,
+                             "objectives": _objectives(fb.F, fb.penalty), "chosen": chosen})
+            if chosen:
+                x = fb.x
+                last = log[-1] if log else {"n_gen": 0, "n_eval": 0}
+                log.append({"n_gen": last["n_gen"] + 1, "n_eval": last["n_eval"] + fb.designs,
+                            **{k: (int(round(v)) if k in COUNT_OBJECTIVES else float(v))
+                               for k, v in zip(OBJECTIVES, fb.F, strict=True)},
+                            "penalty": fb.penalty, "feasible": fb.penalty <= 0.0,
+                            "stage": FALLBACK_STAGE, "run": 0})
+    wall = time.perf_counter() - t0
     provenance = {
         "algorithm": SEARCH_NAME, "seed": int(seed), "budget": budget.to_dict(),
         "runs": [{"run": r.index + 1, "seed_spawn_key": [int(seed), r.index],
@@ -137,9 +161,10 @@ def design_robot(task: Task | str, seed: int = 1, workers: int | str = "auto",
                   "after_refine": _objectives(r.F, r.penalty),
                   "refine_improvements": r.improvements,
                   "configurations_evaluated": r.configurations} for r in runs],
-        "best_run": win + 1, "workers": n_workers, "wall_time_s": round(wall, 3),
+        "best_run": win + 1, "fallback": fallback, "workers": n_workers,
+        "wall_time_s": round(wall, 3),
     }
-    design = problem.decode(runs[win].x)
+    design = problem.decode(x)
     design = replace(design, meta={**design.meta, **provenance})
     return SearchResult(design=design, provenance=provenance, log=log, runs=tuple(runs))
 

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 from pymoo.core.callback import Callback
+from pymoo.core.termination import Termination
 from pymoo.optimize import minimize
 
 from pymoo_sgr.algorithms import GA
@@ -60,6 +61,21 @@ class RunResult:
     configurations: int = 0
 
 
+class WorkLimit(Termination):
+    """Stop after ``n_max_gen`` generations, or once ``count()`` (configurations
+    evaluated) reaches ``cap`` (None: no cap): a budget in evaluations, never in time."""
+
+    def __init__(self, n_max_gen: int, count: Callable[[], int], cap: int | None) -> None:
+        super().__init__()
+        self.n_max_gen, self.count, self.cap = n_max_gen, count, cap
+
+    def _update(self, algorithm: Any) -> float:
+        done = algorithm.n_gen / self.n_max_gen
+        if self.cap is not None:
+            done = max(done, self.count() / self.cap)
+        return min(done, 1.0)
+
+
 class RunLog(Callback):
     """The best design of a run after each generation of one of its stages."""
 
@@ -90,14 +106,18 @@ def run_one(task: Task, index: int, seed: np.random.SeedSequence, budget: Search
     problem = SGRProblem(task)
     split = TargetSplit(problem)
     ranking = Ranking()
-    sampler = ReachSampler(split, child_seed(seed, 0), budget.samples)
+    share = budget.run_share(task.n_targets)
+    sampler = ReachSampler(split, child_seed(seed, 0), budget.samples,
+                           max_samples=budget.sample_cap())
     rows: list[dict[str, Any]] = []
 
     def count() -> int:
         return sampler.configurations
 
     outer = GA(pop_size=budget.pop_size, prob_mut=budget.prob_mut, ranking=ranking)
-    res = minimize(LinkLengthProblem(sampler), outer, ("n_gen", budget.n_gen),
+    lengths_cap = None if share is None else share * 3 // 4
+    res = minimize(LinkLengthProblem(sampler), outer, WorkLimit(budget.n_gen, count,
+                                                                lengths_cap),
                    seed=pymoo_seed(child_seed(seed, 1)),
                    callback=RunLog(index, "lengths", 0, rows, count, report))
     best = res.opt[0]
@@ -109,7 +129,7 @@ def run_one(task: Task, index: int, seed: np.random.SeedSequence, budget: Search
                                       length_moves=budget.length_moves,
                                       patience=budget.refine_patience)
         log = RunLog(index, "refine", budget.n_gen, rows, count, report)
-        res = minimize(problem, refine, ("n_gen", budget.refine_gen + 1),
+        res = minimize(problem, refine, WorkLimit(budget.refine_gen + 1, count, share),
                        seed=pymoo_seed(child_seed(seed, 2)), callback=log)
         best = res.opt[0]
         x, F, pen = np.asarray(best.X, float), np.asarray(best.F, float), \

@@ -49,10 +49,15 @@ class ReachSampler:
         split: the task split into its targets.
         seed: an integer >= 0 or a numpy SeedSequence; the sample sets derive from it.
         budget: sample counts (default :class:`SamplerBudget`'s).
+        max_samples: at most this many samples per node whatever ``budget`` says (an
+            integer >= 1; None: no more than ``budget.cap``). A node tried after the
+            first one without a feasible landing is skipped once the target's
+            configurations evaluated for these lengths reach twice this many.
     """
 
     def __init__(self, split: TargetSplit, seed: int | np.random.SeedSequence,
-                 budget: SamplerBudget | None = None) -> None:
+                 budget: SamplerBudget | None = None, max_samples: int | None = None
+                 ) -> None:
         if not isinstance(seed, np.random.SeedSequence) and (
                 isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0):
             # SeedSequence(None) would draw fresh entropy: a different sampler every time
@@ -61,8 +66,13 @@ class ReachSampler:
         if budget is not None and not isinstance(budget, SamplerBudget):
             raise SearchError(f"budget: expected a SamplerBudget, got "
                               f"{type(budget).__name__}")
+        if max_samples is not None and (isinstance(max_samples, bool) or not isinstance(
+                max_samples, int | np.integer) or max_samples < 1):
+            raise SearchError(f"max_samples: expected an integer >= 1 or None, got "
+                              f"{max_samples!r}")
         self.split = split
         self.budget = SamplerBudget() if budget is None else budget
+        self.max_samples = None if max_samples is None else int(max_samples)
         self.seed = seed if isinstance(seed, np.random.SeedSequence) else \
             np.random.SeedSequence(int(seed))
         task = split.problem.task
@@ -95,7 +105,8 @@ class ReachSampler:
         """(angle rows (S, 2, n), crossing choices (S,)) for landing node k."""
         if k not in self._sets:
             free = 2 * (k - 2 - self.first_free)
-            S = int(min(self.budget.cap, self.budget.per_dim * max(1, free)))
+            S = int(min(self.budget.cap, self.budget.per_dim * max(1, free),
+                        self.max_samples or self.budget.cap))
             child = np.random.SeedSequence(self.seed.entropy,
                                            spawn_key=(*self.seed.spawn_key, k))
             rng = np.random.default_rng(child)
@@ -151,13 +162,17 @@ class ReachSampler:
         n = self.split.n_links
         best: tuple[np.ndarray, np.ndarray, float] | None = None
         k0 = self.first_node(t, lengths)
+        used, enough = 0, None if self.max_samples is None else 2 * self.max_samples
         for k in range(k0, min(k0 + self.budget.span, n + 2)):
+            if enough is not None and used >= enough:
+                break
             X, pick = self._template(k)
             X[:, self._length_cols] = lengths
             X, status = land(sub, X, k, tau=pick[:, None])
             X = X[status[:, 0] == LANDED]
             if len(X) == 0:
                 continue
+            used += len(X)
             i, F, pen = self.best_of(t, X)
             cand = (X[i], F, pen)
             if best is None or best_row(np.stack([best[1], cand[1]]),
