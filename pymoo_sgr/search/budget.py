@@ -14,9 +14,17 @@ class SearchError(SGRError, ValueError):
     """A bad argument of the search (budget, seed, workers, progress)."""
 
 
-#: Designs one paper GA run evaluates (N = G = 500: 500 + 499 × 500): the unit of the
-#: search's work cap (:attr:`SearchBudget.work`).
+#: Designs one paper GA run evaluates (N = G = 500: 500 + 499 × 500).
 GA_RUN_DESIGNS = 500 + 499 * 500
+#: The time of one paper GA run on a task of |t| targets, in the search's own work
+#: (evaluations of one configuration, a landing counted as half of one) is about
+#: GA_RUN_DESIGNS × (|t| + GA_OVERHEAD): pymoo's GA spends most of its time on the
+#: population (selection, crossover, survival), whatever the number of targets
+#: (measured on the paper's tasks and generated ones with 1-8 targets: 1.05-1.7 times
+#: this; the least is used, so the cap errs on the side of less work).
+GA_OVERHEAD = 15
+#: The search's first runs, after which it decides whether the fallback GA runs.
+FIRST_RUNS = 2
 
 #: The paper's study setting the fallback GA runs (GA, α = 0.5, dynamic mutation).
 FALLBACK_SETTING = 4
@@ -44,17 +52,17 @@ class SearchBudget:
     refine_gen: at most this many refinement generations; refine_patience: stop after
         this many without improvement. per_target, length_moves: proposals per
         refinement generation (per target; length vectors).
-    work: a cap on the work of the runs together, as a multiple of one paper GA run's
-        (:data:`GA_RUN_DESIGNS` designs, i.e. that many configurations per target):
-        each run stops its length search at 3/4 of its share of configurations evaluated
-        and its refinement at its share, and the inner solve draws at most
+    work: a cap on the whole search's work, in paper GA runs (:func:`ga_run_work`;
+        the fallback GA counts as one): each run gets a share of it, stops its length
+        search at 3/4 of its share and its refinement at its share, and draws at most
         :meth:`sample_cap` samples per node. Counted in evaluations, never in seconds,
         so the design depends on the seed only. 0: no cap.
-    fallback_pop, fallback_gen: when the best design of the runs is infeasible or leaves
-        a target off its segment (IK > 0), one run of the paper's GA (study setting 4:
-        α = 0.5, dynamic mutation) on the whole problem with this population and these
-        generations and the search's own seed; the better of the two designs by Rank
-        Partitioning is the result. fallback_gen = 0: never.
+    fallback_pop, fallback_gen: when the best design of the first :data:`FIRST_RUNS`
+        runs is infeasible or leaves a target off its segment (IK > 0), one run of the
+        paper's GA (study setting 4: α = 0.5, dynamic mutation) on the whole problem with
+        this population and these generations and the search's own seed, and the other
+        runs share what is left of ``work``; the better of the best run's design and the
+        GA's by Rank Partitioning is the result. fallback_gen = 0: never.
     """
 
     runs: int = 6
@@ -66,7 +74,7 @@ class SearchBudget:
     refine_patience: int = 15
     per_target: int = 128
     length_moves: int = 64
-    work: float = 1.6
+    work: float = 2.6
     fallback_pop: int = 500
     fallback_gen: int = 500
 
@@ -99,24 +107,39 @@ class SearchBudget:
         """Steps of one run: the length search's generations, then the refinement's."""
         return self.n_gen + self.refine_gen
 
-    def run_share(self, n_targets: int) -> int | None:
-        """Configurations one run may evaluate (its share of :attr:`work`); None: no cap."""
+    def run_shares(self, n_targets: int, fallback: bool) -> tuple[int | None, int | None]:
+        """The work (evaluations of one configuration) a run may do: (one of the first
+        :data:`FIRST_RUNS` runs, one of the others), the others' when the fallback GA
+        runs (``fallback``) or not; (None, None): no cap. Without the fallback every run
+        has an equal share of :attr:`work`; with it the GA takes one paper GA run of
+        it and the later runs share the rest (at least a twentieth of a GA run each)."""
         if self.work == 0.0:
-            return None
-        return int(self.work * GA_RUN_DESIGNS * n_targets / self.runs)
+            return None, None
+        unit = ga_run_work(n_targets)
+        first = self.work / self.runs
+        later = first
+        n_later = self.runs - min(FIRST_RUNS, self.runs)
+        if fallback and n_later:
+            later = max(self.work - 1.0 - first * (self.runs - n_later), 0.05 * n_later
+                        ) / n_later
+        return int(first * unit), int(later * unit)
 
-    def sample_cap(self) -> int | None:
-        """At most this many samples per node in the inner solve (None: no cap beyond
-        ``samples.cap``): the length search's first generation alone, trying two nodes
-        per target, evaluates at most about its run's share."""
-        share = self.run_share(1)
+    def sample_cap(self, share: int | None, n_targets: int) -> int | None:
+        """At most this many samples per node in the inner solve of a run with ``share``
+        (None: no cap beyond ``samples.cap``): the length search's first generation,
+        trying two nodes per target, does at most about half its run's share."""
         if share is None:
             return None
-        return max(self.samples.per_dim, share // (2 * self.pop_size))
+        return max(self.samples.per_dim, share // (4 * self.pop_size * n_targets))
 
     def to_dict(self) -> dict[str, Any]:
         """The budget as plain data (for provenance records)."""
         return asdict(self)
+
+
+def ga_run_work(n_targets: int) -> int:
+    """One paper GA run's time in the search's work (see :data:`GA_OVERHEAD`)."""
+    return GA_RUN_DESIGNS * (int(n_targets) + GA_OVERHEAD)
 
 
 #: Named budgets: the default search, and a tiny one for tests and trials.

@@ -13,7 +13,13 @@ import numpy as np
 from pymoo_sgr.design import Design
 from pymoo_sgr.objectives import COUNT_OBJECTIVES, OBJECTIVES
 from pymoo_sgr.problem import SGRProblem
-from pymoo_sgr.search.budget import FALLBACK_SETTING, SearchBudget, SearchError, resolve_budget
+from pymoo_sgr.search.budget import (
+    FALLBACK_SETTING,
+    FIRST_RUNS,
+    SearchBudget,
+    SearchError,
+    resolve_budget,
+)
 from pymoo_sgr.search.fallback import needs_fallback, run_fallback
 from pymoo_sgr.search.log import search_log
 from pymoo_sgr.search.parallel import run_all
@@ -126,33 +132,36 @@ def design_robot(task: Task | str, seed: int = 1, workers: int | str = "auto",
                 tracker.finished(index)
 
     t0 = time.perf_counter()
-    runs = run_all(task, seeds, budget, n_workers, on_report)
-    if tracker is not None:  # runs that stopped early
-        for r in runs:
-            tracker.finished(r.index)
+    first = dict(enumerate(seeds[:FIRST_RUNS]))
+    later = {i: s for i, s in enumerate(seeds) if i >= FIRST_RUNS}
+    share, _ = budget.run_shares(task.n_targets, fallback=False)
+    runs = run_all(task, first, budget, n_workers, on_report, share)
+    lead = runs[best_run(runs)]
+    needed = needs_fallback(lead.F, lead.penalty, bool(problem.decode(lead.x).feasible))
+    fallback: dict[str, Any] = {"needed": needed, "ran": needed and budget.fallback_gen > 0}
+    _, share = budget.run_shares(task.n_targets, fallback=fallback["ran"])
+    if later:
+        runs += run_all(task, later, budget, n_workers, on_report, share)
     win = best_run(runs)
     log = search_log(runs, task.n_targets)
     x = runs[win].x
-    fallback: dict[str, Any] = {"needed": False}
-    best = runs[win]
-    if needs_fallback(best.F, best.penalty, bool(problem.decode(best.x).feasible)):
-        fallback = {"needed": True, "ran": budget.fallback_gen > 0}
-        if budget.fallback_gen > 0:
-            fb = run_fallback(problem, int(seed), budget)
-            chosen = bool(Ranking().better(None, scored(fb.F, fb.penalty),
-                                           scored(best.F, best.penalty))[0])
-            fallback.update({"setting_id": FALLBACK_SETTING, "pop_size": budget.fallback_pop,
-                             "n_gen": budget.fallback_gen, "seed": int(seed),
-                             "designs_evaluated": fb.designs,
-                             "objectives": _objectives(fb.F, fb.penalty), "chosen": chosen})
-            if chosen:
-                x = fb.x
-                last = log[-1] if log else {"n_gen": 0, "n_eval": 0}
-                log.append({"n_gen": last["n_gen"] + 1, "n_eval": last["n_eval"] + fb.designs,
-                            **{k: (int(round(v)) if k in COUNT_OBJECTIVES else float(v))
-                               for k, v in zip(OBJECTIVES, fb.F, strict=True)},
-                            "penalty": fb.penalty, "feasible": fb.penalty <= 0.0,
-                            "stage": FALLBACK_STAGE, "run": 0})
+    if fallback["ran"]:
+        best = runs[win]
+        fb = run_fallback(problem, int(seed), budget)
+        chosen = bool(Ranking().better(None, scored(fb.F, fb.penalty),
+                                       scored(best.F, best.penalty))[0])
+        fallback.update({"setting_id": FALLBACK_SETTING, "pop_size": budget.fallback_pop,
+                         "n_gen": budget.fallback_gen, "seed": int(seed),
+                         "designs_evaluated": fb.designs,
+                         "objectives": _objectives(fb.F, fb.penalty), "chosen": chosen})
+        if chosen:
+            x = fb.x
+            last = log[-1] if log else {"n_gen": 0, "n_eval": 0}
+            log.append({"n_gen": last["n_gen"] + 1, "n_eval": last["n_eval"] + fb.designs,
+                        **{k: (int(round(v)) if k in COUNT_OBJECTIVES else float(v))
+                           for k, v in zip(OBJECTIVES, fb.F, strict=True)},
+                        "penalty": fb.penalty, "feasible": fb.penalty <= 0.0,
+                        "stage": FALLBACK_STAGE, "run": 0})
     wall = time.perf_counter() - t0
     provenance = {
         "algorithm": SEARCH_NAME, "seed": int(seed), "budget": budget.to_dict(),
@@ -160,7 +169,8 @@ def design_robot(task: Task | str, seed: int = 1, workers: int | str = "auto",
                   "after_lengths": _objectives(r.lengths_F, r.lengths_penalty),
                   "after_refine": _objectives(r.F, r.penalty),
                   "refine_improvements": r.improvements,
-                  "configurations_evaluated": r.configurations} for r in runs],
+                  "configurations_evaluated": r.configurations,
+                  "landings_attempted": r.landings} for r in runs],
         "best_run": win + 1, "fallback": fallback, "workers": n_workers,
         "wall_time_s": round(wall, 3),
     }

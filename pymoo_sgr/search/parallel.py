@@ -36,24 +36,27 @@ def _report_to_queue(index: int, stage: str, step: int, F: np.ndarray, pen: floa
 
 
 def _run_in_worker(task: Task, index: int, seed: np.random.SeedSequence,
-                   budget: SearchBudget) -> RunResult:
+                   budget: SearchBudget, share: int | None) -> RunResult:
     return run_one(task, index, seed, budget, _report_to_queue if _QUEUE is not None
-                   else None)
+                   else None, share)
 
 
-def run_all(task: Task, seeds: list[np.random.SeedSequence], budget: SearchBudget,
-            workers: int, on_report: OnReport | None = None) -> list[RunResult]:
-    """Run ``len(seeds)`` runs on ``workers`` processes (1: here, one after the other);
-    the results in run order."""
+def run_all(task: Task, seeds: dict[int, np.random.SeedSequence], budget: SearchBudget,
+            workers: int, on_report: OnReport | None = None, share: int | None = None
+            ) -> list[RunResult]:
+    """Run the runs ``seeds`` (run index: its seed), each with at most ``share`` work, on
+    ``workers`` processes (1: here, one after the other); the results in run order."""
+    order = sorted(seeds)
+    workers = min(workers, len(order))
     if workers <= 1:
-        return [run_one(task, i, s, budget, on_report) for i, s in enumerate(seeds)]
+        return [run_one(task, i, seeds[i], budget, on_report, share) for i in order]
     ctx = multiprocessing.get_context("spawn")
     q = ctx.Queue()
     results: dict[int, RunResult] = {}
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init_worker,
                              initargs=(q,)) as pool:
         pending: dict[Future, int] = {
-            pool.submit(_run_in_worker, task, i, s, budget): i for i, s in enumerate(seeds)}
+            pool.submit(_run_in_worker, task, i, seeds[i], budget, share): i for i in order}
         try:
             while pending:
                 done, _ = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
@@ -65,7 +68,7 @@ def run_all(task: Task, seeds: list[np.random.SeedSequence], budget: SearchBudge
             for fut in pending:
                 fut.cancel()
             raise
-    return [results[i] for i in range(len(seeds))]
+    return [results[i] for i in order]
 
 
 def _drain(q: Any, on_report: OnReport | None) -> None:

@@ -24,7 +24,7 @@ from pymoo.core.population import Population
 from pymoo_sgr.algorithms._base import RankedMixin
 from pymoo_sgr.output import SGROutput
 from pymoo_sgr.search.budget import SearchError
-from pymoo_sgr.search.landing import LANDED, land
+from pymoo_sgr.search.landing import LANDED
 from pymoo_sgr.search.sampler import ReachSampler, corner_biased
 from pymoo_sgr.survival.rank_partitioning import Ranking
 from pymoo_sgr.validation import Problems
@@ -139,8 +139,8 @@ class TargetwiseRefinement(RankedMixin, Algorithm):
                 R[c, :, k - 1:] = self.sampler.rest[:, k - 1:]
         R = np.clip(R, lo, hi)
         tau = np.where(rng.random(M) < 0.5, -1.0, rng.random(M))
-        X, status = land(sub, self.split.sub_x(t, R, lengths), nodes[:, None],
-                         tau=tau[:, None])
+        X, status = self.sampler.land(sub, self.split.sub_x(t, R, lengths), nodes[:, None],
+                                      tau=tau[:, None])
         X = X[status[:, 0] == LANDED]
         if len(X) == 0:
             return None
@@ -162,5 +162,5 @@ class TargetwiseRefinement(RankedMixin, Algorithm):
         lo, hi = self.split.problem.task.length_bounds
         L = np.clip(L, lo, hi)
         X = self.split.assemble(np.repeat(rows[None], M, axis=0), L)
-        X, _ = land(self.split.problem, X, eps[None, :])
+        X, _ = self.sampler.land(self.split.problem, X, eps[None, :])
         return list(X)

@@ -59,13 +59,15 @@ class RunResult:
     log: list[dict[str, Any]] = field(default_factory=list)
     improvements: int = 0
     configurations: int = 0
+    landings: int = 0
 
 
 class WorkLimit(Termination):
-    """Stop after ``n_max_gen`` generations, or once ``count()`` (configurations
-    evaluated) reaches ``cap`` (None: no cap): a budget in evaluations, never in time."""
+    """Stop after ``n_max_gen`` generations, or once ``count()`` (the run's work in
+    evaluations, :attr:`ReachSampler.work`) reaches ``cap`` (None: no cap): a budget in
+    evaluations, never in time."""
 
-    def __init__(self, n_max_gen: int, count: Callable[[], int], cap: int | None) -> None:
+    def __init__(self, n_max_gen: int, count: Callable[[], float], cap: int | None) -> None:
         super().__init__()
         self.n_max_gen, self.count, self.cap = n_max_gen, count, cap
 
@@ -100,23 +102,26 @@ class RunLog(Callback):
 
 
 def run_one(task: Task, index: int, seed: np.random.SeedSequence, budget: SearchBudget,
-            report: Report | None = None) -> RunResult:
+            report: Report | None = None, share: int | None = None) -> RunResult:
     """Run ``index`` of a search on ``task`` with its own ``seed`` (see the module
-    docstring)."""
+    docstring), doing at most ``share`` work (evaluations of one configuration,
+    :attr:`ReachSampler.work`; None: no cap)."""
     problem = SGRProblem(task)
     split = TargetSplit(problem)
     ranking = Ranking()
-    share = budget.run_share(task.n_targets)
     sampler = ReachSampler(split, child_seed(seed, 0), budget.samples,
-                           max_samples=budget.sample_cap())
+                           max_samples=budget.sample_cap(share, task.n_targets))
     rows: list[dict[str, Any]] = []
 
     def count() -> int:
         return sampler.configurations
 
+    def work() -> float:
+        return sampler.work
+
     outer = GA(pop_size=budget.pop_size, prob_mut=budget.prob_mut, ranking=ranking)
     lengths_cap = None if share is None else share * 3 // 4
-    res = minimize(LinkLengthProblem(sampler), outer, WorkLimit(budget.n_gen, count,
+    res = minimize(LinkLengthProblem(sampler), outer, WorkLimit(budget.n_gen, work,
                                                                 lengths_cap),
                    seed=pymoo_seed(child_seed(seed, 1)),
                    callback=RunLog(index, "lengths", 0, rows, count, report))
@@ -129,7 +134,7 @@ def run_one(task: Task, index: int, seed: np.random.SeedSequence, budget: Search
                                       length_moves=budget.length_moves,
                                       patience=budget.refine_patience)
         log = RunLog(index, "refine", budget.n_gen, rows, count, report)
-        res = minimize(problem, refine, WorkLimit(budget.refine_gen + 1, count, share),
+        res = minimize(problem, refine, WorkLimit(budget.refine_gen + 1, work, share),
                        seed=pymoo_seed(child_seed(seed, 2)), callback=log)
         best = res.opt[0]
         x, F, pen = np.asarray(best.X, float), np.asarray(best.F, float), \
@@ -137,4 +142,4 @@ def run_one(task: Task, index: int, seed: np.random.SeedSequence, budget: Search
         improvements = res.algorithm.improvements
     return RunResult(index=index, x=x, F=F, penalty=pen, lengths_F=lengths_F,
                      lengths_penalty=lengths_pen, log=rows, improvements=improvements,
-                     configurations=count())
+                     configurations=count(), landings=sampler.landings)

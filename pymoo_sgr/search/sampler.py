@@ -29,6 +29,10 @@ from pymoo_sgr.search.landing import LANDED, land
 from pymoo_sgr.search.targets import TargetSplit
 from pymoo_sgr.survival.rank_partitioning import rank_partitioning
 
+#: A landing attempt's work in evaluations of one configuration (measured: a landing
+#: costs 0.4-0.6 of an evaluation), for the work cap (:attr:`ReachSampler.work`).
+LANDING_COST = 0.5
+
 #: Angle draws are c + h·u with u uniform on ±BOUND_BIAS, clipped to ±1 (c, h: the
 #: centre and half-width of the joint's bounds): (BOUND_BIAS − 1) / BOUND_BIAS of them
 #: sit on a bound.
@@ -100,6 +104,19 @@ class ReachSampler:
                                          else None)
         #: configurations evaluated so far (one target each), by everything using it
         self.configurations = 0
+        #: landings attempted so far (one configuration each), by everything using it
+        self.landings = 0
+
+    @property
+    def work(self) -> float:
+        """The work done so far, in evaluations of one configuration: those evaluated,
+        and each landing attempted at :data:`LANDING_COST`."""
+        return self.configurations + LANDING_COST * self.landings
+
+    def land(self, problem, X: np.ndarray, nodes, **kwargs) -> tuple[np.ndarray, np.ndarray]:
+        """:func:`~pymoo_sgr.search.landing.land`, counted in :attr:`landings`."""
+        self.landings += len(X) * problem.n_targets
+        return land(problem, X, nodes, **kwargs)
 
     def samples(self, k: int) -> tuple[np.ndarray, np.ndarray]:
         """(angle rows (S, 2, n), crossing choices (S,)) for landing node k."""
@@ -162,17 +179,16 @@ class ReachSampler:
         n = self.split.n_links
         best: tuple[np.ndarray, np.ndarray, float] | None = None
         k0 = self.first_node(t, lengths)
-        used, enough = 0, None if self.max_samples is None else 2 * self.max_samples
+        start, enough = self.work, None if self.max_samples is None else 2 * self.max_samples
         for k in range(k0, min(k0 + self.budget.span, n + 2)):
-            if enough is not None and used >= enough:
+            if enough is not None and self.work - start >= enough:
                 break
             X, pick = self._template(k)
             X[:, self._length_cols] = lengths
-            X, status = land(sub, X, k, tau=pick[:, None])
+            X, status = self.land(sub, X, k, tau=pick[:, None])
             X = X[status[:, 0] == LANDED]
             if len(X) == 0:
                 continue
-            used += len(X)
             i, F, pen = self.best_of(t, X)
             cand = (X[i], F, pen)
             if best is None or best_row(np.stack([best[1], cand[1]]),
