@@ -26,8 +26,8 @@ With ``--random K --seed S`` the tasks are K generated ones (``pymoo-sgr tasks r
 --seed T`` for T = S, S + 1, …, S + K − 1; or the seeds given by ``--task-seeds``), and
 on each, in one process and one after the other, one paper GA run (setting 4, N = G =
 500, seed 1) and the search with ``--workers`` (default here 1; seed 1), each timed
-around the call alone (numba threads, BLAS threads: 1, so each side uses one core; the
-two alternate, so the machine's load weighs on both alike). Per task: both designs,
+around the call alone (both evaluate on one numba thread, so each side uses one core;
+the two alternate, so the machine's load weighs on both alike). Per task: both designs,
 which Rank Partitioning ranks higher (">=" when the GA's is not ranked above the
 search's), the wall-time ratio (search / GA) and the load; at the end the share of tasks
 where the search ranks at or above the GA and the worst ratio. Targets: at or above the
@@ -36,19 +36,15 @@ GA on all but at most one task in 30, ratio <= 3 on every task.
 
 from __future__ import annotations
 
+import argparse
+import json
 import os
-
-for _var in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ.setdefault(_var, "1")  # one core per side (before numpy and numba load)
-
-import argparse  # noqa: E402
-import json  # noqa: E402
-import subprocess  # noqa: E402
-import sys  # noqa: E402
-import tempfile  # noqa: E402
-import time  # noqa: E402
-from dataclasses import replace  # noqa: E402
-from pathlib import Path  # noqa: E402
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import replace
+from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 

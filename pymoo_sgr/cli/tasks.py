@@ -45,7 +45,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     q = tsub.add_parser("random", help="a random test task",
                         description="Draw a random task (1-6 targets, 4-17 links, random "
                         "bounds, home-base tilt, cylinders and z-limits; some without any "
-                        "feasible design) from SEED and print it as a task file, or write "
+                        "feasible design) from the seed S and print it as a task file, or write "
                         "it to --out. The same seed always gives the same task.")
     q.add_argument("--seed", type=int, default=1, metavar="S",
                    help="an integer >= 0 (default 1)")
