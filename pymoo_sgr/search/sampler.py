@@ -29,6 +29,10 @@ from pymoo_sgr.search.landing import LANDED, land
 from pymoo_sgr.search.targets import TargetSplit
 from pymoo_sgr.survival.rank_partitioning import rank_partitioning
 
+#: A landing attempt's work in evaluations of one configuration (measured: a landing
+#: costs 0.4-0.6 of an evaluation), for the work cap (:attr:`ReachSampler.work`).
+LANDING_COST = 0.5
+
 #: Angle draws are c + h·u with u uniform on ±BOUND_BIAS, clipped to ±1 (c, h: the
 #: centre and half-width of the joint's bounds): (BOUND_BIAS − 1) / BOUND_BIAS of them
 #: sit on a bound.
@@ -49,10 +53,15 @@ class ReachSampler:
         split: the task split into its targets.
         seed: an integer >= 0 or a numpy SeedSequence; the sample sets derive from it.
         budget: sample counts (default :class:`SamplerBudget`'s).
+        max_samples: at most this many samples per node whatever ``budget`` says (an
+            integer >= 1; None: no more than ``budget.cap``). A node tried after the
+            first one without a feasible landing is skipped once the target's
+            configurations evaluated for these lengths reach twice this many.
     """
 
     def __init__(self, split: TargetSplit, seed: int | np.random.SeedSequence,
-                 budget: SamplerBudget | None = None) -> None:
+                 budget: SamplerBudget | None = None, max_samples: int | None = None
+                 ) -> None:
         if not isinstance(seed, np.random.SeedSequence) and (
                 isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0):
             # SeedSequence(None) would draw fresh entropy: a different sampler every time
@@ -61,8 +70,13 @@ class ReachSampler:
         if budget is not None and not isinstance(budget, SamplerBudget):
             raise SearchError(f"budget: expected a SamplerBudget, got "
                               f"{type(budget).__name__}")
+        if max_samples is not None and (isinstance(max_samples, bool) or not isinstance(
+                max_samples, int | np.integer) or max_samples < 1):
+            raise SearchError(f"max_samples: expected an integer >= 1 or None, got "
+                              f"{max_samples!r}")
         self.split = split
         self.budget = SamplerBudget() if budget is None else budget
+        self.max_samples = None if max_samples is None else int(max_samples)
         self.seed = seed if isinstance(seed, np.random.SeedSequence) else \
             np.random.SeedSequence(int(seed))
         task = split.problem.task
@@ -90,12 +104,26 @@ class ReachSampler:
                                          else None)
         #: configurations evaluated so far (one target each), by everything using it
         self.configurations = 0
+        #: landings attempted so far (one configuration each), by everything using it
+        self.landings = 0
+
+    @property
+    def work(self) -> float:
+        """The work done so far, in evaluations of one configuration: those evaluated,
+        and each landing attempted at :data:`LANDING_COST`."""
+        return self.configurations + LANDING_COST * self.landings
+
+    def land(self, problem, X: np.ndarray, nodes, **kwargs) -> tuple[np.ndarray, np.ndarray]:
+        """:func:`~pymoo_sgr.search.landing.land`, counted in :attr:`landings`."""
+        self.landings += len(X) * problem.n_targets
+        return land(problem, X, nodes, **kwargs)
 
     def samples(self, k: int) -> tuple[np.ndarray, np.ndarray]:
         """(angle rows (S, 2, n), crossing choices (S,)) for landing node k."""
         if k not in self._sets:
             free = 2 * (k - 2 - self.first_free)
-            S = int(min(self.budget.cap, self.budget.per_dim * max(1, free)))
+            S = int(min(self.budget.cap, self.budget.per_dim * max(1, free),
+                        self.max_samples or self.budget.cap))
             child = np.random.SeedSequence(self.seed.entropy,
                                            spawn_key=(*self.seed.spawn_key, k))
             rng = np.random.default_rng(child)
@@ -151,10 +179,13 @@ class ReachSampler:
         n = self.split.n_links
         best: tuple[np.ndarray, np.ndarray, float] | None = None
         k0 = self.first_node(t, lengths)
+        start, enough = self.work, None if self.max_samples is None else 2 * self.max_samples
         for k in range(k0, min(k0 + self.budget.span, n + 2)):
+            if enough is not None and self.work - start >= enough:
+                break
             X, pick = self._template(k)
             X[:, self._length_cols] = lengths
-            X, status = land(sub, X, k, tau=pick[:, None])
+            X, status = self.land(sub, X, k, tau=pick[:, None])
             X = X[status[:, 0] == LANDED]
             if len(X) == 0:
                 continue
