@@ -15,7 +15,12 @@ from pymoo.core.variable import get
 
 from pymoo_sgr.errors import SGRError
 from pymoo_sgr.objectives import COUNT_OBJECTIVES, OBJECTIVES, objective_names
-from pymoo_sgr.survival.rank_partitioning import current_best, ranking_of, static_penalty
+from pymoo_sgr.survival.rank_partitioning import (
+    current_best,
+    objective_matrix,
+    ranking_of,
+    static_penalty,
+)
 
 
 def log_fields(objectives: tuple[str, ...] = OBJECTIVES) -> tuple[str, ...]:
@@ -93,8 +98,9 @@ class ConvergenceCallback(Callback):
         problem, pop = algorithm.problem, algorithm.pop
         ranking = ranking_of(algorithm)
         best = current_best(algorithm)
-        F = np.asarray(best.F, dtype=float)
-        pen = float(static_penalty(problem, Population.create(best))[0])
+        one = Population.create(best)
+        F = np.asarray(objective_matrix(problem, one)[0], dtype=float)
+        pen = float(static_penalty(problem, one)[0])
         first = ranking.first_partition_size(problem, pop)
         mult = ranking.multiplier
         names = objective_names(problem)
@@ -104,7 +110,7 @@ class ConvergenceCallback(Callback):
                for name, v in zip(names, values, strict=True)]
         row = dict(zip(log_fields(names), [
             int(algorithm.n_gen), int(algorithm.evaluator.n_eval), *obj, pen,
-            bool(best.feas), int(first), _mutation_prob(algorithm), float(mult),
+            bool(best.feas) and pen <= 0.0, int(first), _mutation_prob(algorithm), float(mult),
         ], strict=True))
         return row
 

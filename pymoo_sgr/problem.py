@@ -17,11 +17,15 @@ from .objectives import objective_names
 from .options import RANGES
 from .phenotype import as_built
 from .plan import plan_totals
-from .survival.rank_partitioning.penalty import PENALTY_KEY
+from .survival.rank_partitioning.key import RankKey
+from .survival.rank_partitioning.penalty import OBJECTIVES_KEY, PENALTY_KEY
 from .survival.rank_partitioning.survival import check_mating
 from .task import Task, resolve_task, validate_task
 from .validation import MAX_ANGLE, Problems, is_integer, limit, limit_hint, show
 
+#: Where ``SGRProblem(task, constraints=False)`` gives G on request (pymoo's "G" then has
+#: no columns).
+CONSTRAINTS_KEY = "sgr_G"
 #: The phenotype outputs SGRProblem gives on request (per individual and target).
 PHENOTYPE_KEYS = ("sgr_eps", "sgr_n_bar", "sgr_theta_eps", "sgr_l_cut", "sgr_reached")
 
@@ -44,8 +48,24 @@ def _floats(x: Any, kind: str) -> np.ndarray:
         raise SGRError(f"{kind}: expected an array of numbers, got {show(x)}") from None
 
 
+#: pymoo Problem keywords SGRProblem passes on (the others it sets itself).
+PYMOO_KEYWORDS = ("requires_kwargs", "replace_nan_values_by", "exclude_from_serialization",
+                  "callback", "strict")
+
+
+def _check_keywords(kwargs: dict[str, Any]) -> None:
+    """An unknown keyword is an error naming it (pymoo's Problem would keep it silently)."""
+    unknown = sorted(k for k in kwargs if k not in PYMOO_KEYWORDS)
+    if unknown:
+        raise SGRError(f"{unknown[0]}: not an option of SGRProblem (its options: R, "
+                       "fixed_in_x, round_decimals, full_sweep_at_eps, sweep_step, threads, "
+                       f"travel, rank_key, constraints; passed on to pymoo's Problem: "
+                       f"{', '.join(PYMOO_KEYWORDS)})")
+
+
 def _options(R: Any, fixed_in_x: Any, round_decimals: Any, full_sweep_at_eps: Any,
-             sweep_step: Any, travel: Any = False) -> dict[str, Any]:
+             sweep_step: Any, travel: Any = False, rank_key: Any = False,
+             constraints: Any = True) -> dict[str, Any]:
     """The constructor's options checked for type and range (one SGRError naming the
     first bad one); ``bool("no")`` is True, so booleans must be booleans."""
     p = Problems(lambda probs: SGRError(probs[0]), first=True)
@@ -59,6 +79,8 @@ def _options(R: Any, fixed_in_x: Any, round_decimals: Any, full_sweep_at_eps: An
         "sweep_step": p.number("sweep_step", sweep_step, what="a number of degrees",
                                minimum=step[0], maximum=step[1]),
         "travel": p.boolean("travel", travel),
+        "rank_key": p.boolean("rank_key", rank_key),
+        "constraints": p.boolean("constraints", constraints),
     }
 
 
@@ -95,6 +117,20 @@ class SGRProblem(Problem):
     Options:
         R: static penalty weight (paper: 100).
         travel: add the sixth objective TRAVEL (default False: the paper's five).
+        rank_key: present Rank Partitioning as one number (default False): F is then one
+            column (``n_obj == 1``), a key that orders designs exactly as the paper's Rank
+            Partitioning with the static penalty (see
+            :class:`~pymoo_sgr.survival.rank_partitioning.RankKey` for its resolution), so
+            that pymoo's own single-objective algorithms (DE, PSO, CMAES, GA, ...) rank by
+            it. The five objectives stay available as ``sgr_objectives`` (N, 5) on every
+            individual (and from :meth:`decode`, ``return_values_of``); not with
+            ``travel=True``.
+        constraints: give pymoo the constraints G (default True). With False the problem
+            has no constraints for pymoo (``n_ieq_constr == 0``), so the static penalty
+            inside the objectives is the only constraint handling, as in the paper (pymoo's
+            algorithms otherwise put feasible designs first and compare infeasible ones by
+            their summed violation); G stays available as ``sgr_G`` through
+            ``return_values_of``, and from :meth:`evaluation` and :meth:`decode`.
         fixed_in_x: keep the fixed first-joint angles in x (see above).
         round_decimals: round node–segment distances to this many decimals before
             choosing ε, as the original does (3); None for exact distances.
@@ -118,11 +154,23 @@ class SGRProblem(Problem):
         sweep_step: float = 3.0,
         threads: int | str = 1,
         travel: bool = False,
+        rank_key: bool = False,
+        constraints: bool = True,
         **kwargs: Any,
     ) -> None:
+        _check_keywords(kwargs)
         task = validate_task(resolve_task(task))
-        opts = _options(R, fixed_in_x, round_decimals, full_sweep_at_eps, sweep_step, travel)
+        opts = _options(R, fixed_in_x, round_decimals, full_sweep_at_eps, sweep_step, travel,
+                        rank_key, constraints)
+        if opts["rank_key"] and opts["travel"]:
+            raise SGRError("rank_key: Rank Partitioning as one number covers the paper's five "
+                           "objectives; it cannot be combined with travel=True")
         self.travel = opts["travel"]
+        #: F is Rank Partitioning's one-number key (see the ``rank_key`` option).
+        self.rank_key: bool = opts["rank_key"]
+        #: pymoo sees the constraints G (see the ``constraints`` option).
+        self.constraints: bool = opts["constraints"]
+        self._key = RankKey.of_task(task)
         #: The objectives' names in F's column order.
         self.objective_names: tuple[str, ...] = objective_names(travel=self.travel)
         self.threads = _threads(threads)
@@ -169,8 +217,8 @@ class SGRProblem(Problem):
         kwargs.setdefault("requires_kwargs", True)  # pymoo then hands _evaluate the algorithm
         super().__init__(
             n_var=int(self._in_x.sum()),
-            n_obj=len(self.objective_names),
-            n_ieq_constr=N_G * T,
+            n_obj=1 if self.rank_key else len(self.objective_names),
+            n_ieq_constr=N_G * T if self.constraints else 0,
             xl=lo[self._in_x],
             xu=hi[self._in_x],
             vtype=float,
@@ -338,7 +386,16 @@ class SGRProblem(Problem):
         (see :func:`~pymoo_sgr.survival.rank_partitioning.check_mating`)."""
         check_mating(algorithm)
         ev = self.evaluation(x)
-        out["F"], out["G"], out[PENALTY_KEY] = self._objectives(x, ev), ev.G, ev.penalty
+        F = self._objectives(x, ev)
+        out[PENALTY_KEY] = ev.penalty
+        if self.rank_key:
+            out["F"], out[OBJECTIVES_KEY] = self._key(F, ev.penalty)[:, None], F
+        else:
+            out["F"] = F
+        if self.constraints:
+            out["G"] = ev.G
+        elif CONSTRAINTS_KEY in out:
+            out[CONSTRAINTS_KEY] = ev.G
         for key, field in zip(PHENOTYPE_KEYS, ("eps", "nbar", "theta_eps", "l_cut",
                                                "reached"), strict=True):
             if key in out:  # typed copies, made only when asked for

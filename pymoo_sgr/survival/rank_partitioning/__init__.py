@@ -1,10 +1,13 @@
 """Rank Partitioning: the pure ranking function, the :class:`Ranking` that
 algorithms ask which individual is better, its penalty modes, and a pymoo Survival."""
 
+from pymoo_sgr.survival.rank_partitioning.key import RankKey
 from pymoo_sgr.survival.rank_partitioning.penalty import (
+    OBJECTIVES_KEY,
     PENALTY_KEY,
     PENALTY_MODES,
     AdaptivePenalty,
+    objective_matrix,
     static_penalty,
 )
 from pymoo_sgr.survival.rank_partitioning.ranker import (
@@ -29,17 +32,20 @@ from pymoo_sgr.survival.rank_partitioning.survival import RankPartitioning, chec
 __all__ = [
     "DEFAULT_BINS",
     "DEFAULT_PRIORITY",
+    "OBJECTIVES_KEY",
     "PAPER_RANKING",
     "PENALTY_KEY",
     "PENALTY_MODES",
     "AdaptivePenalty",
     "RankPartitioning",
+    "RankKey",
     "RankPartitioningError",
     "Ranking",
     "RankingSpec",
     "check_mating",
     "current_best",
     "first_partition_size",
+    "objective_matrix",
     "rank_partitioning",
     "rank_partitioning_better",
     "ranking_of",

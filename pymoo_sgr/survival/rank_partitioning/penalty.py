@@ -18,6 +18,15 @@ from pymoo_sgr.survival.rank_partitioning.ranking import RankPartitioningError
 PENALTY_MODES = ("static", "adaptive", "feasibility")
 #: Key under which SGRProblem stores the static penalty R·Σ terms on each individual.
 PENALTY_KEY = "sgr_penalty"
+#: Key under which ``SGRProblem(task, rank_key=True)`` stores the five objectives on each
+#: individual (its F is then Rank Partitioning's one-number key).
+OBJECTIVES_KEY = "sgr_objectives"
+
+
+def objective_matrix(problem: Any, pop: Population) -> NDArray[Any]:
+    """The objectives (N, k) Rank Partitioning ranks: F, or the five objectives stored as
+    ``sgr_objectives`` when the problem's F is the one-number key (``rank_key=True``)."""
+    return pop.get(OBJECTIVES_KEY if getattr(problem, "rank_key", False) is True else "F")
 
 
 def static_penalty(problem: Any, pop: Population, R: float | None = None) -> NDArray[np.float64]:

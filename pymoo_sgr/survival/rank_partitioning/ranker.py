@@ -20,6 +20,7 @@ from pymoo_sgr.survival.rank_partitioning.penalty import (
     PENALTY_KEY,
     PENALTY_MODES,
     AdaptivePenalty,
+    objective_matrix,
     static_penalty,
 )
 from pymoo_sgr.survival.rank_partitioning.ranking import (
@@ -142,7 +143,7 @@ class Ranking:
 
     def keys(self, problem: Any, pop: Population) -> NDArray[np.float64]:
         """Sort keys of ``pop`` (N, k), most significant first."""
-        F = pop.get("F")
+        F = objective_matrix(problem, pop)
         if F.dtype == object:
             raise RankPartitioningError("population is not evaluated (F missing)")
         spec = self.spec_for(F.shape[1] if F.ndim == 2 else 0)
