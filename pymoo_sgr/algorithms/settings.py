@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import importlib
+import inspect
+import os
+import sys
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from itertools import product
 from typing import Any
@@ -11,6 +15,7 @@ from pymoo_sgr.algorithms.bbbc import BBBC
 from pymoo_sgr.algorithms.de import DE
 from pymoo_sgr.algorithms.ga import GA
 from pymoo_sgr.algorithms.pso import PSO
+from pymoo_sgr.errors import SGRError
 from pymoo_sgr.names import ALGORITHM_NAMES
 
 #: The algorithms by name, in the paper's order (names from ``names.ALGORITHM_NAMES``).
@@ -33,17 +38,125 @@ DE_FS = (0.50, 0.75, 1.00)
 @dataclass(frozen=True)
 class Setting:
     """One algorithm setting: ``id`` (1-based, the paper's order), ``algorithm`` ("GA",
-    "PSO", "DE", "BBBC"), ``name``, ``params`` (constructor keywords)."""
+    "PSO", "DE", "BBBC"; for a factory setting any label), ``name``, ``params``
+    (constructor keywords).
+
+    A setting beyond the package's (from a settings file) names a ``factory``
+    ("module:callable", imported from ``folder`` when the module is there) that returns a
+    pymoo Algorithm from ``params`` (and ``pop_size`` when it takes one), and the
+    ``problem`` options of the SGRProblem it runs on (``rank_key``, ``constraints``).
+    """
 
     id: int
     algorithm: str
     name: str
     params: dict[str, Any] = field(default_factory=dict, hash=False)
+    factory: str | None = None
+    folder: str | None = None
+    problem: dict[str, Any] = field(default_factory=dict, hash=False)
 
     def build(self, **overrides: Any) -> Any:
-        """A fresh pymoo algorithm: pop_size = 500, then ``params``, then ``overrides``."""
-        cls = ALGORITHMS[self.algorithm]
-        return cls(**{"pop_size": PAPER_POP_SIZE, **self.params, **overrides})
+        """A fresh pymoo algorithm: pop_size = 500, then ``params``, then ``overrides``.
+
+        A factory setting calls its factory with ``params`` and ``overrides`` (its
+        ``pop_size`` only if the factory takes one) and raises SettingError unless the
+        factory returns a pymoo Algorithm."""
+        if self.factory is None:
+            cls = ALGORITHMS[self.algorithm]
+            return cls(**{"pop_size": PAPER_POP_SIZE, **self.params, **overrides})
+        from pymoo.core.algorithm import Algorithm
+
+        fn = load_factory(self.factory, self.folder)
+        kwargs = {**self.params, **overrides}
+        if "pop_size" in overrides and "pop_size" not in self.params and not takes(
+                fn, "pop_size"):
+            kwargs.pop("pop_size")
+        algorithm = fn(**kwargs)
+        if not isinstance(algorithm, Algorithm):
+            raise SettingError(f"factory: {self.factory} returned {type(algorithm).__name__}, "
+                               "not a pymoo Algorithm")
+        return algorithm
+
+    def termination(self, pop_size: int, n_gen: int) -> tuple[str, int]:
+        """The run's termination at a study's N and G: the paper's settings run G
+        generations (N·G evaluations); a factory setting gets those N·G evaluations
+        (``("n_evals", N·G)``), whatever its population."""
+        return ("n_gen", n_gen) if self.factory is None else ("n_evals", pop_size * n_gen)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The manifest entry (the factory's fields only for a factory setting)."""
+        out = {"id": self.id, "algorithm": self.algorithm, "name": self.name,
+               "params": dict(self.params)}
+        if self.factory is not None:
+            out.update(factory=self.factory, folder=self.folder, problem=dict(self.problem))
+        return out
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> Setting:
+        """Back from :meth:`to_dict`'s form."""
+        return cls(int(d["id"]), str(d["algorithm"]), str(d["name"]),
+                   dict(d.get("params") or {}), d.get("factory"), d.get("folder"),
+                   dict(d.get("problem") or {}))
+
+
+class SettingError(SGRError, ValueError):
+    """A factory setting that cannot be loaded or built (the message names the field)."""
+
+
+def takes(fn: Callable[..., Any], name: str) -> bool:
+    """Does ``fn`` accept the keyword ``name`` (by name or through ``**kwargs``)?"""
+    try:
+        params = inspect.signature(fn).parameters.values()
+    except (TypeError, ValueError):
+        return True
+    return any(p.name == name or p.kind is p.VAR_KEYWORD for p in params)
+
+
+def load_factory(spec: str, folder: str | None = None) -> Callable[..., Any]:
+    """The callable ``"module:name"`` names; the module is imported from ``folder`` first
+    (a settings file's folder), else from the installed packages.
+
+    Raises:
+        SettingError: ``factory: ...`` naming what is wrong (form, module, callable).
+    """
+    if not isinstance(spec, str) or spec.count(":") != 1 or not all(spec.split(":")):
+        raise SettingError(f"factory: expected 'module:callable', got {spec!r}")
+    module_name, attr = spec.split(":")
+    try:
+        module = _import(module_name, folder)
+    except ModuleNotFoundError as exc:
+        where = f" (looked in {folder} and the installed packages)" if folder else ""
+        raise SettingError(f"factory: no module {exc.name or module_name!r}{where}") from None
+    except Exception as exc:  # noqa: BLE001 - any error while importing the user's module
+        raise SettingError(f"factory: importing {module_name!r} failed: "
+                           f"{type(exc).__name__}: {exc}") from None
+    fn = module
+    for part in attr.split("."):
+        fn = getattr(fn, part, None)
+        if fn is None:
+            raise SettingError(f"factory: module {module_name!r} has no {attr!r}")
+    if not callable(fn):
+        raise SettingError(f"factory: {spec} is a {type(fn).__name__}, not a callable")
+    return fn
+
+
+def _import(module_name: str, folder: str | None) -> Any:
+    if folder is None:
+        return importlib.import_module(module_name)
+    top = module_name.split(".")[0]
+    here = os.path.join(folder, top)
+    if not (os.path.isfile(here + ".py") or os.path.isfile(os.path.join(here, "__init__.py"))):
+        return importlib.import_module(module_name)
+    old = sys.modules.get(top)
+    if old is not None and not os.path.abspath(getattr(old, "__file__", None) or "").startswith(
+            os.path.abspath(here)):  # a module of that name from elsewhere: this folder's
+        for name in [m for m in sys.modules if m == top or m.startswith(top + ".")]:
+            del sys.modules[name]
+    sys.path.insert(0, folder)
+    try:
+        return importlib.import_module(module_name)
+    finally:
+        sys.path.remove(folder)
 
 
 def paper_settings() -> list[Setting]:

@@ -18,8 +18,9 @@ if TYPE_CHECKING:
 _RANGE = re.compile(r"^(\d+)(?:-(\d+))?$")
 
 
-def parse_settings(text: str) -> list[int]:
-    """``"1,13,47"`` or ranges ``"1-12,40"`` → setting ids (in the order given)."""
+def parse_settings(text: str, extra: tuple[int, ...] = ()) -> list[int]:
+    """``"1,13,47"`` or ranges ``"1-12,40"`` → setting ids (in the order given); ``extra``:
+    the ids of a settings file's settings, also accepted."""
     from pymoo_sgr.algorithms.settings import known_settings, paper_settings
 
     n_paper, n_known = len(paper_settings()), max(known_settings())
@@ -33,19 +34,27 @@ def parse_settings(text: str) -> list[int]:
         hi = int(m.group(2)) if m.group(2) else lo
         if hi < lo:
             raise argparse.ArgumentTypeError(f"empty range {part.strip()!r} in {text!r}")
-        if lo < 1 or hi > n_known:  # checked before the range is made
+        if lo < 1 or hi > max(n_known, *extra):  # checked before the range is made
             beyond = (f"{n_known}" if n_known == n_paper + 1
                       else f"{n_paper + 1}..{n_known}")
+            mine = f"; the settings file's: {', '.join(map(str, extra))}" if extra else ""
             raise argparse.ArgumentTypeError(
                 f"the settings are 1..{n_known} (1..{n_paper} the paper's, {beyond} beyond "
-                f"it), got {part.strip()!r}")
-        ids.extend(range(lo, hi + 1))
+                f"it{mine}), got {part.strip()!r}")
+        new = range(lo, hi + 1)
+        unknown = [i for i in new if i > n_known and i not in extra]
+        if unknown:
+            raise argparse.ArgumentTypeError(
+                f"setting {unknown[0]} is neither the package's (1..{n_known}) nor in the "
+                f"settings file ({', '.join(map(str, extra)) or 'none given'})")
+        ids.extend(new)
     return ids
 
 
 #: The options that define a study's grid: dest -> (option, default).
 GRID_OPTIONS = {"tasks": ("--tasks", ["paper:1", "paper:2", "paper:3"]),
-                "settings": ("--settings", None), "runs": ("--runs", 50),
+                "settings": ("--settings", None), "settings_file": ("--settings-file", None),
+                "runs": ("--runs", 50),
                 "pop": ("--pop", 500), "gen": ("--gen", 500), "seed": ("--seed", 0)}
 
 
@@ -64,9 +73,24 @@ def _spec(args: argparse.Namespace) -> StudySpec | None:
                                        max_attempts=args.max_attempts)
     value = {dest: default if getattr(args, dest) is None else getattr(args, dest)
              for dest, (_, default) in GRID_OPTIONS.items()}
-    return StudySpec(tasks=value["tasks"], settings=value["settings"], runs=value["runs"],
+    sf, settings = None, None
+    if args.settings_file is not None:
+        from pymoo_sgr.study.settings_file import read_settings_file
+
+        sf = read_settings_file(args.settings_file, pop_size=value["pop"])
+        settings = list(sf.settings)
+    if value["settings"] is not None:
+        extra = tuple(s.id for s in sf.settings) if sf is not None else ()
+        try:
+            ids = parse_settings(value["settings"], extra)
+        except argparse.ArgumentTypeError as exc:
+            args._parser.error(f"argument --settings: {exc}")
+        mine = {} if sf is None else sf.by_id()
+        settings = [mine.get(i, i) for i in ids]
+    return StudySpec(tasks=value["tasks"], settings=settings, runs=value["runs"],
                      pop_size=value["pop"], n_gen=value["gen"], root_seed=value["seed"],
-                     max_attempts=3 if args.max_attempts is None else args.max_attempts)
+                     max_attempts=3 if args.max_attempts is None else args.max_attempts,
+                     settings_file=sf)
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -144,10 +168,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     r.add_argument("--tasks", nargs="+", default=None,
                    metavar="TASK", help="'paper:1'..'paper:3' or task files (.yaml/.json); "
                                         "default: the three paper tasks")
-    r.add_argument("--settings", type=parse_settings, default=None, metavar="IDS",
+    r.add_argument("--settings", default=None, metavar="IDS",
                    help="setting ids, e.g. 1,13,47 or 1-12 (default: the paper's 58: GA "
                         "1-12, PSO 13-39, DE 40-57, BBBC 58; also 59: BBBC with the "
-                        "original code's big bang)")
+                        "original code's big bang; with --settings-file, also the file's "
+                        "ids; default then: the file's settings)")
+    r.add_argument("--settings-file", default=None, metavar="FILE", dest="settings_file",
+                   help="settings beyond the package's (YAML or JSON): each names an id "
+                        "(>= 60), a name and a factory 'module:callable' returning a pymoo "
+                        "Algorithm (imported from FILE's folder, or e.g. "
+                        "pymoo_sgr.study.factories:de), with optional params; every "
+                        "setting gets the same N·G evaluations (see the docs' page 'Third-"
+                        "party algorithms')")
     r.add_argument("--runs", type=bounded_int("runs"), default=None,
                    help="runs per task and setting (default: 50)")
     r.add_argument("--pop", type=bounded_int("pop_size"), default=None, metavar="N",

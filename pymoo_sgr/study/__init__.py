@@ -13,11 +13,14 @@ from pathlib import Path
 
 from .runner import StudySummary, run_one, run_study
 from .seeds import run_seed, task_hash
+from .settings_file import SettingsFile, SettingsFileError, read_settings_file
 from .spec import StudySpec, StudySpecError, StudyTask
 from .status import format_status, study_status
 from .store import StoreError, iter_records, read_manifest, record_path, write_json_atomic
 
 __all__ = [
+    "SettingsFile",
+    "SettingsFileError",
     "StoreError",
     "StudySpec",
     "StudySpecError",
@@ -27,6 +30,7 @@ __all__ = [
     "format_status",
     "iter_records",
     "read_manifest",
+    "read_settings_file",
     "record_path",
     "run_one",
     "run_seed",

@@ -62,6 +62,8 @@ def setting_problem(s: Setting, pop_size: int | None = None) -> str | None:
     """
     if not is_integer(s.id) or s.id < 1:
         return f"id: expected an integer >= 1, got {show(s.id)}"
+    if s.factory is not None:
+        return _factory_problem(s)
     if not isinstance(s.algorithm, str) or s.algorithm not in ALGORITHM_NAMES:
         return f"algorithm: expected one of {list(ALGORITHM_NAMES)}, got {show(s.algorithm)}"
     if not isinstance(s.name, str):
@@ -90,6 +92,32 @@ def setting_problem(s: Setting, pop_size: int | None = None) -> str | None:
             s.build(pop_size=pop_size)
         except Exception as exc:  # noqa: BLE001 - any build error is a bad setting
             return f"params: cannot be built with pop_size={pop_size}: {exc}"
+    return None
+
+
+def _factory_problem(s: Setting) -> str | None:
+    """What is wrong with a setting from a settings file (its form; building it imports
+    the user's module, which the study run does before any work)."""
+    if int(s.id) in _paper():
+        return (f"id: {s.id} is the package's setting {_paper()[int(s.id)].name}; a "
+                f"settings file's ids start at {max(_paper()) + 1}")
+    for name in ("algorithm", "name", "factory"):
+        v = getattr(s, name)
+        if not isinstance(v, str) or not v.strip():
+            return f"{name}: expected a non-empty string, got {show(v)}"
+    if not isinstance(s.params, Mapping):
+        return f"params: expected a mapping, got {show(s.params)}"
+    try:
+        json.dumps(dict(s.params), allow_nan=False)
+    except (TypeError, ValueError) as exc:
+        return f"params: not JSON-serialisable ({exc})"
+    if s.folder is not None and not isinstance(s.folder, str):
+        return f"folder: expected a folder name, got {show(s.folder)}"
+    if not isinstance(s.problem, Mapping) or any(
+            k not in ("rank_key", "constraints") or not isinstance(v, bool)
+            for k, v in s.problem.items()):
+        return (f"problem: expected a mapping of rank_key / constraints to true or false, "
+                f"got {show(s.problem)}")
     return None
 
 
@@ -140,8 +168,9 @@ def check_manifest(manifest: Any, error: Callable[[str], Exception]) -> None:
         for name in ("algorithm", "name"):
             p.string(f"{w}.{name}", s[name])
         params = p.mapping(f"{w}.params", s.get("params", {}), "an object")
-        problem = setting_problem(Setting(sid, s["algorithm"], s["name"], dict(params or {})),
-                                  m["pop_size"])
+        problem = setting_problem(Setting(sid, s["algorithm"], s["name"], dict(params or {}),
+                                          s.get("factory"), s.get("folder"),
+                                          s.get("problem") or {}), m["pop_size"])
         if problem is not None:
             p.add(f"{w}.{problem.split(': ', 1)[0]}", problem.split(": ", 1)[1])
 

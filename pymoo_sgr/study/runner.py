@@ -34,6 +34,7 @@ from .checks import RECORD_SCHEMA
 from .cluster import connect
 from .progress import Progress
 from .spec import RunJob, StudySpec, manifest_differences, now_iso
+from .tracking import BestEvaluated
 
 __all__ = ["LOG_MAX_ROWS", "WORKER_WAIT_NOTE", "StudySummary", "job_arguments", "run_one",
            "run_study"]
@@ -71,8 +72,7 @@ def job_arguments(job: RunJob, spec: StudySpec) -> dict[str, Any]:
     s = job.setting
     return {"task": task_to_dict(job.task.task), "task_key": job.task.key,
             "task_slug": job.task.slug, "task_name": job.task.name,
-            "setting": {"id": s.id, "algorithm": s.algorithm, "name": s.name,
-                        "params": dict(s.params)},
+            "setting": s.to_dict(),
             "run": job.run, "seed": job.seed, "pop_size": spec.pop_size, "n_gen": spec.n_gen}
 
 
@@ -97,8 +97,7 @@ def run_one(task: Mapping[str, Any], task_key: str, task_slug: str, task_name: s
     if _in_dask_worker():
         tune_malloc()  # a study worker is ours: fewer page faults (pymoo_sgr._malloc)
     if not isinstance(setting, Setting):
-        setting = Setting(int(setting["id"]), str(setting["algorithm"]), str(setting["name"]),
-                          dict(setting.get("params", {})))
+        setting = Setting.from_dict(setting)
     fields = _spec_fields(task_key, task_slug, task_name, setting, run, seed, pop_size, n_gen)
     try:
         record = _run(task, setting, seed, pop_size, n_gen)
@@ -141,13 +140,16 @@ def _run(task: Mapping[str, Any], setting: Setting, seed: int, pop_size: int,
     if not _WARM:
         _warm_up(SGRProblem(the_task))  # a throw-away instance: the run's own stays fresh
     start = time.perf_counter()
-    problem = SGRProblem(the_task)
+    best = BestEvaluated() if setting.factory is not None else None
+    problem = (SGRProblem(the_task) if best is None else
+               SGRProblem(the_task, callback=best, **setting.problem))
     algorithm = setting.build(pop_size=pop_size)
-    res = minimize(problem, algorithm, ("n_gen", n_gen), seed=seed,
+    res = minimize(problem, algorithm, setting.termination(pop_size, n_gen), seed=seed,
                    callback=ConvergenceCallback(), verbose=False)
-    if res.X is None:
+    x = res.X if best is None else best.x
+    if x is None:
         raise SGRError(f"the run returned no solution (setting {setting.id}, seed {seed})")
-    x = np.asarray(res.X, dtype=float).reshape(-1)
+    x = np.asarray(x, dtype=float).reshape(-1)
     design = problem.decode(x)
     wall_time = time.perf_counter() - start
     configs = design.configurations

@@ -46,7 +46,8 @@ __all__ = [
 #: The paper's tasks, the default of a study.
 PAPER_TASKS = ("paper:1", "paper:2", "paper:3")
 #: Manifest fields that define a study (a resume needs all of them identical).
-STUDY_FIELDS = ("schema", "kind", "tasks", "settings", "runs", "pop_size", "n_gen", "root_seed")
+STUDY_FIELDS = ("schema", "kind", "tasks", "settings", "runs", "pop_size", "n_gen", "root_seed",
+                "settings_file")
 
 
 class StudySpecError(SGRError, ValueError):
@@ -207,6 +208,10 @@ class StudySpec:
         root_seed: the root of every run's seed (see :mod:`pymoo_sgr.study.seeds`).
         max_attempts: attempts per run before it is recorded as failed (not part of the
             manifest: a resume may change it).
+        settings_file: the :class:`~pymoo_sgr.study.settings_file.SettingsFile` the
+            settings beyond the package's come from (its content goes into the manifest,
+            so that a resume with a changed file is refused); ``settings`` then holds its
+            Settings (and ids of the package's).
 
     Raises:
         StudySpecError: naming the offending field.
@@ -219,6 +224,7 @@ class StudySpec:
     n_gen: int = 500
     root_seed: int = 0
     max_attempts: int = 3
+    settings_file: Any = None
 
     def __post_init__(self) -> None:
         for name, minimum, maximum in (*MANIFEST_INTS, ("max_attempts", 1, "attempts")):
@@ -235,8 +241,9 @@ class StudySpec:
             try:
                 s.build(pop_size=self.pop_size)
             except Exception as exc:  # noqa: BLE001 - any build error is a spec error
-                raise StudySpecError(f"settings: setting {s.id} ({s.name}) cannot be built "
-                                     f"with pop_size={self.pop_size}: {exc}") from None
+                where = "" if self.settings_file is None else f" (from {self.settings_file.path})"
+                raise StudySpecError(f"settings: setting {s.id} ({s.name}){where} cannot be "
+                                     f"built with pop_size={self.pop_size}: {exc}") from None
         object.__setattr__(self, "settings", settings)
 
     @property
@@ -261,10 +268,11 @@ class StudySpec:
         return {
             "schema": MANIFEST_SCHEMA, "kind": MANIFEST_KIND,
             "tasks": [t.to_dict() for t in self.tasks],
-            "settings": [{"id": s.id, "algorithm": s.algorithm, "name": s.name,
-                          "params": dict(s.params)} for s in self.settings],
+            "settings": [s.to_dict() for s in self.settings],
             "runs": self.runs, "pop_size": self.pop_size, "n_gen": self.n_gen,
             "root_seed": self.root_seed,
+            **({} if self.settings_file is None
+               else {"settings_file": self.settings_file.to_dict()}),
             "created": now_iso(), "versions": versions(),
         }
 
@@ -273,11 +281,17 @@ class StudySpec:
         """The spec a manifest describes (to resume a study from its directory alone)."""
         try:
             tasks = [StudyTask.from_dict(d) for d in manifest["tasks"]]
-            settings = [Setting(int(d["id"]), str(d["algorithm"]), str(d["name"]),
-                                dict(d.get("params", {}))) for d in manifest["settings"]]
+            settings = [Setting.from_dict(d) for d in manifest["settings"]]
+            sf = manifest.get("settings_file")
+            if sf is not None:
+                from .settings_file import SettingsFile
+
+                sf = SettingsFile(str(sf["path"]), str(sf["content"]),
+                                  tuple(s for s in settings if s.factory is not None))
             return cls(tasks=tasks, settings=settings, runs=manifest["runs"],
                        pop_size=manifest["pop_size"], n_gen=manifest["n_gen"],
-                       root_seed=manifest["root_seed"], max_attempts=max_attempts)
+                       root_seed=manifest["root_seed"], max_attempts=max_attempts,
+                       settings_file=sf)
         except (KeyError, TypeError) as exc:
             raise StudySpecError(f"manifest: missing or malformed field {exc}") from None
 
@@ -328,6 +342,10 @@ def _setting_differences(a: list[Any], b: list[Any]) -> list[str]:
     def order(v: Any) -> tuple[int, int, str]:
         return (0, v, "") if isinstance(v, int) else (1, 0, str(v))
 
+    def plain(s: Any) -> Any:  # the factory's folder may move with the file
+        return {k: v for k, v in s.items() if k != "folder"} if isinstance(s, Mapping) else s
+
+    a, b = [plain(s) for s in a], [plain(s) for s in b]
     sa, sb = by_id(a), by_id(b)
     if set(sa) != set(sb) or len(sa) != len(a) or len(sb) != len(b):
         ia = sorted(sa, key=order)
@@ -354,6 +372,13 @@ def manifest_differences(existing: Mapping[str, Any], new: Mapping[str, Any]) ->
             out += _task_differences(a[k], b[k])
         elif k == "settings" and isinstance(a[k], list) and isinstance(b[k], list):
             out += _setting_differences(a[k], b[k])
+        elif k == "settings_file":
+            ca, cb = (x.get("content") if isinstance(x, Mapping) else x for x in (a[k], b[k]))
+            if ca != cb:
+                out.append("settings_file: its content changed (a study keeps the settings "
+                           "file it started with)" if ca is not None and cb is not None else
+                           f"settings_file: {'none' if ca is None else 'a file'} in the "
+                           f"manifest, {'none' if cb is None else 'a file'} now")
         elif a[k] != b[k]:
             out.append(f"{k}: {a[k]!r} in the manifest, {b[k]!r} now")
     return out
