@@ -57,6 +57,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="use setting ID of the paper's study (1-58, see `pymoo-sgr study`) or "
                    "59 (BBBC with the original code's big bang); overrides --algorithm and "
                    "its parameters")
+    p.add_argument("--settings-file", default=None, metavar="FILE", dest="settings_file",
+                   help="settings beyond the package's (the file of `pymoo-sgr study run "
+                   "--settings-file`); --setting ID then picks one of them")
     p.add_argument("--pop", type=bounded_int("pop_size"), default=None, metavar="N",
                    help="population size of a paper algorithm (default 500)")
     p.add_argument("--gen", type=bounded_int("n_gen"), default=None, metavar="G",
@@ -126,11 +129,18 @@ def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
 
     parser: argparse.ArgumentParser = args._parser
     given = {k: getattr(args, k) for k in _ALGO_OPTIONS if getattr(args, k) is not None}
+    if args.settings_file is not None and args.setting is None:
+        parser.error("--settings-file needs --setting ID (one of the file's settings)")
     if args.setting is None and args.algorithm is None:
         return _search_mode(args, given)
     _paper_mode(args)
     if args.setting is not None:
         settings = known_settings()
+        if args.settings_file is not None:
+            from pymoo_sgr.study.settings_file import read_settings_file
+
+            settings = {**settings, **read_settings_file(args.settings_file,
+                                                         args.pop).by_id()}
         if args.setting not in settings:
             parser.error(f"--setting: expected an id in {min(settings)}..{max(settings)}, "
                          f"got {args.setting}")
@@ -143,7 +153,11 @@ def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
         except ValueError as exc:
             parser.error(f"--setting {s.id} ({s.name}): {exc}")
         info = {"algorithm": s.algorithm, "setting_id": s.id, "setting_name": s.name,
-                "params": effective_params(type(algorithm), s.params)}
+                "params": effective_params(type(algorithm), s.params) if s.factory is None
+                else dict(s.params)}
+        if s.factory is not None:
+            info.update(factory=s.factory, problem=dict(s.problem))
+        args.setting_object = s
         return algorithm, info
     wrong = [k for k in given if args.algorithm not in _ALGO_OPTIONS[k]]
     if wrong:
@@ -232,6 +246,7 @@ def run(args: argparse.Namespace) -> int:
     from pymoo_sgr.callbacks import ConvergenceCallback
     from pymoo_sgr.export import save_design, write_build_sheet, write_cutlist, write_drawing
     from pymoo_sgr.problem import SGRProblem
+    from pymoo_sgr.study.tracking import BestEvaluated
     from pymoo_sgr.task import resolve_task
     from pymoo_sgr.versions import versions
 
@@ -241,7 +256,10 @@ def run(args: argparse.Namespace) -> int:
     if algorithm is None:  # the search: its own problems, one thread each, in its workers
         problem = SGRProblem(task)
     else:
-        problem = SGRProblem(task, threads=args.threads, travel=args.travel)
+        s = getattr(args, "setting_object", None)
+        best = None if s is None or s.factory is None else BestEvaluated()
+        extra = {} if best is None else {"callback": best, **s.problem}
+        problem = SGRProblem(task, threads=args.threads, travel=args.travel, **extra)
         if args.pop * problem.n_var > limit("pop_genes"):
             args._parser.error(f"--pop {args.pop}: a population of {args.pop} × "
                                f"{problem.n_var} genes is more than {limit('pop_genes')} "
@@ -262,11 +280,13 @@ def run(args: argparse.Namespace) -> int:
             else:
                 log = ConvergenceCallback(stage / "log.csv", fmt="csv")
                 t0 = time.perf_counter()
-                res = minimize(problem, algorithm, ("n_gen", args.gen), seed=args.seed,
+                termination = ("n_gen", args.gen) if best is None else s.termination(
+                    args.pop, args.gen)  # a settings file's: N·G evaluations
+                res = minimize(problem, algorithm, termination, seed=args.seed,
                                callback=log,
                                **minimize_options(args.display, algorithm, args.gen))
                 wall = time.perf_counter() - t0
-                design = replace(problem.decode(res.X), meta={
+                design = replace(problem.decode(res.X if best is None else best.x), meta={
                     **info, "task_spec": str(args.task), "pop_size": args.pop,
                     "n_gen": args.gen, "seed": args.seed,
                     "n_eval": int(res.algorithm.evaluator.n_eval),

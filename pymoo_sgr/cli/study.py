@@ -34,19 +34,19 @@ def parse_settings(text: str, extra: tuple[int, ...] = ()) -> list[int]:
         hi = int(m.group(2)) if m.group(2) else lo
         if hi < lo:
             raise argparse.ArgumentTypeError(f"empty range {part.strip()!r} in {text!r}")
-        if lo < 1 or hi > max(n_known, *extra):  # checked before the range is made
+        if not extra and (lo < 1 or hi > n_known):  # checked before the range is made
             beyond = (f"{n_known}" if n_known == n_paper + 1
                       else f"{n_paper + 1}..{n_known}")
-            mine = f"; the settings file's: {', '.join(map(str, extra))}" if extra else ""
             raise argparse.ArgumentTypeError(
                 f"the settings are 1..{n_known} (1..{n_paper} the paper's, {beyond} beyond "
-                f"it{mine}), got {part.strip()!r}")
-        new = range(lo, hi + 1)
-        unknown = [i for i in new if i > n_known and i not in extra]
+                f"it), got {part.strip()!r}")
+        top = max((n_known, *extra))
+        new = range(lo, min(hi, top + 1) + 1)
+        unknown = [i for i in new if not 1 <= i <= n_known and i not in extra]
         if unknown:
             raise argparse.ArgumentTypeError(
                 f"setting {unknown[0]} is neither the package's (1..{n_known}) nor in the "
-                f"settings file ({', '.join(map(str, extra)) or 'none given'})")
+                f"settings file ({', '.join(map(str, extra))})")
         ids.extend(new)
     return ids
 
