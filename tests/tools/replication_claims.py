@@ -21,6 +21,7 @@ from tests.tools.replication_format import (
     BBBC_ID,
     DE6,
     DE15,
+    NOT_CONTRADICTED,
     PSO4,
     PSO13,
     _f,
@@ -145,10 +146,13 @@ def _pair_tests(data: Any, tests: Any) -> dict[str, str]:
     n_tested = sum(tf.ok for tf in tests)
     scope = "" if n_tested == len(tests) else (
         f" (on the {n_tested} of {len(tests)} tasks with enough complete blocks so far)")
-    v["claim3_verdict"] = (untested if not tested else ("**Holds**" if no_ga_diff else
-                           "**Does not hold on every task**") + scope)
+    # "no significant difference" is never confirmed by a test that does not reject it
+    v["claim3_verdict"] = (untested if not tested else (
+        f"**{NOT_CONTRADICTED}**" if no_ga_diff else "**Does not hold on every task**")
+        + scope)
     v["claim4_verdict"] = untested if not tested else (
-        f"**{'Holds' if pso_all else 'Does not hold'} for PSO 4 and PSO 13**{scope}; DE 6 and "
+        f"**{NOT_CONTRADICTED if pso_all else 'Does not hold'} for PSO 4 and PSO 13**"
+        f"{scope}; DE 6 and "
         "DE 15 "
         f"are not significantly different from {'/'.join(map(str, de_counts[DE6]))} and "
         f"{'/'.join(map(str, de_counts[DE15]))} of the 12 GA settings per task (paper: 4 and "
@@ -288,9 +292,14 @@ def _differ(v: Mapping[str, str]) -> str:
     names = {1: "GA's best runs on every task", 2: "the top 15 % of Task 3 all GA",
              3: "no difference among the GA settings", 5: "BBBC apart from every GA setting",
              6: "DE worst on Task 3", 7: "BBBC more consistent than PSO and DE"}
+    weak = [f"{n} ({names[n]})" for n in names
+            if v[f"claim{n}_verdict"].startswith(f"**{NOT_CONTRADICTED}")]
     differ = [f"{n} ({names[n]}: {v[f'claim{n}_verdict'].replace('**', '').lower()})"
               for n in names
-              if not v[f"claim{n}_verdict"].startswith("**Holds**")]
-    return ("* **Claims**: every claim checked above holds here." if not differ
-            else "* **Claims** that do not hold here, or not fully: "
-            + "; ".join(differ) + ". Each is discussed with its numbers above.")
+              if not v[f"claim{n}_verdict"].startswith(("**Holds**", f"**{NOT_CONTRADICTED}"))]
+    line = ("* **Claims**: every claim checked above holds here" if not differ
+            else "* **Claims** that do not hold here, or not fully: " + "; ".join(differ))
+    if weak:
+        line += ("; not contradicted, but with too few runs to confirm a \"no significant "
+                 "difference\" (low power): " + "; ".join(weak))
+    return line + (". Each is discussed with its numbers above." if differ or weak else ".")

@@ -41,6 +41,21 @@ def _f(v: float, digits: int = 1) -> str:
     return f"{v:.{digits}f}"
 
 
+def better_pair(a: float, b: float, fmt: str = "{:.1f}", lower: bool = True) -> str:
+    """``"a / b"`` with the better of the two in bold (the lower one by default; neither
+    when they are equal as shown)."""
+    ta, tb = fmt.format(a), fmt.format(b)
+    if ta == tb:
+        return f"{ta} / {tb}"
+    a_wins = (a < b) == lower
+    return f"**{ta}** / {tb}" if a_wins else f"{ta} / **{tb}**"
+
+
+#: The verdict of a "no significant difference" claim that the test does not reject: with
+#: few blocks of runs that is weak evidence, not a confirmation.
+NOT_CONTRADICTED = "Not contradicted (low power)"
+
+
 def _pct(v: float) -> str:
     return f"{100 * v:.0f} %"
 

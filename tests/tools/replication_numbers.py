@@ -26,6 +26,7 @@ from tests.tools.replication_format import (
     _n,
     _pct,
     _table,
+    better_pair,
     study_data,
 )
 
@@ -43,7 +44,7 @@ def compute(rows: list[dict[str, Any]], meta: Mapping[str, Any],
     complete = n_main == main["expected"] and n_extra == extra["expected"]
     v = _facts(meta, main, extra, n_main, n_extra, complete)
     v["time_table"] = _time_table(tasks, paper_rows)
-    cmp, comparison = _comparison(rows, tasks, n_main, complete)
+    cmp, comparison = _comparison(rows, tasks, n_main, complete, main["runs"], main["G"])
     v.update(comparison)
     v["_cmp"] = cmp  # type: ignore[assignment]
     data, ranks, best, shares, tests = _analysis(paper_rows, main["runs"])
@@ -97,7 +98,7 @@ def _time_table(tasks: Sequence[str], paper_rows: Sequence[Mapping[str, Any]]) -
 
 
 def _comparison(rows: Sequence[Mapping[str, Any]], tasks: Sequence[str], n_main: int,
-                complete: bool) -> tuple[Any, dict[str, str]]:
+                complete: bool, runs: int, n_gen: int) -> tuple[Any, dict[str, str]]:
     """The pooled comparison with the original's stored runs: the comparison itself and
     its texts (tables, best of the pool, headline, the README line, the ordering, BBBC)."""
     from pymoo_sgr.study.compare import compare_runs
@@ -114,8 +115,8 @@ def _comparison(rows: Sequence[Mapping[str, Any]], tasks: Sequence[str], n_main:
             if mine is None:
                 continue
             table.append([f"`{k}`", label, f"{mine['runs']} / {theirs['runs']}",
-                          f"**{_f(mine['median_percentile'])}** / "
-                          f"{_f(theirs['median_percentile'])}",
+                          better_pair(mine['median_percentile'],
+                                      theirs['median_percentile']),
                           f"{_pct(mine['feasible_share'])} / {_pct(theirs['feasible_share'])}",
                           f"{_pct(mine['top15_share'])} / {_pct(theirs['top15_share'])}"])
     v["compare_table"] = _table(["task", "algorithm", "runs (ours / original)",
@@ -140,15 +141,16 @@ def _comparison(rows: Sequence[Mapping[str, Any]], tasks: Sequence[str], n_main:
         cells = []
         for k in tasks:
             mine, theirs = cmp.row(k, label, "study"), cmp.row(k, cmp.family(label), "original")
-            cells.append("–" if mine is None else f"**{_f(mine['median_percentile'])}** / "
-                                                  f"{_f(theirs['median_percentile'])}")
+            cells.append("–" if mine is None else better_pair(mine["median_percentile"],
+                                                              theirs["median_percentile"]))
         head_rows.append([label, *cells])
     v["headline"] = _table(["algorithm", *(f"`{k}` (ours / original)" for k in tasks)],
                            head_rows)
     ga = [(cmp.row(k, "GA", "study"), cmp.row(k, "GA", "original")) for k in tasks]
     v["readme_line"] = (
         "**[Replication](docs/replication.md)**: the paper's 58 settings × 3 tasks rerun on "
-        f"pymoo ({_n(n_main)} runs{'' if complete else ', partial'}) and ranked together "
+        f"pymoo ({_n(n_main)} runs{'' if complete else ', partial'}: {runs} runs per setting "
+        f"at G = {n_gen}) and ranked together "
         "with the original's 4 200 stored runs — GA's median pooled percentile "
         + ", ".join(f"{_f(a['median_percentile'])} vs {_f(b['median_percentile'])}"
                     for a, b in ga if a) + " (ours vs the original's, tasks 1–3; 0 = best).")
