@@ -124,6 +124,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("search",),
     ("export", "plot"),
     ("study",),
+    ("studio",),
     ("cli", "_notebook"),
 )
 

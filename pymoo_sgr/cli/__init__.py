@@ -1,4 +1,5 @@
-"""The ``pymoo-sgr`` command line: ``optimize``, ``tasks``, ``plot``, ``tolerance``, ``study``.
+"""The ``pymoo-sgr`` command line: ``optimize``, ``tasks``, ``plot``, ``tolerance``, ``study``,
+``studio``.
 
 Each sub-command lives in its own module with ``register(subparsers)``, which adds its parser
 and sets ``func`` (``func(args) -> int``). Exit codes: 0 success, 1 failure, 2 usage error,
@@ -51,7 +52,7 @@ def escape_message(text: str) -> str:
 def build_parser() -> argparse.ArgumentParser:
     """The top-level parser with every sub-command registered."""
     from pymoo_sgr import __version__
-    from pymoo_sgr.cli import optimize, plot, study, tasks, tolerance
+    from pymoo_sgr.cli import optimize, plot, studio, study, tasks, tolerance
 
     parser = Parser(
         prog="pymoo-sgr",
@@ -59,7 +60,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"pymoo-sgr {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for module in (optimize, tasks, plot, tolerance, study):
+    for module in (optimize, tasks, plot, tolerance, study, studio):
         module.register(sub)
     return parser
 

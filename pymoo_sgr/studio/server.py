@@ -1,0 +1,41 @@
+"""Serving the studio on a local address (werkzeug, threaded; its request log on the
+terminal), opening the browser, and cancelling a run that is still going at the end."""
+
+from __future__ import annotations
+
+import logging
+import sys
+import threading
+import webbrowser
+from pathlib import Path
+from typing import TextIO
+
+from pymoo_sgr.studio.app import Studio
+
+
+def serve(out: Path, host: str = "127.0.0.1", port: int = 8050, browser: bool = True,
+          stream: TextIO | None = None) -> None:
+    """Serve the studio until interrupted; ``port`` 0 takes a free one. Prints the address
+    on ``stream`` (stdout) as ``pymoo-sgr studio: http://HOST:PORT/``."""
+    from werkzeug.serving import make_server
+
+    stream = stream or sys.stdout
+    studio = Studio(out)
+    log = logging.getLogger("werkzeug")
+    if not log.handlers:  # the request log on the terminal (stderr)
+        handler = logging.StreamHandler(sys.stderr)
+        handler.setFormatter(logging.Formatter("%(message)s"))
+        log.addHandler(handler)
+        log.setLevel(logging.INFO)
+    server = make_server(host, port, studio.app.server, threaded=True)
+    shown = f"[{host}]" if ":" in host else host
+    url = f"http://{shown}:{server.server_port}/"
+    print(f"pymoo-sgr studio: {url}  (writes into {studio.out}; Ctrl-C stops it)",
+          file=stream, flush=True)
+    if browser:
+        threading.Thread(target=webbrowser.open, args=(url,), daemon=True).start()
+    try:
+        server.serve_forever()
+    finally:
+        studio.runs.shutdown()
+        server.server_close()
