@@ -137,7 +137,7 @@ def task_panel() -> html.Div:
 
 
 def run_panel() -> html.Div:
-    return html.Div(className="panel", children=[
+    return html.Div(className="panel", id="run-panel", children=[
         html.H2("Run"),
         dcc.RadioItems(id="mode", value="search", inline=True, options=[
             {"label": " the search ", "value": "search"},

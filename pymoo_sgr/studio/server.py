@@ -13,6 +13,18 @@ from typing import TextIO
 from pymoo_sgr.studio.app import Studio
 
 
+#: Requests the page makes all the time (its callbacks, its scripts): logged only when they
+#: fail, so that the terminal shows the pages, downloads, runs and errors.
+ROUTINE = ("/_dash-update-component", "/_dash-component-suites/", "/_dash-layout",
+           "/_dash-dependencies", "/_favicon.ico", "/assets/")
+
+
+def quiet_routine(record: logging.LogRecord) -> bool:
+    """A log filter: False for a successful routine request (see :data:`ROUTINE`)."""
+    text = record.getMessage()
+    return not (any(f" {r}" in text for r in ROUTINE) and '" 200 ' in text)
+
+
 def serve(out: Path, host: str = "127.0.0.1", port: int = 8050, browser: bool = True,
           stream: TextIO | None = None) -> None:
     """Serve the studio until interrupted; ``port`` 0 takes a free one. Prints the address
@@ -25,6 +37,7 @@ def serve(out: Path, host: str = "127.0.0.1", port: int = 8050, browser: bool = 
     if not log.handlers:  # the request log on the terminal (stderr)
         handler = logging.StreamHandler(sys.stderr)
         handler.setFormatter(logging.Formatter("%(message)s"))
+        handler.addFilter(quiet_routine)
         log.addHandler(handler)
         log.setLevel(logging.INFO)
     server = make_server(host, port, studio.app.server, threaded=True)

@@ -1,0 +1,319 @@
+"""The studio without a browser: the task form (the page's fields ↔ the task file's dict,
+problems placed beside their field in the words of ``tasks validate``), the run requests,
+the run manager (one run at a time, cancel) and the server's routes and assets."""
+
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+pytest.importorskip("dash")
+
+from conftest import run_cli  # noqa: E402
+
+from pymoo_sgr.errors import SGRError, TaskError  # noqa: E402
+from pymoo_sgr.studio import form  # noqa: E402
+from pymoo_sgr.task import paper_task, task_to_dict, wall  # noqa: E402
+
+
+def _state(source: str = "paper:1") -> form.FormState:
+    return form.form_from_dict(form.source_dict(source))
+
+
+def _dict(s: form.FormState, **changes) -> tuple[dict, list[str]]:
+    values = dict(numbers=s.numbers, first_joint_fixed=s.first_joint_fixed, name=s.name,
+                  targets=s.targets, cylinders=s.cylinders, builders=s.builders, other=s.other)
+    values.update(changes)
+    return form.dict_from_form(**values)
+
+
+@pytest.mark.parametrize("k", [1, 2, 3])
+def test_a_paper_task_goes_through_the_form_unchanged(k):
+    d, extra = _dict(_state(f"paper:{k}"))
+    checked = form.check(d, extra)
+    assert extra == [] and checked.problems == {}
+    assert checked.task == paper_task(k)
+    assert form.paper_id_of(checked.task) == k
+
+
+def test_a_target_out_of_reach_is_reported_beside_the_targets_in_the_validators_words(
+        tmp_path, capsys):
+    s = _state()
+    rows = [dict(r) for r in s.targets]
+    rows[0]["x"] = 3000.0
+    d, extra = _dict(s, targets=rows)
+    checked = form.check(d, extra)
+    assert checked.task is None
+    shown = checked.problems["targets"]
+    assert any(p.startswith("targets[0].position: ") and "farther than the robot can reach"
+               in p for p in shown)
+    assert form.problem_rows(shown, "targets") == {0}
+    # the same lines as `pymoo-sgr tasks validate` prints for that task file
+    f = tmp_path / "t.yaml"
+    f.write_text(yaml.safe_dump(d), encoding="utf-8")
+    code, out, _ = run_cli(capsys, "tasks", "validate", str(f))
+    assert code == 1
+    assert out.splitlines() == [f"{f}: {p}" for p in shown]
+
+
+def test_moving_the_target_back_gives_the_paper_task_again():
+    s = _state()
+    rows = [dict(r) for r in s.targets]
+    x0 = rows[0]["x"]
+    rows[0]["x"] = 3000.0
+    assert not form.check(*_dict(s, targets=rows)).ok
+    rows[0]["x"] = x0
+    assert form.check(*_dict(s, targets=rows)).task == paper_task(1)
+
+
+@pytest.mark.parametrize("problem, slot", [
+    ("n_links: expected an integer >= 1, got None", "n_links"),
+    ("length_bounds: lmin must be < lmax, got [70, 25]", "length_bounds"),
+    ("angle_bounds.x: θmin must be < θmax", "angle_bounds"),
+    ("first_joint_angle: expected 2 finite numbers", "first_joint"),
+    ("home_base.position: inside obstacles[0]", "home_base"),
+    ("targets[3].orientation: expected 2 finite numbers", "targets"),
+    ("obstacles[1] (wall, cylinder 2 of 5): ...", "obstacles"),
+    ("obstacles[0].wall.start: expected 2 numbers", "obstacles"),
+    ("z_limits: zmin must be < zmax", "z_limits"),
+    ("n_linksx: unknown key", "general"),
+    ("unknown key 'robust' (expected one of ...)", "general"),
+])
+def test_each_problem_goes_to_the_slot_of_its_field(problem, slot):
+    assert form.slot_of(problem) == slot
+
+
+def test_an_empty_field_is_none_and_the_schema_names_it():
+    s = _state()
+    numbers = {**s.numbers, "n_links": None, "lmax": None}
+    checked = form.check(*_dict(s, numbers=numbers))
+    assert not checked.ok
+    assert [p.split(":")[0] for p in checked.problems["n_links"]] == ["n_links"]
+    assert [p.split(":")[0] for p in checked.problems["length_bounds"]] == ["length_bounds"]
+
+
+def test_an_empty_task_asks_for_a_target():
+    checked = form.check(form.source_dict(form.EMPTY_SOURCE))
+    assert checked.problems == {"targets": ["targets: at least one target is required"]}
+
+
+@pytest.mark.parametrize("rx, ry", [(0.0, 0.0), (-15.0, 65.0), (30.0, -20.0), (90.0, 10.0),
+                                    (-120.0, 45.0)])
+def test_the_approach_direction_and_its_angles_agree(rx, ry):
+    from pymoo_sgr.task.model import approach_direction
+
+    row = form.target_row({"position": [0, 0, 100], "orientation": [rx, ry]})
+    u = approach_direction((rx, ry))
+    assert [row["ux"], row["uy"], row["uz"]] == pytest.approx(list(u), abs=1e-6)
+    back = form.angles_of(list(u))
+    assert back == pytest.approx((rx, ry), abs=1e-9)
+
+
+def test_editing_the_direction_turns_the_angles_and_the_angles_turn_the_direction():
+    row = form.target_row({"position": [10, 0, 100], "orientation": [0.0, 0.0]})
+    edited = {**row, "ux": 0.0, "uy": -1.0, "uz": 1.0}  # not unit length: normalised
+    (new,) = form.with_directions([edited], [row])
+    assert (new["rx"], new["ry"]) == pytest.approx((45.0, 0.0))
+    assert (new["ux"], new["uy"], new["uz"]) == pytest.approx((0.0, -math.sqrt(0.5),
+                                                               math.sqrt(0.5)))
+    turned = {**new, "ry": 30.0}
+    (again,) = form.with_directions([turned], [new])
+    assert again["rx"] == pytest.approx(45.0) and again["ry"] == 30.0
+    assert again["ux"] == pytest.approx(0.5)
+    assert form.angles_of([0.0, 0.0, 0.0]) is None
+
+
+def test_a_builder_row_builds_what_the_builder_builds():
+    s = _state()
+    params = "{start: [0, 60], end: [60, 60], radius: 3, height: 100, count: 4}"
+    d, extra = _dict(s, builders=[{"kind": "wall", "parameters": params}])
+    checked = form.check(d, extra)
+    assert checked.ok, checked.problems
+    expected = wall((0, 60), (60, 60), radius=3, height=100, count=4)
+    assert checked.task.obstacles[len(s.cylinders):] == tuple(expected)
+    # and a task file with a builder entry loads into a builder row
+    again = form.form_from_dict(d)
+    assert [b["kind"] for b in again.builders] == ["wall"]
+    assert form.check(*_dict(again)).task == checked.task
+
+
+def test_a_bad_builder_is_reported_at_its_obstacle_index():
+    s = _state()
+    rows = [{"kind": "wall", "parameters": "{start: [0, 60], end: [60, 60], radius: -3, "
+             "height: 100}"}, {"kind": "box", "parameters": "{half_size: [oops"}]
+    checked = form.check(*_dict(s, builders=rows))
+    lines = checked.problems["obstacles"]
+    n = len(s.cylinders)
+    assert any(p.startswith(f"obstacles[{n}].wall.radius: ") for p in lines), lines
+    assert any(p.startswith(f"obstacles[{n + 1}].box: parameters are not YAML") for p in lines)
+
+
+def test_other_keys_are_kept_and_checked_by_the_schema():
+    s = _state()
+    assert "description" in s.other
+    checked = form.check(*_dict(s, other=s.other + "colour: red\n"))
+    (line,) = checked.problems["general"]
+    assert "colour" in line
+    bad = form.check(*_dict(s, other="description: [unclosed"))
+    assert bad.problems["general"][0].startswith("other keys: not YAML")
+    twice = form.check(*_dict(s, other="n_links: 5\n"))
+    assert twice.problems["general"] == ["other keys: 'n_links' is edited in its own field"]
+
+
+def test_a_task_files_text_loads_even_with_problems_and_malformed_text_is_the_packages_error():
+    d = task_to_dict(paper_task(1))
+    d["n_links"] = 0
+    loaded = form.parse_task_text(yaml.safe_dump(d), "yaml", "mine.yaml")
+    assert form.form_from_dict(loaded).numbers["n_links"] == 0
+    with pytest.raises(TaskError, match="malformed YAML"):
+        form.parse_task_text("targets: [unclosed", "yaml", "mine.yaml")
+    with pytest.raises(TaskError, match="malformed JSON"):
+        form.parse_task_text("{", "json", "mine.json")
+    with pytest.raises(TaskError, match="a mapping at the top level"):
+        form.parse_task_text("- 1\n- 2\n", "yaml", "mine.yaml")
+
+
+# ---------------------------------------------------------------- run requests
+
+def _valid(paper: int | None = 1) -> dict:
+    return {"text": form.task_text(paper_task(1)), "name": "paper-task-1", "paper": paper}
+
+
+def test_a_run_request_names_the_field_at_fault():
+    from pymoo_sgr.studio.app import run_spec
+
+    with pytest.raises(SGRError, match="the task has problems"):
+        run_spec(None, "search", "tiny", None, None, None, 1)
+    with pytest.raises(SGRError, match="seed: expected an integer >= 0, got -1"):
+        run_spec(_valid(), "search", "tiny", None, None, None, -1)
+    with pytest.raises(SGRError, match="population: applies to a paper setting only"):
+        run_spec(_valid(), "search", "tiny", None, 20, None, 1)
+    with pytest.raises(SGRError, match=r"setting id: expected an id in 1\.\.59, got 99"):
+        run_spec(_valid(), "setting", "tiny", 99, None, None, 1)
+    with pytest.raises(SGRError, match="generations: expected an integer >= 1, got 0"):
+        run_spec(_valid(), "setting", "tiny", 4, None, 0, 1)
+
+
+def test_a_run_request_runs_a_paper_task_as_itself_and_an_edited_task_from_its_file(tmp_path):
+    from pymoo_sgr.studio.app import run_spec
+
+    spec, text = run_spec(_valid(), "search", "tiny", None, None, None, 3)
+    assert text is None
+    assert spec.argv(tmp_path) == ["optimize", "paper:1", "--out", str(tmp_path), "--seed",
+                                   "3", "--display", "table", "--budget", "tiny"]
+    spec, text = run_spec(_valid(None), "setting", "tiny", 4, 20, 3, 0)
+    assert text == _valid()["text"]
+    assert spec.argv(tmp_path)[-6:] == ["--setting", "4", "--pop", "20", "--gen", "3"]
+
+
+# ---------------------------------------------------------------- the run manager
+
+LONG = dict(task="paper:1", task_name="paper-task-1", setting=4, pop=4, gen=100000)
+
+
+def _wait(pred, timeout: float = 120.0) -> None:
+    deadline = time.monotonic() + timeout
+    while not pred():
+        assert time.monotonic() < deadline, "timed out"
+        time.sleep(0.05)
+
+
+def test_one_run_at_a_time_and_cancel_ends_it_and_removes_its_folder(tmp_path):
+    import os
+
+    from pymoo_sgr.studio.runs import RunManager, RunSpec
+
+    lines: list[str] = []
+    manager = RunManager(tmp_path / "out", log=lines.append)
+    run, why = manager.start(RunSpec(**LONG))
+    assert why == "" and run.folder.is_dir() and run.folder.parent == tmp_path / "out"
+    second, why = manager.start(RunSpec(**LONG))
+    assert second is None
+    assert why.startswith("run 1 is still going") and "cancel it" in why
+    _wait(lambda: run.state == "running")  # generations are coming
+    assert 0.0 < run.fraction < 1.0 and run.message.startswith("generation ")
+    pid = manager._proc.pid
+    assert manager.cancel() == "run 1 cancelled"
+    assert run.state == "cancelled" and not run.active
+    assert list((tmp_path / "out").iterdir()) == []  # the folder and any staging: gone
+    with pytest.raises(ProcessLookupError):
+        os.killpg(pid, 0)  # the command's whole process group has ended
+    assert manager.cancel() == "no run is going"
+    assert any("run 1: pymoo-sgr optimize paper:1" in line for line in lines)
+
+
+def test_a_failed_run_shows_the_commands_message(tmp_path):
+    from pymoo_sgr.studio.runs import RunManager, RunSpec
+
+    manager = RunManager(tmp_path / "out", log=lambda line: None)
+    run, _ = manager.start(RunSpec(**{**LONG, "pop": 10**9}))
+    _wait(lambda: not run.active)
+    assert run.state == "failed"
+    assert "--pop" in run.message and "expected at most" in run.message
+    assert manager.finished == {}
+
+
+# ---------------------------------------------------------------- the server
+
+@pytest.fixture(scope="module")
+def studio(tmp_path_factory):
+    from pymoo_sgr.studio.app import Studio
+
+    return Studio(tmp_path_factory.mktemp("studio") / "out")
+
+
+def test_the_page_and_its_scripts_are_served_by_the_studio_itself(studio):
+    import re
+
+    client = studio.app.server.test_client()
+    page = client.get("/")
+    assert page.status_code == 200
+    html = page.get_data(as_text=True)
+    sources = re.findall(r'(?:src|href)="([^"]+)"', html)
+    assert sources and all(s.startswith("/") for s in sources), sources
+    assert client.get("/assets/studio.css").status_code == 200
+
+
+def test_only_a_finished_runs_own_files_are_served(studio, tmp_path):
+    client = studio.app.server.test_client()
+    assert client.get("/run-files/1/design.json").status_code == 404
+    folder = tmp_path / "run"
+    folder.mkdir()
+    (folder / "build_sheet.csv").write_text("a,b\n")
+    (folder / "secret.txt").write_text("no")
+    studio.runs.finished[7] = folder
+    got = client.get("/run-files/7/build_sheet.csv")
+    assert got.status_code == 200 and got.data == b"a,b\n"
+    assert "attachment" in got.headers["Content-Disposition"]
+    assert client.get("/run-files/7/secret.txt").status_code == 404
+    for sneaky in ("/run-files/7/..%2Fsecret.txt", "/run-files/7/%2E%2E/secret.txt"):
+        assert client.get(sneaky).data != b"no"  # the page's own 404 or its index page
+
+
+def test_a_bad_input_in_a_callback_is_a_message_not_an_error(capsys):
+    from pymoo_sgr.studio.app import guarded
+
+    @guarded(2, 1)
+    def bad(x):
+        raise SGRError("seed: expected an integer >= 0, got -1")
+
+    @guarded(1, 0)
+    def broken(x):
+        raise KeyError("surprise")
+
+    first, second = bad(1)
+    assert first is not None and second[0].children == "seed: expected an integer >= 0, got -1"
+    (shown,) = broken(1)
+    assert "unexpected error (KeyError" in shown.children
+    assert "Traceback" in capsys.readouterr().err  # on the terminal, not on the page
+
+
+def test_studio_help_and_a_bad_port(capsys):
+    code, out, _ = run_cli(capsys, "studio", "--help")
+    assert code == 0 and "--no-browser" in out
+    code, _, err = run_cli(capsys, "studio", "--port", "70000")
+    assert code == 2 and "expected a port in 0..65535" in err
