@@ -28,6 +28,7 @@ nav:
   - For pymoo users: pymoo.md
   - Study: study.md
   - Replication: replication.md
+  - The studio: studio.md
   - Command line: cli.md
   - How the package is built: architecture.md
   - API reference: api.md

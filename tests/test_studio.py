@@ -6,18 +6,14 @@ from __future__ import annotations
 
 import math
 import time
-from pathlib import Path
 
 import pytest
 import yaml
 
-pytest.importorskip("dash")
-
-from conftest import run_cli  # noqa: E402
-
-from pymoo_sgr.errors import SGRError, TaskError  # noqa: E402
-from pymoo_sgr.studio import form  # noqa: E402
-from pymoo_sgr.task import paper_task, task_to_dict, wall  # noqa: E402
+from conftest import run_cli
+from pymoo_sgr.errors import SGRError, TaskError
+from pymoo_sgr.studio import form
+from pymoo_sgr.task import paper_task, task_to_dict, wall
 
 
 def _state(source: str = "paper:1") -> form.FormState:

@@ -17,15 +17,12 @@ import shutil
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
+from playwright import sync_api as playwright
 
 from conftest import run_cli
-
-playwright = pytest.importorskip("playwright.sync_api")
-pytest.importorskip("dash")
 
 ROOT = Path(__file__).resolve().parents[1]
 IMAGES = ROOT / "docs" / "images"

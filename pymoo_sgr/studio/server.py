@@ -12,7 +12,6 @@ from typing import TextIO
 
 from pymoo_sgr.studio.app import Studio
 
-
 #: Requests the page makes all the time (its callbacks, its scripts): logged only when they
 #: fail, so that the terminal shows the pages, downloads, runs and errors.
 ROUTINE = ("/_dash-update-component", "/_dash-component-suites/", "/_dash-layout",
