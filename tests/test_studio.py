@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 import time
+from pathlib import Path
 
 import pytest
 import yaml
@@ -313,3 +314,66 @@ def test_studio_help_and_a_bad_port(capsys):
     assert code == 0 and "--no-browser" in out
     code, _, err = run_cli(capsys, "studio", "--port", "70000")
     assert code == 2 and "expected a port in 0..65535" in err
+
+
+def _form_inputs(source: str = "paper:1") -> list:
+    s = _state(source)
+    return [s.name, *(s.numbers[f] for f in form.NUMBER_FIELDS),
+            ["on"] if s.first_joint_fixed else [], s.targets, s.cylinders, s.builders, s.other,
+            "iso"]
+
+
+def test_the_check_callback_fills_the_slots_and_marks_the_row(studio):
+    from pymoo_sgr.studio.layout import SLOTS
+
+    check = studio.callbacks["check"]
+    out = check(*_form_inputs())
+    valid, status, fig = out[-3:]
+    assert valid["paper"] == 1 and valid["text"] == form.task_text(paper_task(1))
+    assert "exactly paper:1" in status.children
+    assert len(fig.data) > 5  # the scene: obstacles, floor, home, targets...
+    inputs = _form_inputs()
+    rows = [dict(r) for r in inputs[-5]]
+    rows[1]["z"] = None
+    inputs[-5] = rows
+    out = check(*inputs)
+    slots = dict(zip(SLOTS, out[:len(SLOTS)], strict=True))
+    assert [d.children.split(":")[0] for d in slots["targets"]] == ["targets[1].position"]
+    assert out[len(SLOTS)] == [{"if": {"row_index": 1}, "backgroundColor": "#fde2e2"}]
+    assert out[-3] is None and "cannot run yet" in out[-2].children
+
+
+DESIGN_FILE = Path(__file__).resolve().parents[1] / "docs" / "data" / "paper-task-1" / \
+    "design.json"
+
+
+def test_an_opened_design_is_shown_with_its_plan_and_tolerance(studio):
+    cb = studio.callbacks
+    key, msg = cb["open_design"](1, str(DESIGN_FILE))
+    assert msg == "" and key == {"path": str(DESIGN_FILE.resolve())}
+    out = cb["show_design"](key, "top")
+    title, violations, objectives, per_target, fig, png = out[:6]
+    design = studio.design(key)
+    assert title.children.startswith(f"{design.task.name}: feasible")
+    assert objectives[0]["LtS"] == int(design.objectives["LtS"])
+    assert [r["target"] for r in per_target] == [1, 2]
+    assert fig.layout.scene.camera.eye.z == pytest.approx(-2.2)  # seen from the top
+    assert any(str(t.name).startswith("joints ") for t in fig.data)  # numbered joints
+    assert png.startswith("data:image/png;base64,")
+    plan_fig, lines = cb["plan"](2, "iso", key)
+    plan = design.visiting_plan()
+    assert plan_fig.layout.title.text == f"step 2 of 2: target {plan.order[1] + 1}"
+    assert lines[1].children == plan.summary().splitlines()[2].strip()
+    src, text = cb["tolerance"](1, key)
+    assert src.startswith("data:image/png;base64,") and "P(no collision)" in \
+        text[0].children
+
+
+def test_a_bad_design_file_is_a_message(studio, tmp_path):
+    bad = tmp_path / "design.json"
+    bad.write_text("{not json")
+    key, msg = studio.callbacks["open_design"](1, str(bad))
+    assert key is not None  # unchanged (no_update)
+    assert "not valid JSON" in msg[0].children
+    _, msg = studio.callbacks["open_design"](1, "")
+    assert msg[0].children == "design path: type the path of a design.json"

@@ -352,6 +352,11 @@ class Studio:
             self.design(key)  # read and checked now: a bad file is a message here
             return key, ""
 
+        #: the callbacks by name (each as the page calls it), for tests
+        self.callbacks: dict[str, Callable[..., Any]] = {f.__name__: f for f in (
+            load, targets_edited, add_cylinder, add_builder, check, task_file, run_or_cancel,
+            poll, show_design, plan, tolerance, open_design)}
+
 
 def run_spec(valid: dict[str, Any] | None, mode: str, budget: str, setting: Any, pop: Any,
              gen: Any, seed: Any) -> tuple[RunSpec, str | None]:
