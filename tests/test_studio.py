@@ -377,3 +377,65 @@ def test_a_bad_design_file_is_a_message(studio, tmp_path):
     assert "not valid JSON" in msg[0].children
     _, msg = studio.callbacks["open_design"](1, "")
     assert msg[0].children == "design path: type the path of a design.json"
+
+
+@pytest.fixture
+def fired(monkeypatch):
+    """``fired(name)``: the callbacks run as if the element ``name`` had fired them."""
+    import pymoo_sgr.studio.app as app_module
+
+    def fire(name):
+        monkeypatch.setattr(app_module, "_trigger", lambda: name)
+    return fire
+
+
+def test_loading_a_task_file_by_path_or_upload_and_its_problems(studio, fired, tmp_path):
+    import base64
+
+    load = studio.callbacks["load"]
+    d = task_to_dict(paper_task(2))
+    d["n_links"] = 0
+    f = tmp_path / "mine.yaml"
+    f.write_text(yaml.safe_dump(d), encoding="utf-8")
+    fired("open-path")
+    out = load(None, 1, None, "paper:1", str(f), None)
+    assert out[0] == d["name"] and out[1] == 0  # name, n_links: as in the file
+    notes = [c.children for c in out[-1]]
+    assert notes[0] == f"loaded {f}" and any(n.startswith("n_links: ") for n in notes[2:])
+    fired("upload")
+    text = base64.b64encode(form.task_text(paper_task(3)).encode()).decode()
+    out = load(None, None, "data:application/x-yaml;base64," + text, "paper:1", None, "t.yaml")
+    assert len(out[-5]) == paper_task(3).n_targets  # the targets table
+    assert [c.children for c in out[-1]] == ["loaded t.yaml"]
+    for contents, name, words in (
+            ("data:;base64," + base64.b64encode(b"\xff\xfe").decode(), "t.yaml", "not a text"),
+            ("data:;base64," + text, "t.txt", "unsupported file suffix")):
+        out = load(None, None, contents, "paper:1", None, name)
+        assert words in out[-1][0].children
+        assert out[0] is not None and out[1:-1] == tuple([out[1]] * (len(out) - 2))
+    fired("open-path")
+    out = load(None, 1, None, "paper:1", str(tmp_path / "absent.yaml"), None)
+    assert "cannot read the file" in out[-1][0].children
+    fired("load-source")
+    out = load(1, None, None, "empty", None, None)
+    assert out[-5] == [] and out[0] == "my task"
+
+
+def test_the_task_file_downloads_and_saves_under_the_output_folder(studio, fired):
+    valid = {"text": form.task_text(paper_task(1)), "name": "paper-task-1", "paper": 1}
+    fired("download-task")
+    sent, _ = studio.callbacks["task_file"](1, None, valid)
+    assert sent["filename"] == "paper-task-1.yaml" and sent["content"] == valid["text"]
+    fired("save-task")
+    _, msg = studio.callbacks["task_file"](None, 1, valid)
+    saved = studio.out / "tasks" / "paper-task-1.yaml"
+    assert msg == f"saved {saved}" and saved.read_text() == valid["text"]
+    _, msg = studio.callbacks["task_file"](None, 1, None)
+    assert "the task has problems" in msg[0].children
+
+
+def test_the_plan_plays_round_and_round(studio):
+    assert studio.callbacks["advance"](1, 1, 2) == 2
+    assert studio.callbacks["advance"](2, 2, 2) == 1
+    assert studio.callbacks["play"](1, True) == (False, "Pause")
+    assert studio.callbacks["play"](2, False) == (True, "Play")

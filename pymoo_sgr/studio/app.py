@@ -31,6 +31,11 @@ from pymoo_sgr.validation import escape
 ASSETS = Path(__file__).parent / "assets"
 
 
+def _trigger() -> Any:
+    """The id of the element that fired the running callback (Dash's ``ctx``)."""
+    return ctx.triggered_id
+
+
 def _problem_list(lines: list[str]) -> list[Any]:
     return [html.Div(escape(line), className="problem") for line in lines]
 
@@ -120,7 +125,7 @@ class Studio:
         @guarded(len(load_outputs), len(load_outputs) - 1)
         def load(_a: Any, _b: Any, contents: str | None, source: str, path: str | None,
                  filename: str | None) -> tuple[Any, ...]:
-            trigger = ctx.triggered_id
+            trigger = _trigger()
             if trigger == "open-path":
                 if not path:
                     raise SGRError("path: type the path of a task file (.yaml, .yml or .json)")
@@ -147,9 +152,9 @@ class Studio:
             s = form.form_from_dict(d)
             first = form.check(d)
             note = [html.Div(f"loaded {escape(str(where))}", className="note")]
-            if not first.ok:
-                note.append(html.Div("it has problems (shown beside their fields):",
-                                     className="note"))
+            if not first.ok:  # the file's own problems, also those no field can hold
+                note.append(html.Div("as loaded, it has these problems:", className="note"))
+                note += _problem_list([p for lines in first.problems.values() for p in lines])
             return (s.name, *(s.numbers[f] for f in form.NUMBER_FIELDS),
                     ["on"] if s.first_joint_fixed else [], s.targets, s.cylinders,
                     s.builders, s.other, note)
@@ -160,7 +165,7 @@ class Studio:
         def targets_edited(rows: list[dict[str, Any]] | None, _add: Any,
                            previous: list[dict[str, Any]] | None) -> Any:
             rows = list(rows or [])
-            if ctx.triggered_id == "add-target":
+            if _trigger() == "add-target":
                 last = rows[-1] if rows else {}
                 rows.append(form.target_row({
                     "position": [last.get(k, 0.0) for k in ("x", "y", "z")],
@@ -231,7 +236,7 @@ class Studio:
             if not valid:
                 raise SGRError("the task has problems: fix them first (see the messages)")
             name = f"{slug(valid['name'], lower=True)}.yaml"
-            if ctx.triggered_id == "download-task":
+            if _trigger() == "download-task":
                 return dcc.send_string(valid["text"], name), ""
             from pymoo_sgr._atomic import write_text_atomic
 
@@ -249,7 +254,7 @@ class Studio:
         @guarded(1, 0)
         def run_or_cancel(_r: Any, _c: Any, valid: dict[str, Any] | None, mode: str,
                           budget: str, setting: Any, pop: Any, gen: Any, seed: Any) -> Any:
-            if ctx.triggered_id == "cancel":
+            if _trigger() == "cancel":
                 return html.Div(self.runs.cancel(), className="note")
             spec, text = run_spec(valid, mode, budget, setting, pop, gen, seed)
             run, refused = self.runs.start(spec, text)
@@ -325,6 +330,18 @@ class Studio:
             return (figures.plan_scene(design, int(step or 1), view or "iso"),
                     [html.Div(escape(line)) for line in lines])
 
+        @app.callback(Output("plan-timer", "disabled"), Output("plan-play", "children"),
+                      Input("plan-play", "n_clicks"), State("plan-timer", "disabled"),
+                      prevent_initial_call=True)
+        def play(_n: Any, stopped: bool) -> tuple[bool, str]:
+            return (not stopped, "Play" if not stopped else "Pause")
+
+        @app.callback(Output("plan-step", "value", allow_duplicate=True),
+                      Input("plan-timer", "n_intervals"), State("plan-step", "value"),
+                      State("plan-step", "max"), prevent_initial_call=True)
+        def advance(_n: Any, step: int | None, last: int | None) -> int:
+            return int(step or 0) % int(last or 1) + 1
+
         @app.callback(Output("tolerance-png", "src"), Output("tolerance-msg", "children"),
                       Input("tolerance", "n_clicks"), State("shown-design", "data"),
                       prevent_initial_call=True)
@@ -355,7 +372,7 @@ class Studio:
         #: the callbacks by name (each as the page calls it), for tests
         self.callbacks: dict[str, Callable[..., Any]] = {f.__name__: f for f in (
             load, targets_edited, add_cylinder, add_builder, check, task_file, run_or_cancel,
-            poll, show_design, plan, tolerance, open_design)}
+            poll, show_design, plan, play, advance, tolerance, open_design)}
 
 
 def run_spec(valid: dict[str, Any] | None, mode: str, budget: str, setting: Any, pop: Any,

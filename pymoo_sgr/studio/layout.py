@@ -70,8 +70,8 @@ def task_panel() -> html.Div:
                          clearable=False, className="grow"),
             html.Button("Load", id="load-source")]),
         html.Div(className="row", children=[
-            dcc.Input(id="path", type="text", placeholder="a task file (.yaml/.json) or a "
-                      "design.json: its path", className="grow", debounce=False),
+            dcc.Input(id="path", type="text", placeholder="a task file (.yaml, .yml or .json): "
+                      "its path", className="grow", debounce=False),
             html.Button("Open task", id="open-path")]),
         dcc.Upload(id="upload", className="upload",
                    children=html.Div(["drop a task file here or ", html.A("choose one")])),
@@ -199,7 +199,13 @@ def design_body() -> list[Any]:
         html.Img(id="design-png", className="picture", alt="the design: isometric, top and "
                  "side views"),
         html.H3("Visiting plan"),
-        dcc.Slider(id="plan-step", min=1, max=1, step=1, value=1),
+        html.P("The targets in the plan's order: what to retract, re-steer and grow to reach "
+               "each one from the last.", className="hint"),
+        html.Div(className="row", children=[
+            html.Button("Play", id="plan-play"),
+            html.Div(className="grow", children=dcc.Slider(id="plan-step", min=1, max=1,
+                                                           step=1, value=1))]),
+        dcc.Interval(id="plan-timer", interval=1500, disabled=True),
         html.Div(id="plan-text", className="status"),
         dcc.Graph(id="plan-graph", config={"displaylogo": False}),
         html.H3("Tolerance"),

@@ -44,6 +44,10 @@ def serve(out: Path, host: str = "127.0.0.1", port: int = 8050, browser: bool = 
     url = f"http://{shown}:{server.server_port}/"
     print(f"pymoo-sgr studio: {url}  (writes into {studio.out}; Ctrl-C stops it)",
           file=stream, flush=True)
+    if host not in ("127.0.0.1", "localhost", "::1"):
+        print(f"pymoo-sgr studio: warning: serving on {host}: anyone who can reach this "
+              "address can use the studio and start runs (it has no login)", file=sys.stderr,
+              flush=True)
     if browser:
         threading.Thread(target=webbrowser.open, args=(url,), daemon=True).start()
     try:
