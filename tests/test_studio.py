@@ -439,3 +439,12 @@ def test_the_plan_plays_round_and_round(studio):
     assert studio.callbacks["advance"](2, 2, 2) == 1
     assert studio.callbacks["play"](1, True) == (False, "Pause")
     assert studio.callbacks["play"](2, False) == (True, "Play")
+
+
+def test_deleting_a_target_row_leaves_the_other_rows_angles_exactly_as_they_were():
+    rows = _state("paper:3").targets
+    kept = rows[1:]
+    assert form.with_directions(kept, rows) == kept  # no angle recomputed from a rounded u
+    turned = [dict(kept[0], rx=10.0), *kept[1:]]
+    (first, *_) = form.with_directions(turned, kept)
+    assert first["rx"] == 10.0 and first["uy"] != kept[0]["uy"]  # ux = sin ry: unchanged

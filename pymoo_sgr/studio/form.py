@@ -169,15 +169,16 @@ def target_row(t: Mapping[str, Any]) -> dict[str, Any]:
 def with_directions(rows: list[dict[str, Any]], previous: list[dict[str, Any]] | None
                     ) -> list[dict[str, Any]]:
     """The targets' rows with approach angles and direction agreeing: where a row's
-    direction (ux, uy, uz) was edited, its angles follow; otherwise the direction follows
-    the angles."""
+    direction (ux, uy, uz) was edited (it changed, its angles did not), its angles follow;
+    otherwise the direction follows the angles (which are never touched then)."""
     old = previous or []
     out = []
     for i, row in enumerate(rows):
         row = dict(row)
         before = old[i] if i < len(old) else {}
         u = [row.get(k) for k in ("ux", "uy", "uz")]
-        if any(row.get(k) != before.get(k) for k in ("ux", "uy", "uz")) and before:
+        if before and any(row.get(k) != before.get(k) for k in ("ux", "uy", "uz")) and all(
+                row.get(k) == before.get(k) for k in ("rx", "ry")):
             angles = angles_of(u)
             if angles is not None:
                 row["rx"], row["ry"] = angles
