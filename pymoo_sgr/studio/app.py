@@ -67,7 +67,7 @@ class Studio:
     def __init__(self, out: Path) -> None:
         self.out = Path(out).resolve()
         self.runs = RunManager(self.out)
-        self._designs: dict[str, Any] = {}
+        self._designs: dict[tuple[str, int | None], Any] = {}
         self._lock = threading.Lock()
         self.app = Dash(__name__, title="pymoo-sgr studio", assets_folder=str(ASSETS),
                         serve_locally=True, update_title=None)
@@ -83,10 +83,14 @@ class Studio:
         if not key:
             return None
         path = self.design_path(key)
+        try:
+            stamp = (str(path), path.stat().st_mtime_ns)  # a file saved again is read again
+        except OSError:
+            stamp = (str(path), None)
         with self._lock:
-            if str(path) not in self._designs:
-                self._designs[str(path)] = load_design(path)
-            return self._designs[str(path)]
+            if stamp not in self._designs:
+                self._designs[stamp] = load_design(path)
+            return self._designs[stamp]
 
     def design_path(self, key: dict[str, Any]) -> Path:
         if key.get("run") is not None:
