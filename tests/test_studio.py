@@ -205,6 +205,11 @@ def test_a_run_request_runs_a_paper_task_as_itself_and_an_edited_task_from_its_f
     spec, text = run_spec(_valid(None), "setting", "tiny", 4, 20, 3, 0)
     assert text == _valid()["text"]
     assert spec.argv(tmp_path)[-6:] == ["--setting", "4", "--pop", "20", "--gen", "3"]
+    spec, _ = run_spec(_valid(), "PSO", "tiny", None, None, 7, 0)
+    assert spec.argv(tmp_path)[-4:] == ["--algorithm", "pso", "--gen", "7"]
+    assert spec.algorithm == "pso" and spec.n_gen == 7
+    with pytest.raises(SGRError, match="setting id: applies to 'a paper setting' only"):
+        run_spec(_valid(), "GA", "tiny", 3, None, None, 0)
 
 
 # ---------------------------------------------------------------- the run manager

@@ -17,6 +17,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -88,15 +89,23 @@ def _shot(page, name: str, selector: str | None = None) -> None:
 
 def test_edit_run_download_and_cancel_in_a_browser(page, studio, tmp_path, capsys):
     _, out = studio
+    clock = [time.monotonic()]
+
+    def lap(name: str) -> None:  # how long each part took (shown with pytest -s)
+        now = time.monotonic()
+        sys.__stderr__.write(f"studio browser test: {name} {now - clock[0]:.1f} s\n")
+        clock[0] = now
     # the command's files for paper:1, seed 1, the tiny budget (also compiles the kernels)
     cli_out = tmp_path / "cli"
     code, _, err = run_cli(capsys, "optimize", "paper:1", "--budget", "tiny", "--seed", "1",
                            "--display", "none", "--out", str(cli_out))
     assert code == 0, err
+    lap("the command's run")
 
     page.wait_for_selector("#task-status .good", timeout=120_000)
     assert "exactly paper:1" in page.inner_text("#task-status")
     _shot(page, "task", ".left")
+    lap("page loaded")
 
     # a target out of reach: the validator's message beside the targets, the row marked
     _edit_cell(page, "targets", 0, "x", "3000")
@@ -116,6 +125,7 @@ def test_edit_run_download_and_cancel_in_a_browser(page, studio, tmp_path, capsy
     page.wait_for_selector("#task-status .good", timeout=60_000)
     assert "exactly paper:1" in page.inner_text("#task-status")
     assert page.inner_text("#msg-targets").strip() == ""
+    lap("edits")
 
     # run the search with the tiny budget; a second run is refused while it goes
     page.locator("#budget").click()
@@ -131,6 +141,7 @@ def test_edit_run_download_and_cancel_in_a_browser(page, studio, tmp_path, capsy
     page.wait_for_selector("#per-target td[data-dash-column='target']")
     page.wait_for_timeout(1500)  # the 3D views drawn
     _shot(page, "design", ".right")
+    lap("the studio's run")
 
     # the downloads are the command's own files, byte for byte
     for name in ("build_sheet.csv", "cutlist.csv", "drawing.svg", "design.png"):
@@ -139,6 +150,7 @@ def test_edit_run_download_and_cancel_in_a_browser(page, studio, tmp_path, capsy
         path = tmp_path / f"studio-{name}"
         got.value.save_as(path)
         assert path.read_bytes() == (cli_out / name).read_bytes(), name
+    lap("downloads")
 
     # a long paper run, cancelled: its folder goes, the finished run's stays
     page.click("text=a paper setting")
@@ -153,3 +165,4 @@ def test_edit_run_download_and_cancel_in_a_browser(page, studio, tmp_path, capsy
     page.wait_for_selector("#progress-text >> text=run 2: cancelled", timeout=30_000)
     assert [p.name for p in out.iterdir()] == ["001-paper-task-1-search-seed1"]
     assert page.outside == []
+    lap("cancel")

@@ -381,9 +381,10 @@ class Studio:
 
 def run_spec(valid: dict[str, Any] | None, mode: str, budget: str, setting: Any, pop: Any,
              gen: Any, seed: Any) -> tuple[RunSpec, str | None]:
-    """The run the page asks for, and the task file text to run it on (None: a paper
-    task as it is, run as ``paper:K``). Raises SGRError naming the field at fault."""
-    from pymoo_sgr.algorithms import known_settings
+    """The run the page asks for (``mode``: "search", "setting" or a paper algorithm's
+    name), and the task file text to run it on (None: a paper task as it is, run as
+    ``paper:K``). Raises SGRError naming the field at fault."""
+    from pymoo_sgr.algorithms import ALGORITHMS, known_settings
 
     if not valid:
         raise SGRError("the task has problems: fix them first (see the messages)")
@@ -398,15 +399,23 @@ def run_spec(valid: dict[str, Any] | None, mode: str, budget: str, setting: Any,
                 raise SGRError(f"{name}: applies to a paper setting only (the search's work "
                                "is set by its budget); clear it or choose 'a paper setting'")
         return RunSpec(task=task, task_name=valid["name"], seed=seed, budget=budget), text
-    settings = known_settings()
-    if setting not in settings:
-        raise SGRError(f"setting id: expected an id in {min(settings)}..{max(settings)}, "
-                       f"got {setting!r}")
     for name, v in (("population", pop), ("generations", gen)):
         if v is not None and (isinstance(v, bool) or not isinstance(v, int) or v < 1):
             raise SGRError(f"{name}: expected an integer >= 1, got {v!r}")
-    return RunSpec(task=task, task_name=valid["name"], seed=seed, setting=setting, pop=pop,
-                   gen=gen), text
+    if mode == "setting":
+        settings = known_settings()
+        if setting not in settings:
+            raise SGRError(f"setting id: expected an id in {min(settings)}..{max(settings)}, "
+                           f"got {setting!r}")
+        return RunSpec(task=task, task_name=valid["name"], seed=seed, setting=setting,
+                       pop=pop, gen=gen), text
+    if mode not in ALGORITHMS:
+        raise SGRError(f"run: expected the search, a paper setting or one of "
+                       f"{', '.join(ALGORITHMS)}, got {mode!r}")
+    if setting is not None:
+        raise SGRError("setting id: applies to 'a paper setting' only; clear it")
+    return RunSpec(task=task, task_name=valid["name"], seed=seed, algorithm_name=mode,
+                   pop=pop, gen=gen), text
 
 
 def _plot_design(design: Any) -> Any:

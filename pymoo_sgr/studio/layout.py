@@ -11,6 +11,7 @@ from typing import Any
 
 from dash import dash_table, dcc, html
 
+from pymoo_sgr.algorithms import ALGORITHMS
 from pymoo_sgr.robustness import DEFAULT_SAMPLES, DEFAULT_SIGMA_ANGLE, DEFAULT_SIGMA_LENGTH
 from pymoo_sgr.search import BUDGETS
 from pymoo_sgr.studio.figures import TARGET_TABLE_COLUMNS, VIEW_NAMES
@@ -141,7 +142,11 @@ def run_panel() -> html.Div:
         html.H2("Run"),
         dcc.RadioItems(id="mode", value="search", inline=True, options=[
             {"label": " the search ", "value": "search"},
-            {"label": " a paper setting ", "value": "setting"}]),
+            {"label": " a paper setting ", "value": "setting"},
+            *({"label": f" {name} ", "value": name} for name in ALGORITHMS)]),
+        html.P("The search's work is set by its budget; a paper setting (by id) or a paper "
+               "algorithm (its default parameters) runs a population for a number of "
+               "generations.", className="hint"),
         html.Div(className="fields", children=[
             html.Label(["budget ", dcc.Dropdown(id="budget", options=list(BUDGETS),
                                                 value="default", clearable=False)],

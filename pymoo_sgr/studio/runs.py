@@ -36,27 +36,37 @@ _TABLE_ROW = re.compile(r"^\s*(\d+)\s*\|")
 @dataclass(frozen=True)
 class RunSpec:
     """What to run: the task (``paper:K`` or a task file), the seed, and either the
-    search with a budget or a paper setting with a population and generations."""
+    search with a budget, or a paper setting by id, or a paper algorithm with its default
+    parameters, each with a population and generations."""
 
     task: str
     task_name: str
     seed: int = 1
     budget: str = "default"
     setting: int | None = None
+    algorithm_name: str | None = None
     pop: int | None = None
     gen: int | None = None
 
     @property
+    def paper(self) -> bool:
+        """Whether this is a run of a paper algorithm (by setting or by name)."""
+        return self.setting is not None or self.algorithm_name is not None
+
+    @property
     def algorithm(self) -> str:
-        return SEARCH_NAME if self.setting is None else f"setting{self.setting}"
+        if self.setting is not None:
+            return f"setting{self.setting}"
+        return SEARCH_NAME if self.algorithm_name is None else self.algorithm_name.lower()
 
     def argv(self, out: Path) -> list[str]:
         """The ``pymoo-sgr`` arguments of this run writing into ``out``."""
         args = ["optimize", self.task, "--out", str(out), "--seed", str(self.seed),
                 "--display", "table"]
-        if self.setting is None:
+        if not self.paper:
             return [*args, "--budget", self.budget]
-        args += ["--setting", str(self.setting)]
+        args += (["--setting", str(self.setting)] if self.setting is not None
+                 else ["--algorithm", self.algorithm_name.lower()])  # type: ignore[union-attr]
         args += [] if self.pop is None else ["--pop", str(self.pop)]
         return args + ([] if self.gen is None else ["--gen", str(self.gen)])
 
@@ -111,7 +121,7 @@ class RunManager:
                 return None, (f"run {c.number} is still going ({100 * c.fraction:.0f} %): "
                               "wait for it to finish or cancel it; the studio runs one "
                               "design at a time")
-            if spec.setting is None and spec.budget not in BUDGETS:
+            if not spec.paper and spec.budget not in BUDGETS:
                 return None, (f"budget: expected one of {', '.join(BUDGETS)}, got "
                               f"{spec.budget!r}")
             self._count += 1
@@ -179,7 +189,7 @@ class RunManager:
         if m:
             run.fraction = max(run.fraction, int(m.group(1)) / 100.0)
             run.message = line.strip()
-        elif run.spec.setting is not None and (m := _TABLE_ROW.match(line)):
+        elif run.spec.paper and (m := _TABLE_ROW.match(line)):
             run.fraction = max(run.fraction, min(1.0, int(m.group(1)) / run.spec.n_gen))
             run.message = f"generation {m.group(1)} of {run.spec.n_gen}"
         if run.state == "starting" and m:
