@@ -208,6 +208,12 @@ def test_a_run_request_runs_a_paper_task_as_itself_and_an_edited_task_from_its_f
     spec, _ = run_spec(_valid(), "PSO", "tiny", None, None, 7, 0)
     assert spec.argv(tmp_path)[-4:] == ["--algorithm", "pso", "--gen", "7"]
     assert spec.algorithm == "pso" and spec.n_gen == 7
+    spec, _ = run_spec(_valid(), "search", "tiny", None, None, None, 1, 1)
+    assert spec.argv(tmp_path)[-4:] == ["--budget", "tiny", "--workers", "1"]
+    with pytest.raises(SGRError, match="workers: expected an integer >= 1"):
+        run_spec(_valid(), "search", "tiny", None, None, None, 1, 0)
+    with pytest.raises(SGRError, match="workers: applies to the search only"):
+        run_spec(_valid(), "GA", "tiny", None, None, None, 1, 2)
     with pytest.raises(SGRError, match="setting id: applies to 'a paper setting' only"):
         run_spec(_valid(), "GA", "tiny", 3, None, None, 0)
 

@@ -95,10 +95,11 @@ def test_edit_run_download_and_cancel_in_a_browser(page, studio, tmp_path, capsy
         now = time.monotonic()
         sys.__stderr__.write(f"studio browser test: {name} {now - clock[0]:.1f} s\n")
         clock[0] = now
-    # the command's files for paper:1, seed 1, the tiny budget (also compiles the kernels)
+    # the command's files for paper:1, seed 1, the tiny budget (also compiles the kernels);
+    # the studio runs on one worker too (the design does not depend on it; it is quicker)
     cli_out = tmp_path / "cli"
     code, _, err = run_cli(capsys, "optimize", "paper:1", "--budget", "tiny", "--seed", "1",
-                           "--display", "none", "--out", str(cli_out))
+                           "--workers", "1", "--display", "none", "--out", str(cli_out))
     assert code == 0, err
     lap("the command's run")
 
@@ -130,6 +131,8 @@ def test_edit_run_download_and_cancel_in_a_browser(page, studio, tmp_path, capsy
     # run the search with the tiny budget; a second run is refused while it goes
     page.locator("#budget").click()
     page.get_by_role("option", name="tiny").click()
+    page.fill("#f-workers", "1")  # one process: quicker for a tiny search; the same design
+    page.press("#f-workers", "Tab")
     page.click("#run")
     page.wait_for_selector("#run-msg .note >> text=run 1 started", timeout=30_000)
     page.click("#run")
@@ -154,7 +157,7 @@ def test_edit_run_download_and_cancel_in_a_browser(page, studio, tmp_path, capsy
 
     # a long paper run, cancelled: its folder goes, the finished run's stays
     page.click("text=a paper setting")
-    for field, value in (("setting", "4"), ("pop", "4"), ("gen", "100000")):
+    for field, value in (("workers", ""), ("setting", "4"), ("pop", "4"), ("gen", "100000")):
         page.fill(f"#f-{field}", value)
         page.press(f"#f-{field}", "Tab")
     page.click("#run")

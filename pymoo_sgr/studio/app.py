@@ -254,13 +254,14 @@ class Studio:
                       State("mode", "value"), State("budget", "value"),
                       State("f-setting", "value"), State("f-pop", "value"),
                       State("f-gen", "value"), State("f-seed", "value"),
-                      prevent_initial_call=True)
+                      State("f-workers", "value"), prevent_initial_call=True)
         @guarded(1, 0)
         def run_or_cancel(_r: Any, _c: Any, valid: dict[str, Any] | None, mode: str,
-                          budget: str, setting: Any, pop: Any, gen: Any, seed: Any) -> Any:
+                          budget: str, setting: Any, pop: Any, gen: Any, seed: Any,
+                          workers: Any) -> Any:
             if _trigger() == "cancel":
                 return html.Div(self.runs.cancel(), className="note")
-            spec, text = run_spec(valid, mode, budget, setting, pop, gen, seed)
+            spec, text = run_spec(valid, mode, budget, setting, pop, gen, seed, workers)
             run, refused = self.runs.start(spec, text)
             if run is None:
                 return _problem_list([refused])
@@ -380,7 +381,7 @@ class Studio:
 
 
 def run_spec(valid: dict[str, Any] | None, mode: str, budget: str, setting: Any, pop: Any,
-             gen: Any, seed: Any) -> tuple[RunSpec, str | None]:
+             gen: Any, seed: Any, workers: Any = None) -> tuple[RunSpec, str | None]:
     """The run the page asks for (``mode``: "search", "setting" or a paper algorithm's
     name), and the task file text to run it on (None: a paper task as it is, run as
     ``paper:K``). Raises SGRError naming the field at fault."""
@@ -388,6 +389,8 @@ def run_spec(valid: dict[str, Any] | None, mode: str, budget: str, setting: Any,
 
     if not valid:
         raise SGRError("the task has problems: fix them first (see the messages)")
+    setting, pop, gen, seed, workers = (None if v == "" else v  # an emptied field
+                                        for v in (setting, pop, gen, seed, workers))
     seed = 1 if seed is None else seed
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise SGRError(f"seed: expected an integer >= 0, got {seed!r}")
@@ -398,7 +401,14 @@ def run_spec(valid: dict[str, Any] | None, mode: str, budget: str, setting: Any,
             if v is not None:
                 raise SGRError(f"{name}: applies to a paper setting only (the search's work "
                                "is set by its budget); clear it or choose 'a paper setting'")
-        return RunSpec(task=task, task_name=valid["name"], seed=seed, budget=budget), text
+        if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                    or workers < 1):
+            raise SGRError(f"workers: expected an integer >= 1 (empty: one per core), got "
+                           f"{workers!r}")
+        return RunSpec(task=task, task_name=valid["name"], seed=seed, budget=budget,
+                       workers=workers), text
+    if workers is not None:
+        raise SGRError("workers: applies to the search only; clear it")
     for name, v in (("population", pop), ("generations", gen)):
         if v is not None and (isinstance(v, bool) or not isinstance(v, int) or v < 1):
             raise SGRError(f"{name}: expected an integer >= 1, got {v!r}")

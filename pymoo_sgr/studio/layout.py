@@ -144,13 +144,15 @@ def run_panel() -> html.Div:
             {"label": " the search ", "value": "search"},
             {"label": " a paper setting ", "value": "setting"},
             *({"label": f" {name} ", "value": name} for name in ALGORITHMS)]),
-        html.P("The search's work is set by its budget; a paper setting (by id) or a paper "
+        html.P("The search's work is set by its budget (its design does not depend on the "
+               "number of workers); a paper setting (by id) or a paper "
                "algorithm (its default parameters) runs a population for a number of "
                "generations.", className="hint"),
         html.Div(className="fields", children=[
             html.Label(["budget ", dcc.Dropdown(id="budget", options=list(BUDGETS),
                                                 value="default", clearable=False)],
                        className="field"),
+            number("workers", "workers (default: one per core)", "1"),
             number("setting", "setting id (1-59)", "1"),
             number("pop", "population (default 500)", "1"),
             number("gen", "generations (default 500)", "1"),

@@ -47,6 +47,7 @@ class RunSpec:
     algorithm_name: str | None = None
     pop: int | None = None
     gen: int | None = None
+    workers: int | None = None
 
     @property
     def paper(self) -> bool:
@@ -64,7 +65,8 @@ class RunSpec:
         args = ["optimize", self.task, "--out", str(out), "--seed", str(self.seed),
                 "--display", "table"]
         if not self.paper:
-            return [*args, "--budget", self.budget]
+            return [*args, "--budget", self.budget,
+                    *([] if self.workers is None else ["--workers", str(self.workers)])]
         args += (["--setting", str(self.setting)] if self.setting is not None
                  else ["--algorithm", self.algorithm_name.lower()])  # type: ignore[union-attr]
         args += [] if self.pop is None else ["--pop", str(self.pop)]
