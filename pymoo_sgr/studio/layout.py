@@ -47,9 +47,9 @@ def msg(slot: str) -> html.Div:
     return html.Div(id=f"msg-{slot}", className="problems")
 
 
-def number(fid: str, label: str, step: str = "any") -> html.Label:
+def number(fid: str, label: str, step: str = "any", value: Any = None) -> html.Label:
     """A number field ``f-<fid>`` with its label (empty = missing; the schema says so)."""
-    return html.Label([label, dcc.Input(id=f"f-{fid}", type="number", step=step,
+    return html.Label([label, dcc.Input(id=f"f-{fid}", type="number", step=step, value=value,
                                         debounce=True, className="num")], className="field")
 
 
@@ -156,7 +156,7 @@ def run_panel() -> html.Div:
             number("setting", "setting id (1-59)", "1"),
             number("pop", "population (default 500)", "1"),
             number("gen", "generations (default 500)", "1"),
-            number("seed", "seed", "1"),
+            number("seed", "seed", "1", value=1),
         ]),
         html.Div(className="row", children=[
             html.Button("Run", id="run", className="primary"),
