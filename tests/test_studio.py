@@ -459,3 +459,11 @@ def test_deleting_a_target_row_leaves_the_other_rows_angles_exactly_as_they_were
     turned = [dict(kept[0], rx=10.0), *kept[1:]]
     (first, *_) = form.with_directions(turned, kept)
     assert first["rx"] == 10.0 and first["uy"] != kept[0]["uy"]  # ux = sin ry: unchanged
+
+
+def test_the_studio_offers_every_file_the_command_writes():
+    # the studio cannot import the command line (it sits below it): the two lists agree
+    from pymoo_sgr.cli._staging import OUTPUTS
+    from pymoo_sgr.studio.runs import RUN_FILES
+
+    assert RUN_FILES == tuple(n for n in OUTPUTS if n != "design.html")  # no --html run

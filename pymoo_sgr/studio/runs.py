@@ -23,7 +23,9 @@ from pymoo_sgr.names import slug
 from pymoo_sgr.search import BUDGETS, SEARCH_NAME
 from pymoo_sgr.validation import escape
 
-#: The files a finished run offers for download (what ``pymoo-sgr optimize`` writes).
+#: The files a finished run offers for download: what ``pymoo-sgr optimize`` writes without
+#: ``--html`` (its list, ``cli._staging.OUTPUTS``, sits above the studio; a test keeps the
+#: two alike).
 RUN_FILES = ("design.json", "cutlist.csv", "build_sheet.csv", "drawing.svg", "design.png",
              "log.csv")
 #: How long a cancelled run may take to clean up after SIGTERM before it is killed.
