@@ -30,6 +30,7 @@ nav:
   - Study: study.md
   - Replication: replication.md
   - Third-party algorithms: third_party.md
+  - The studio: studio.md
   - Command line: cli.md
   - How the package is built: architecture.md
   - API reference: api.md
