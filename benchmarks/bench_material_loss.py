@@ -22,7 +22,7 @@ import numpy as np
 from pymoo.optimize import minimize
 
 from pymoo_sgr import SGRProblem, paper_settings, paper_task
-from pymoo_sgr.material_loss import built_nodes
+from pymoo_sgr.model.material_loss import built_nodes
 
 
 def segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:

@@ -22,8 +22,8 @@ import numpy as np  # noqa: E402
 from bench_rank import median_time  # noqa: E402
 
 from pymoo_sgr import SGRProblem, paper_task  # noqa: E402
-from pymoo_sgr.phenotype import as_built  # noqa: E402
-from pymoo_sgr.plan import plan_totals, plan_visits  # noqa: E402
+from pymoo_sgr.model.phenotype import as_built  # noqa: E402
+from pymoo_sgr.model.plan import plan_totals, plan_visits  # noqa: E402
 
 
 def robot(T: int, n: int = 20, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:

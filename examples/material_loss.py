@@ -24,7 +24,7 @@ import numpy as np  # noqa: E402
 from pymoo.optimize import minimize  # noqa: E402
 
 from pymoo_sgr import SGRProblem, paper_settings, paper_task, save_design, write_cutlist  # noqa: E402
-from pymoo_sgr.material_loss import built_nodes  # noqa: E402
+from pymoo_sgr.model.material_loss import built_nodes  # noqa: E402
 from pymoo_sgr.plot import plot_design  # noqa: E402
 
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
-from ._numba_cache import ensure_consistent_cache
+from .core._numba_cache import ensure_consistent_cache
 
 ensure_consistent_cache()
 
@@ -126,8 +126,8 @@ if TYPE_CHECKING:  # the names as static tools see them
     from .advice import advise
     from .algorithms import BBBC, DE, GA, PSO, Setting, paper_settings
     from .callbacks import ConvergenceCallback
+    from .core.errors import SGRError, TaskError
     from .design import CONSTRAINTS, Configuration, Design
-    from .errors import SGRError, TaskError
     from .export import (
         load_design,
         save_design,
@@ -135,10 +135,10 @@ if TYPE_CHECKING:  # the names as static tools see them
         write_cutlist,
         write_drawing,
     )
-    from .geometry import approach_direction, orientation_from_direction
-    from .objectives import OBJECTIVES
+    from .model.geometry import approach_direction, orientation_from_direction
+    from .model.objectives import OBJECTIVES
+    from .model.plan import VisitingPlan
     from .output import SGROutput
-    from .plan import VisitingPlan
     from .problem import SGRProblem
     from .robustness import Tolerance, tolerance
     from .search import SearchBudget, SearchResult, design_robot

@@ -24,8 +24,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .core.limits import MAX_ANGLE, limit
 from .design import Design
-from .limits import MAX_ANGLE, limit
 from .robustness import BuiltDesign, Tolerance, ToleranceError
 
 #: The probability of no collision the advice keeps (the robust search's default too).

@@ -13,8 +13,8 @@ from pymoo.core.callback import Callback
 from pymoo.core.population import Population
 from pymoo.core.variable import get
 
-from pymoo_sgr.errors import SGRError
-from pymoo_sgr.objectives import COUNT_OBJECTIVES, OBJECTIVES, objective_names
+from pymoo_sgr.core.errors import SGRError
+from pymoo_sgr.model.objectives import COUNT_OBJECTIVES, OBJECTIVES, objective_names
 from pymoo_sgr.output_text import csv_cell
 from pymoo_sgr.survival.rank_partitioning import (
     current_best,

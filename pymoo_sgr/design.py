@@ -10,14 +10,14 @@ from typing import Any
 
 import numpy as np
 
-from .constraints import CONSTRAINT_NAMES, N_G
-from .evaluate import Evaluation
-from .material_loss import effective_lengths
-from .objectives import OBJECTIVES, TRAVEL
-from .phenotype import as_built
-from .plan import ANGLE_TOL, VisitingPlan, plan_visits
+from .core.validation import escape
+from .model.constraints import CONSTRAINT_NAMES, N_G
+from .model.evaluate import Evaluation
+from .model.material_loss import effective_lengths
+from .model.objectives import OBJECTIVES, TRAVEL
+from .model.phenotype import as_built
+from .model.plan import ANGLE_TOL, VisitingPlan, plan_visits
 from .task.model import Task, approach_direction
-from .validation import escape
 from .weight import Statics, has_statics, statics
 
 #: How far (cm) the tip may end from its target before the target counts as missed (the
@@ -179,7 +179,7 @@ class Design:
     @property
     def effective_lengths(self) -> np.ndarray:
         """(|t|, n) cm: how far each everted link of each configuration reaches as built
-        (its joint's bend takes material, see :mod:`pymoo_sgr.material_loss`); the
+        (its joint's bend takes material, see :mod:`pymoo_sgr.model.material_loss`); the
         material ``everted_lengths`` themselves when the task's ``body_radius`` is 0."""
         angles = np.stack([c.joint_angles for c in self.configurations])
         material = np.stack([c.everted_lengths for c in self.configurations])
@@ -198,9 +198,9 @@ class Design:
         joint where the two configurations differ (by more than ``angle_tol`` degrees),
         re-steers and grows again. The plan has the least total retract + grow length,
         ending at the last target or, with ``return_home``, retracted at home. Exact up to
-        :data:`pymoo_sgr.ordering.EXACT_MAX_TARGETS` targets (and for any number when they
+        :data:`pymoo_sgr.model.ordering.EXACT_MAX_TARGETS` targets (and for any number when they
         all share one trunk), a heuristic beyond (``plan.exact`` and ``plan.method`` say
-        which); see :mod:`pymoo_sgr.plan`.
+        which); see :mod:`pymoo_sgr.model.plan`.
         """
         return plan_visits(np.stack([c.joint_angles for c in self.configurations]),
                            np.stack([c.everted_lengths for c in self.configurations]),

@@ -8,7 +8,7 @@ from typing import Any
 from pymoo.util.display.column import Column
 from pymoo.util.display.output import Output
 
-from pymoo_sgr.objectives import COUNT_OBJECTIVES, objective_names
+from pymoo_sgr.model.objectives import COUNT_OBJECTIVES, objective_names
 from pymoo_sgr.survival.rank_partitioning import current_best
 
 

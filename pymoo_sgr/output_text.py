@@ -15,7 +15,7 @@ a figure's title enormous. Every writer passes user text through one of these fu
 * :func:`shown`: a name as shown in a caption or title: control characters escaped and
   at most :data:`SHOWN_CHARS` characters (the whole name stays in the design file).
 
-This module sits at the bottom of the package (it imports only :mod:`pymoo_sgr.validation`).
+This module sits at the bottom of the package (it imports only :mod:`pymoo_sgr.core.validation`).
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from __future__ import annotations
 from typing import Any
 from xml.sax.saxutils import escape as _xml_escape
 
-from .validation import escape
+from .core.validation import escape
 
 __all__ = ["CSV_TRIGGERS", "SHOWN_CHARS", "csv_cell", "csv_comment", "html_text", "shown",
            "xml_text"]
@@ -36,7 +36,7 @@ SHOWN_CHARS = 120
 
 def _visible(text: str) -> str:
     """``text`` with every control character (newlines, tabs, bidi overrides, ...) as a
-    visible escape (:func:`pymoo_sgr.validation.escape`, as on the terminal)."""
+    visible escape (:func:`pymoo_sgr.core.validation.escape`, as on the terminal)."""
     return escape(text)
 
 

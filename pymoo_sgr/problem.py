@@ -7,21 +7,21 @@ from typing import Any
 import numpy as np
 from pymoo.core.problem import Problem
 
-from .constraints import n_constraints
+from .core.errors import SGRError
+from .core.options import RANGES
+from .core.validation import MAX_ANGLE, Problems, is_integer, limit, limit_hint, show
 from .design import Design, decode_design
-from .errors import SGRError
-from .evaluate import Evaluation, Scene, evaluate_population, make_scene
-from .geometry import collision_cylinders, collision_z_limits, orientation_segments
-from .kinematics import rotation_xy
-from .objectives import objective_names
-from .options import RANGES
-from .phenotype import as_built
-from .plan import plan_totals
+from .model.constraints import n_constraints
+from .model.evaluate import Evaluation, Scene, evaluate_population, make_scene
+from .model.geometry import collision_cylinders, collision_z_limits, orientation_segments
+from .model.kinematics import rotation_xy
+from .model.objectives import objective_names
+from .model.phenotype import as_built
+from .model.plan import plan_totals
 from .survival.rank_partitioning.key import RankKey
 from .survival.rank_partitioning.penalty import OBJECTIVES_KEY, PENALTY_KEY
 from .survival.rank_partitioning.survival import check_mating
 from .task import Task, resolve_task, validate_task
-from .validation import MAX_ANGLE, Problems, is_integer, limit, limit_hint, show
 
 #: Where ``SGRProblem(task, constraints=False)`` gives G on request (pymoo's "G" then has
 #: no columns).
@@ -112,7 +112,7 @@ class SGRProblem(Problem):
     ``sgr_penalty`` on each individual. :meth:`evaluation` returns all of it typed.
 
     A task with ``body_radius`` r > 0 is evaluated with the material lost in bends
-    (:mod:`pymoo_sgr.material_loss`): x still holds material link lengths, but every
+    (:mod:`pymoo_sgr.model.material_loss`): x still holds material link lengths, but every
     distance (nodes, IK, re-aim, growth, UND, collisions, steering) uses the effective
     lengths the bends leave; ``sgr_l_cut`` and LEN stay material (what to cut). Its
     collision checks (g7, g8) keep the body, and the task's ``clearance`` on top, away

@@ -21,7 +21,7 @@ the configuration collides — a link touching an obstacle or a node outside the
 (g7), or a steering stub touching one (g8), checked exactly as the evaluation checks
 them. With σ_L = σ_θ = 0 every sample is the design itself: its own IK values and
 collisions. When the task gives a ``pressure``, each sample's configuration is also
-checked for its weight (:mod:`pymoo_sgr.bending`: its worst bending moment over the
+checked for its weight (:mod:`pymoo_sgr.model.bending`: its worst bending moment over the
 wrinkling moment, from the perturbed nodes and everted lengths): ``Tolerance.ratio`` and
 the share of built robots that hold, :attr:`Tolerance.p_holds`.
 
@@ -39,17 +39,17 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from .bending import max_moment
-from .constraints import G_COLLISIONS, G_STEERING, N_G, _steer_hits, config_constraints
+from .core.errors import SGRError
+from .core.validation import Problems, escape, is_real, show
 from .design import Design
-from .errors import SGRError
-from .geometry import segment_hits_cylinder
-from .kinematics import forward_kinematics, sincos_deg_array
-from .material_loss import effective_lengths_row
-from .phenotype import segment_distances
+from .model.bending import max_moment
+from .model.constraints import G_COLLISIONS, G_STEERING, N_G, _steer_hits, config_constraints
+from .model.geometry import segment_hits_cylinder
+from .model.kinematics import forward_kinematics, sincos_deg_array
+from .model.material_loss import effective_lengths_row
+from .model.phenotype import segment_distances
 from .problem import SGRProblem
 from .task.model import Fabrication
-from .validation import Problems, escape, is_real, show
 
 #: The defaults of :func:`tolerance` (cm, degrees), shared with the command line.
 DEFAULT_SAMPLES = 10_000

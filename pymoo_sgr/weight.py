@@ -3,7 +3,7 @@
 :func:`statics` reads a :class:`~pymoo_sgr.design.Design` (its nodes as built, material
 lost in bends included, and its everted material lengths) and the task's ``body_mass``
 (g per cm), ``tip_mass`` (g), ``body_radius`` (cm) and ``pressure`` (kPa), and returns
-per configuration the bending moment at every node (:mod:`pymoo_sgr.bending` has the
+per configuration the bending moment at every node (:mod:`pymoo_sgr.model.bending` has the
 model), the wrinkling moment, the worst ratio, whether it holds and the pressure it
 needs. The evaluation kernel computes the same worst ratio as the constraint g10.
 """
@@ -15,8 +15,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .bending import node_moments, pressure_needed, wrinkling_moment
-from .constraints import G_WRINKLING
+from .model.bending import node_moments, pressure_needed, wrinkling_moment
+from .model.constraints import G_WRINKLING
 
 if TYPE_CHECKING:
     from .design import Design

@@ -29,9 +29,9 @@ def load_npz(path: Path) -> dict[str, np.ndarray]:
 
 @pytest.fixture
 def rename_fails(monkeypatch):
-    """Every atomic write (pymoo_sgr._atomic) fails at its last step, the rename over the
+    """Every atomic write (pymoo_sgr.core._atomic) fails at its last step, the rename over the
     old file, with OSError("disk full"); ``rename_fails.undo()`` lets writes succeed."""
-    import pymoo_sgr._atomic as atomic
+    import pymoo_sgr.core._atomic as atomic
 
     def no_rename(src, dst):
         raise OSError("disk full")

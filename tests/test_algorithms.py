@@ -280,7 +280,7 @@ def test_pso_rejects_bad_coefficients(kw):
 ])
 def test_bad_algorithm_options_are_one_error_naming_the_option(make, name):
     """A package error (SGRError and ValueError) whose message starts with the option."""
-    from pymoo_sgr.errors import SGRError
+    from pymoo_sgr.core.errors import SGRError
 
     with pytest.raises(SGRError) as info:
         make()
@@ -290,7 +290,7 @@ def test_bad_algorithm_options_are_one_error_naming_the_option(make, name):
 @pytest.mark.parametrize("n_offsprings", [0, -3, 2.5, "10"])
 def test_ga_refuses_a_bad_number_of_offspring(n_offsprings):
     from pymoo_sgr import GA
-    from pymoo_sgr.errors import SGRError
+    from pymoo_sgr.core.errors import SGRError
 
     with pytest.raises(SGRError, match="n_offsprings"):
         GA(pop_size=10, n_offsprings=n_offsprings)

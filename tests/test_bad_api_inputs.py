@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from pymoo_sgr import SGRProblem, paper_task
-from pymoo_sgr.errors import SGRError, TaskError
-from pymoo_sgr.plan import PlanError, plan_totals
+from pymoo_sgr.core.errors import SGRError, TaskError
+from pymoo_sgr.model.plan import PlanError, plan_totals
 from pymoo_sgr.task.builders import box_around, wall_with_hole
 
 

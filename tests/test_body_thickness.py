@@ -20,8 +20,8 @@ from pymoo_sgr import (
     paper_task,
     tolerance,
 )
-from pymoo_sgr.errors import TaskError
-from pymoo_sgr.geometry import (
+from pymoo_sgr.core.errors import TaskError
+from pymoo_sgr.model.geometry import (
     collision_cylinders,
     collision_z_limits,
     cylinder_array,

@@ -200,9 +200,9 @@ def test_display_progress_is_pymoos_bar(tmp_path, capsys):
 @pytest.mark.parametrize("ready", [True, False])
 def test_optimize_says_when_the_silence_is_the_kernels_compiling(ready, tmp_path, capsys,
                                                                   monkeypatch):
-    import pymoo_sgr.evaluate
+    import pymoo_sgr.model.evaluate
 
-    monkeypatch.setattr(pymoo_sgr.evaluate, "kernels_ready", lambda threads: ready)
+    monkeypatch.setattr(pymoo_sgr.model.evaluate, "kernels_ready", lambda threads: ready)
     code, _, err = run_cli(capsys, "optimize", "paper:1", "-a", "ga",
                            "--pop", "8", "--gen", "2", "--out",
                            str(tmp_path / "o"), "--display", "none", "--no-plot")
@@ -212,7 +212,7 @@ def test_optimize_says_when_the_silence_is_the_kernels_compiling(ready, tmp_path
 def test_kernels_cached_sees_numbas_cache(tmp_path, monkeypatch):
     import importlib
 
-    from pymoo_sgr._numba_cache import kernels_cached
+    from pymoo_sgr.core._numba_cache import kernels_cached
 
     (tmp_path / "fresh_kernel.py").write_text(
         "from numba import njit\n\n@njit(cache=True)\ndef f(x):\n    return x + 1\n")

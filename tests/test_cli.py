@@ -235,7 +235,7 @@ def test_overwrite_replaces_every_earlier_result(tmp_path, capsys):
 def test_failed_run_leaves_no_output(tmp_path, capsys, monkeypatch):
     import pymoo.optimize
 
-    from pymoo_sgr.errors import SGRError
+    from pymoo_sgr.core.errors import SGRError
 
     def boom(*a, **k):
         raise SGRError("simulated failure")

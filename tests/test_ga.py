@@ -16,7 +16,7 @@ from pymoo.optimize import minimize
 from conftest import all_outputs
 from pymoo_sgr.algorithms import GA
 from pymoo_sgr.callbacks import FIELDS, ConvergenceCallback
-from pymoo_sgr.errors import SGRError
+from pymoo_sgr.core.errors import SGRError
 from pymoo_sgr.operators import (
     BLXAlphaCrossover,
     LinearDecay,

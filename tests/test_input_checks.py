@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pymoo_sgr import SGRProblem, Target, Task, paper_task
-from pymoo_sgr.errors import SGRError
+from pymoo_sgr.core.errors import SGRError
 from pymoo_sgr.export import cutlist_rows, design_from_dict, design_to_dict, load_design
 from pymoo_sgr.study import StoreError, StudySpec, run_study, study_status
 
@@ -273,7 +273,7 @@ def test_custom_settings_keep_their_own_ids():
 ])
 def test_algorithm_options_are_strict(cls, kwargs, message):
     import pymoo_sgr
-    from pymoo_sgr.options import AlgorithmSettingsError
+    from pymoo_sgr.core.options import AlgorithmSettingsError
 
     with pytest.raises(AlgorithmSettingsError) as info:
         getattr(pymoo_sgr, cls)(**kwargs)

@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from numba import njit
 
 from pymoo_sgr import HomeBase, SGRProblem, _jit, paper_task
-from pymoo_sgr.kinematics import rotation_xy, sincos_deg, sincos_deg_array
+from pymoo_sgr.model.kinematics import rotation_xy, sincos_deg, sincos_deg_array
 
 
 def _libm(a: float) -> tuple[float, float]:

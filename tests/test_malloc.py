@@ -1,4 +1,4 @@
-"""pymoo_sgr._malloc: the CLI's glibc settings remove the page faults of array churn."""
+"""pymoo_sgr.core._malloc: the CLI's glibc settings remove the page faults of array churn."""
 
 from __future__ import annotations
 

@@ -13,7 +13,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from pymoo_sgr import SGRProblem, Target, Task, TaskError, paper_task, validate_task
-from pymoo_sgr.material_loss import (
+from pymoo_sgr.model.material_loss import (
     MaterialLossError,
     bend_length,
     body_radius_problem,

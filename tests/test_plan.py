@@ -13,8 +13,8 @@ from hypothesis import strategies as st
 
 from hand_designs import LINKS, THETA_A, hand_design
 from pymoo_sgr import SGRProblem, load_design, paper_task, save_design
-from pymoo_sgr.phenotype import as_built
-from pymoo_sgr.plan import (
+from pymoo_sgr.model.phenotype import as_built
+from pymoo_sgr.model.plan import (
     METHOD_CLOSED,
     METHOD_EXACT,
     METHOD_HEURISTIC,

@@ -21,7 +21,7 @@ from pymoo.core.callback import Callback  # noqa: E402
 from pymoo.optimize import minimize  # noqa: E402
 
 from pymoo_sgr import GA, ConvergenceCallback, SGRError, SGRProblem, paper_task  # noqa: E402
-from pymoo_sgr.geometry import orientation_segments  # noqa: E402
+from pymoo_sgr.model.geometry import orientation_segments  # noqa: E402
 from pymoo_sgr.plot import (  # noqa: E402
     VIEWS,
     PlotError,

@@ -256,7 +256,7 @@ def test_the_kernel_lets_other_python_threads_run():
     import threading
     import time
 
-    from pymoo_sgr.evaluate import Outputs, _evaluate_kernel
+    from pymoo_sgr.model.evaluate import Outputs, _evaluate_kernel
 
     problem = SGRProblem(paper_task(3))
     x = _random_x(problem, 8000, seed=2)

@@ -139,7 +139,7 @@ def _steer_hits_brute(Q, j, d1, lmin, step, cyls):
     """g8 at joint j the plain way: every stub of the sweep against every cylinder."""
     import math
 
-    from pymoo_sgr.geometry import segment_hits_cylinder
+    from pymoo_sgr.model.geometry import segment_hits_cylinder
 
     q = Q[j]
     a = (q - Q[j - 1]) / np.linalg.norm(q - Q[j - 1])
@@ -174,8 +174,8 @@ def _steer_hits_brute(Q, j, d1, lmin, step, cyls):
                               st.floats(5, 150)), min_size=1, max_size=6))
 def test_steering_sweep_culling_changes_nothing(q, back, fwd, lmin, cyl):
     """The kernel culls cylinders the swept sector cannot reach; the plain sweep agrees."""
-    from pymoo_sgr.constraints import _steer_hits
-    from pymoo_sgr.geometry import cylinder_array
+    from pymoo_sgr.model.constraints import _steer_hits
+    from pymoo_sgr.model.geometry import cylinder_array
 
     Q = np.array([np.add(q, back), q], dtype=float)
     assume(np.linalg.norm(Q[1] - Q[0]) > 1e-3 and np.linalg.norm(fwd) > 1e-3)
@@ -212,7 +212,7 @@ component = st.one_of(st.floats(-200, 200), st.sampled_from([0.0, -0.0, 1e-300, 
        scale=st.sampled_from([1.0, 1e-3, 1e-60, 1e3]))
 def test_undulation_turn_sign_is_the_atan2_difference(p, q, turn, scale):
     """UND's bending sign decided without atan2 where that is exact equals the SPEC's."""
-    from pymoo_sgr.objectives import _turn_sign
+    from pymoo_sgr.model.objectives import _turn_sign
 
     px, py = p[0] * scale, p[1] * scale
     if turn is not None:  # q: p turned by a (tiny) angle, to probe the dead band
@@ -254,7 +254,7 @@ def _segment_hits_cylinder_reference(a, b, cyl):
        r=st.floats(0.5, 30), cz=st.tuples(st.floats(0, 150), st.floats(0, 150)))
 def test_segment_cylinder_early_out_changes_nothing(a, direction, offset, along, dz, r, cz):
     """The division-free early out agrees with the literal test, near tangency too."""
-    from pymoo_sgr.geometry import segment_hits_cylinder
+    from pymoo_sgr.model.geometry import segment_hits_cylinder
 
     # a segment whose xy line passes at distance r + offset from the axis at (0, 0)
     ux, uy = math.cos(direction), math.sin(direction)

@@ -14,7 +14,7 @@ from pymoo.algorithms.soo.nonconvex.pso import PSO
 from pymoo.optimize import minimize
 
 from pymoo_sgr import SGRProblem
-from pymoo_sgr.errors import SGRError
+from pymoo_sgr.core.errors import SGRError
 from pymoo_sgr.survival.rank_partitioning import (
     OBJECTIVES_KEY,
     PENALTY_KEY,

@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from pymoo.core.population import Population
 
-from pymoo_sgr.errors import SGRError
+from pymoo_sgr.core.errors import SGRError
 from pymoo_sgr.survival import (
     RankPartitioning,
     RankPartitioningError,

@@ -19,7 +19,7 @@ from scipy.optimize import brentq
 
 from conftest import run_cli
 from pymoo_sgr import Cylinder, Ranking, SGRProblem, Target, Task, load_design, paper_task
-from pymoo_sgr.material_loss import bend_length
+from pymoo_sgr.model.material_loss import bend_length
 from pymoo_sgr.search import (
     LOG_FIELDS,
     ReachSampler,

@@ -17,9 +17,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from pymoo_sgr import SGRProblem, Target, Task, TaskError, paper_task, statics, validate_task
-from pymoo_sgr.bending import GRAVITY, max_moment, wrinkling_moment
-from pymoo_sgr.constraints import CONSTRAINT_NAMES, G_WRINKLING, N_G
-from pymoo_sgr.material_loss import built_nodes, largest_body_radius
+from pymoo_sgr.model.bending import GRAVITY, max_moment, wrinkling_moment
+from pymoo_sgr.model.constraints import CONSTRAINT_NAMES, G_WRINKLING, N_G
+from pymoo_sgr.model.material_loss import built_nodes, largest_body_radius
 from pymoo_sgr.task import task_from_dict, task_to_dict
 from test_properties import tasks
 

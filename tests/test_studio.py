@@ -12,7 +12,7 @@ import pytest
 import yaml
 
 from conftest import run_cli
-from pymoo_sgr.errors import SGRError, TaskError
+from pymoo_sgr.core.errors import SGRError, TaskError
 from pymoo_sgr.studio import form
 from pymoo_sgr.task import paper_task, task_to_dict, wall
 

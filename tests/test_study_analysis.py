@@ -17,7 +17,7 @@ from scipy.stats import friedmanchisquare
 
 from conftest import all_outputs
 from pymoo_sgr.algorithms import paper_settings
-from pymoo_sgr.errors import SGRError
+from pymoo_sgr.core.errors import SGRError
 from pymoo_sgr.plot.study import (
     _cliques,
     critical_difference_diagram,

@@ -13,8 +13,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from pymoo_sgr.errors import SGRError
-from pymoo_sgr.geometry import approach_direction
+from pymoo_sgr.core.errors import SGRError
+from pymoo_sgr.model.geometry import approach_direction
 from pymoo_sgr.task import (
     SCHEMA_VERSION,
     Cylinder,

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 from pymoo_sgr import HomeBase, Target, Task, TaskError, paper_task, validate_task
 from pymoo_sgr.cli import main
-from pymoo_sgr.geometry import approach_direction
+from pymoo_sgr.model.geometry import approach_direction
 from pymoo_sgr.task import dumps_task, loads_task
 from pymoo_sgr.task.sanity import SEGMENT_END_TOLERANCE
 

@@ -31,7 +31,7 @@ from pymoo_sgr import (
 )
 from pymoo_sgr.callbacks import FIELDS, log_fields
 from pymoo_sgr.cli import main
-from pymoo_sgr.objectives import ALL_OBJECTIVES, TRAVEL
+from pymoo_sgr.model.objectives import ALL_OBJECTIVES, TRAVEL
 from pymoo_sgr.operators import OperatorSettingsError, RandomResetMutation, TrunkSharingMutation
 from pymoo_sgr.operators.mutation import share_trunks
 from pymoo_sgr.survival import RankPartitioningError, rank_partitioning, rank_partitioning_better

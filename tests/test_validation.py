@@ -16,10 +16,10 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from pymoo_sgr.errors import SGRError, TaskError
-from pymoo_sgr.readers import InputError, parse_json, parse_yaml, read_text
+from pymoo_sgr.core.errors import SGRError, TaskError
+from pymoo_sgr.core.readers import InputError, parse_json, parse_yaml, read_text
+from pymoo_sgr.core.validation import LIMITS, LIMITS_ENV, Problems, escape, limit, show
 from pymoo_sgr.task import Target, Task, box_around, loads_task, task_from_dict, wall
-from pymoo_sgr.validation import LIMITS, LIMITS_ENV, Problems, escape, limit, show
 
 # ----------------------------------------------------------------------------- values
 
@@ -279,7 +279,7 @@ def test_read_text_refuses_what_would_block_or_is_not_text(tmp_path):
 def test_yaml_1_1_booleans_stay_strings(word):
     """Only true/false are booleans (YAML 1.2): `first_joint_fixed: yes` is an error, not
     True, and a name `NO` is the string "NO"."""
-    from pymoo_sgr.readers import parse_yaml
+    from pymoo_sgr.core.readers import parse_yaml
 
     assert parse_yaml(f"a: {word}\n") == {"a": word}
     d = {"version": 1, "targets": [{"position": [10, 0, 100]}]}

@@ -15,7 +15,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from pymoo_sgr.material_loss import bend_length, effective_lengths  # noqa: E402
+from pymoo_sgr.model.material_loss import bend_length, effective_lengths  # noqa: E402
 
 
 def _bend_panel(ax, w: float = 10.0, r: float = 2.0, theta: float = 40.0) -> None:

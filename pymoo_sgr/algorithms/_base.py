@@ -13,7 +13,7 @@ from pymoo.core.population import Population
 from pymoo.core.result import Result
 from pymoo.operators.sampling.rnd import FloatRandomSampling
 
-from pymoo_sgr.options import AlgorithmSettingsError, check_options
+from pymoo_sgr.core.options import AlgorithmSettingsError, check_options
 from pymoo_sgr.output import SGROutput
 from pymoo_sgr.survival.rank_partitioning import Ranking, RankPartitioning
 

@@ -9,7 +9,7 @@ from numpy.typing import NDArray
 from pymoo.core.population import Population
 
 from pymoo_sgr.algorithms._base import RankedAlgorithm
-from pymoo_sgr.options import AlgorithmSettingsError, check_choice
+from pymoo_sgr.core.options import AlgorithmSettingsError, check_choice
 from pymoo_sgr.survival.rank_partitioning import Ranking
 
 CENTRES = ("best", "mass")

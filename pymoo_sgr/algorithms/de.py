@@ -10,7 +10,7 @@ from numpy.typing import NDArray
 from pymoo.core.population import Population
 
 from pymoo_sgr.algorithms._base import RankedAlgorithm
-from pymoo_sgr.options import AlgorithmSettingsError, check_choice, check_options
+from pymoo_sgr.core.options import AlgorithmSettingsError, check_choice, check_options
 from pymoo_sgr.survival.rank_partitioning import Ranking
 
 #: The paper's variants and how many distinct random partners r1, r2, ... each needs.

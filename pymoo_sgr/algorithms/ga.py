@@ -10,8 +10,8 @@ from pymoo.core.population import Population
 from pymoo.operators.sampling.rnd import FloatRandomSampling
 
 from pymoo_sgr.algorithms._base import RankedMixin, algorithm_ranking
+from pymoo_sgr.core.options import check_options
 from pymoo_sgr.operators import BLXAlphaCrossover, RandomResetMutation, RankTournamentSelection
-from pymoo_sgr.options import check_options
 from pymoo_sgr.output import SGROutput
 from pymoo_sgr.survival.rank_partitioning import Ranking, RankPartitioning
 

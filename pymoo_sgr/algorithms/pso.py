@@ -10,7 +10,7 @@ from pymoo.algorithms.soo.nonconvex.pso import pso_equation
 from pymoo.core.population import Population
 
 from pymoo_sgr.algorithms._base import RankedAlgorithm
-from pymoo_sgr.options import AlgorithmSettingsError, check_choice, check_options
+from pymoo_sgr.core.options import AlgorithmSettingsError, check_choice, check_options
 from pymoo_sgr.survival.rank_partitioning import Ranking
 
 

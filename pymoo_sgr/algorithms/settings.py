@@ -15,8 +15,8 @@ from pymoo_sgr.algorithms.bbbc import BBBC
 from pymoo_sgr.algorithms.de import DE
 from pymoo_sgr.algorithms.ga import GA
 from pymoo_sgr.algorithms.pso import PSO
-from pymoo_sgr.errors import SGRError
-from pymoo_sgr.names import ALGORITHM_NAMES
+from pymoo_sgr.core.errors import SGRError
+from pymoo_sgr.core.names import ALGORITHM_NAMES
 
 #: The algorithms by name, in the paper's order (names from ``names.ALGORITHM_NAMES``).
 ALGORITHMS: dict[str, type] = dict(zip(ALGORITHM_NAMES, (GA, PSO, DE, BBBC), strict=True))

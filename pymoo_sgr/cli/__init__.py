@@ -19,16 +19,16 @@ import signal
 import sys
 from collections.abc import Iterator, Sequence
 
-from pymoo_sgr.errors import SGRError
-from pymoo_sgr.validation import escape
+from pymoo_sgr.core.errors import SGRError
+from pymoo_sgr.core.validation import escape
 
 EXIT_OK, EXIT_FAILURE, EXIT_USAGE = 0, 1, 2
 EXIT_INTERRUPTED, EXIT_TERMINATED = 130, 143
 
 
 def tune_malloc() -> bool:
-    """:func:`pymoo_sgr._malloc.tune_malloc` (imported when the command runs: ctypes)."""
-    from pymoo_sgr._malloc import tune_malloc as tune
+    """:func:`pymoo_sgr.core._malloc.tune_malloc` (imported when the command runs: ctypes)."""
+    from pymoo_sgr.core._malloc import tune_malloc as tune
 
     return tune()
 
@@ -93,7 +93,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             args = parser.parse_args(argv)
             command = f"pymoo-sgr {args.command}"
             args.argv = argv
-            tune_malloc()  # our own process: fewer page faults (see pymoo_sgr._malloc)
+            tune_malloc()  # our own process: fewer page faults (see pymoo_sgr.core._malloc)
             return int(args.func(args) or 0)
     except SGRError as exc:
         print(f"{command}: error: {escape_message(str(exc))}", file=sys.stderr)

@@ -8,8 +8,8 @@ import sys
 from typing import Any
 
 from pymoo_sgr.cli._types import non_negative_magnitude
+from pymoo_sgr.core.validation import escape
 from pymoo_sgr.design import APPROACH_TOL_DEG, REACH_TOL_CM
-from pymoo_sgr.validation import escape
 
 
 def add_reach_options(p: argparse.ArgumentParser) -> None:

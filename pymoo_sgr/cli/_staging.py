@@ -14,8 +14,8 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import IO
 
-from pymoo_sgr.errors import SGRError
-from pymoo_sgr.names import slug
+from pymoo_sgr.core.errors import SGRError
+from pymoo_sgr.core.names import slug
 
 #: Every file a run may write, in the order the summary lists them.
 OUTPUTS = ("design.json", "cutlist.csv", "build_sheet.csv", "drawing.svg", "drawing_a4.pdf",

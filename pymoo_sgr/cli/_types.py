@@ -7,8 +7,8 @@ import math
 from collections.abc import Callable
 from pathlib import Path
 
-from pymoo_sgr.readers import is_regular_file_or_absent
-from pymoo_sgr.validation import Problems, limit, limit_hint
+from pymoo_sgr.core.readers import is_regular_file_or_absent
+from pymoo_sgr.core.validation import Problems, limit, limit_hint
 
 #: Image formats the commands write (by the suffix of the file name).
 IMAGE_SUFFIXES = (".png", ".svg", ".pdf", ".jpg", ".jpeg", ".eps", ".ps", ".tif", ".tiff",
@@ -31,7 +31,7 @@ def _int_at_least(text: str, minimum: int, expected: str) -> int:
 
 def bounded_int(limit_name: str, expected: str = "a positive integer") -> Callable[[str], int]:
     """An argparse type: an integer >= 1 and at most the limit ``limit_name`` (see
-    :data:`pymoo_sgr.validation.LIMITS`), read when the option is parsed."""
+    :data:`pymoo_sgr.core.validation.LIMITS`), read when the option is parsed."""
     def parse(text: str) -> int:
         v = _int_at_least(text, 1, expected)
         most = limit(limit_name)

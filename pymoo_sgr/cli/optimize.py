@@ -28,9 +28,9 @@ from pymoo_sgr.cli._types import (
     path_arg,
     probability_or_dynamic,
 )
-from pymoo_sgr.options import range_text
+from pymoo_sgr.core.options import range_text
+from pymoo_sgr.core.validation import escape, limit, limit_hint
 from pymoo_sgr.search.budget import BUDGETS
-from pymoo_sgr.validation import escape, limit, limit_hint
 
 #: Algorithm-specific options: flag dest -> algorithms that accept it.
 _ALGO_OPTIONS: dict[str, tuple[str, ...]] = {
@@ -387,7 +387,7 @@ def _search(args: argparse.Namespace, task: Any, log_path: Path) -> tuple[Any, f
 
 def _say_if_compiling(threads: int) -> None:
     """Tell the user what a long silence is: numba compiling the kernels (first run)."""
-    from pymoo_sgr.evaluate import kernels_ready
+    from pymoo_sgr.model.evaluate import kernels_ready
 
     if not kernels_ready(threads):
         print("pymoo-sgr optimize: compiling the kernels (first run only, about 10-30 s) ...",

@@ -6,7 +6,7 @@ import argparse
 
 from pymoo_sgr.cli._reach import add_reach_options, tolerances, warn_missed
 from pymoo_sgr.cli._types import add_verify_option, path_arg
-from pymoo_sgr.validation import escape
+from pymoo_sgr.core.validation import escape
 
 
 def register(sub: argparse._SubParsersAction) -> None:

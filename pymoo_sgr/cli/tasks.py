@@ -9,8 +9,8 @@ from pathlib import Path
 from typing import Any
 
 from pymoo_sgr.cli._types import path_arg
-from pymoo_sgr.errors import TaskError
-from pymoo_sgr.validation import escape
+from pymoo_sgr.core.errors import TaskError
+from pymoo_sgr.core.validation import escape
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -149,7 +149,7 @@ def _plot(args: argparse.Namespace) -> int:
     matplotlib.use("Agg")
 
     from pymoo_sgr.cli._types import image_path
-    from pymoo_sgr.names import slug
+    from pymoo_sgr.core.names import slug
     from pymoo_sgr.plot import plot_task
     from pymoo_sgr.plot.save import save_figure
     from pymoo_sgr.task import resolve_task

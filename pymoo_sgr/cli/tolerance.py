@@ -14,6 +14,7 @@ from pymoo_sgr.cli._types import (
     open_probability,
     path_arg,
 )
+from pymoo_sgr.core.validation import escape
 from pymoo_sgr.robustness import (
     DEFAULT_SAMPLES,
     DEFAULT_SEED,
@@ -21,7 +22,6 @@ from pymoo_sgr.robustness import (
     DEFAULT_SIGMA_LENGTH,
     DEFAULT_TAU,
 )
-from pymoo_sgr.validation import escape
 
 #: How the pictures of ``tolerance`` end (before the suffix): the files it may replace.
 TOLERANCE_SUFFIX = "_tolerance"

@@ -8,7 +8,7 @@ import os
 from pathlib import Path
 from typing import Any
 
-from pymoo_sgr._atomic import write_text_atomic
+from pymoo_sgr.core._atomic import write_text_atomic
 from pymoo_sgr.design import Design
 from pymoo_sgr.output_text import csv_comment
 

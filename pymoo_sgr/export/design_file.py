@@ -53,8 +53,10 @@ from typing import Any
 
 import numpy as np
 
-from pymoo_sgr._atomic import write_text_atomic
-from pymoo_sgr.constraints import constraint_names
+from pymoo_sgr.core._atomic import write_text_atomic
+from pymoo_sgr.core.errors import SGRError, TaskError
+from pymoo_sgr.core.readers import InputError, parse_json, read_text
+from pymoo_sgr.core.validation import Problems, escape, join, show
 from pymoo_sgr.design import (
     APPROACH_TOL_DEG,
     REACH_TOL_CM,
@@ -62,10 +64,8 @@ from pymoo_sgr.design import (
     Design,
     reach_errors,
 )
-from pymoo_sgr.errors import SGRError, TaskError
 from pymoo_sgr.export._json import jsonable
-from pymoo_sgr.readers import InputError, parse_json, read_text
-from pymoo_sgr.validation import Problems, escape, join, show
+from pymoo_sgr.model.constraints import constraint_names
 from pymoo_sgr.weight import has_statics
 
 #: The design-file schema version this package reads and writes.
@@ -119,7 +119,7 @@ def design_to_dict(design: Design, *, reach_tol: float = REACH_TOL_CM,
 
 class _Reader(Problems):
     """The design file's field checks: stops at the first problem, naming the file and
-    the field path (see :class:`~pymoo_sgr.validation.Problems`)."""
+    the field path (see :class:`~pymoo_sgr.core.validation.Problems`)."""
 
     def __init__(self, source: str) -> None:
         super().__init__(lambda probs: DesignFileError(f"{source}: {probs[0]}"), first=True)

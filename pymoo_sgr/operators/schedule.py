@@ -9,8 +9,8 @@ from pymoo.core.termination import Termination
 from pymoo.termination.max_eval import MaximumFunctionCallTermination
 from pymoo.termination.max_gen import MaximumGenerationTermination
 
-from pymoo_sgr.errors import SGRError
-from pymoo_sgr.validation import Problems
+from pymoo_sgr.core.errors import SGRError
+from pymoo_sgr.core.validation import Problems
 
 
 class OperatorSettingsError(SGRError, ValueError):

@@ -13,8 +13,8 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..objectives import OBJECTIVES, TRAVEL
-from ..readers import InputError, parse_json, read_text
+from ..core.readers import InputError, parse_json, read_text
+from ..model.objectives import OBJECTIVES, TRAVEL
 from . import _style
 from .scene import PlotError
 

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from ..design import Design
-from ..geometry import approach_direction
+from ..model.geometry import approach_direction
 from ..output_text import html_text, shown
 from ..task.model import Cylinder, Task
 from . import _style
@@ -126,7 +126,7 @@ def design_html(design_or_task: Design | Task, path: str | Path | None = None, *
     fig = scene_plotly(design_or_task)
     html = fig.to_html(full_html=True, include_plotlyjs=include_plotlyjs)
     if path is not None:
-        from pymoo_sgr._atomic import write_text_atomic
+        from pymoo_sgr.core._atomic import write_text_atomic
 
         write_text_atomic(path, html)  # the old file, or the whole new one
     return html

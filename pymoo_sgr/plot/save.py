@@ -17,7 +17,7 @@ def save_figure(fig: Any, path: str | Path, *, dpi: int = 120, tight: bool = Tru
 
     import matplotlib.pyplot as plt
 
-    from pymoo_sgr._atomic import write_bytes_atomic
+    from pymoo_sgr.core._atomic import write_bytes_atomic
 
     path = Path(path)
     buf = io.BytesIO()

@@ -19,9 +19,9 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from matplotlib.ticker import MaxNLocator
 
+from ..core.errors import SGRError
 from ..design import Configuration
-from ..errors import SGRError
-from ..geometry import approach_direction, orientation_segments
+from ..model.geometry import approach_direction, orientation_segments
 from ..task.model import Cylinder, HomeBase, Task
 from . import _style
 
@@ -68,7 +68,7 @@ def target_segments(task: Task,
     """Orientation segments (|t|, 2, 3) cm: rows (target, far end b_i).
 
     Taken from the configurations of a design when given, else computed from the task with
-    :func:`pymoo_sgr.geometry.orientation_segments` (the same function SGRProblem uses).
+    :func:`pymoo_sgr.model.geometry.orientation_segments` (the same function SGRProblem uses).
     """
     if configurations:
         return np.stack([np.asarray(c.segment, dtype=float) for c in configurations])

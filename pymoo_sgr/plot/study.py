@@ -18,8 +18,8 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 from numpy.typing import ArrayLike
 
-from pymoo_sgr.errors import SGRError
-from pymoo_sgr.names import algorithm_order
+from pymoo_sgr.core.errors import SGRError
+from pymoo_sgr.core.names import algorithm_order
 from pymoo_sgr.output_text import shown
 
 __all__ = [

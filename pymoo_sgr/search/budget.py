@@ -6,8 +6,8 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
-from pymoo_sgr.errors import SGRError
-from pymoo_sgr.validation import Problems, show
+from pymoo_sgr.core.errors import SGRError
+from pymoo_sgr.core.validation import Problems, show
 
 
 class SearchError(SGRError, ValueError):

@@ -10,8 +10,9 @@ from typing import Any
 
 import numpy as np
 
+from pymoo_sgr.core.validation import limit, limit_hint
 from pymoo_sgr.design import Design
-from pymoo_sgr.objectives import COUNT_OBJECTIVES, OBJECTIVES
+from pymoo_sgr.model.objectives import COUNT_OBJECTIVES, OBJECTIVES
 from pymoo_sgr.problem import SGRProblem
 from pymoo_sgr.search.budget import (
     FALLBACK_SETTING,
@@ -27,7 +28,6 @@ from pymoo_sgr.search.progress import ProgressPrinter, ProgressTracker, SearchPr
 from pymoo_sgr.search.run import RunResult
 from pymoo_sgr.survival.rank_partitioning import Ranking, scored
 from pymoo_sgr.task import Task, resolve_task
-from pymoo_sgr.validation import limit, limit_hint
 
 #: The name of the search in provenance records and default folder names.
 SEARCH_NAME = "search"

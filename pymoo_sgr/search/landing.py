@@ -12,7 +12,7 @@ A landing point may also sit a given distance δ from the segment (IK_i = δ): t
 only has to stay within its first bin, and a configuration that cannot touch its segment
 without a collision may still reach it with fewer links from a little way off.
 
-With material lost in bends (the task's body radius r > 0, :mod:`pymoo_sgr.material_loss`)
+With material lost in bends (the task's body radius r > 0, :mod:`pymoo_sgr.model.material_loss`)
 a link reaches its effective length, which its own joint's bend sets. The nodes before
 the landed link are then built as the evaluation builds them (forward kinematics on the
 effective lengths of the genotype's bends), and the sphere's radius is the landed link's
@@ -41,18 +41,18 @@ import math
 import numpy as np
 from numba import njit
 
-from pymoo_sgr._numba_cache import ensure_consistent_cache
+from pymoo_sgr.core._numba_cache import ensure_consistent_cache
 
 ensure_consistent_cache()
 
-from pymoo_sgr.kinematics import (  # noqa: E402
+from pymoo_sgr.model.kinematics import (  # noqa: E402
     forward_kinematics,
     reaim,
     rotation_xy,
     sincos_deg,
     sincos_deg_array,
 )
-from pymoo_sgr.material_loss import effective_length, effective_lengths_row  # noqa: E402
+from pymoo_sgr.model.material_loss import effective_length, effective_lengths_row  # noqa: E402
 
 #: Status codes written by :func:`land` per individual and target.
 LANDED, NOT_ASKED, NO_CROSSING, OUT_OF_BOUNDS, FIXED_JOINT, NOT_CONVERGED = 1, 0, -1, -2, -3, -4

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 from pymoo.core.problem import Problem
 
-from pymoo_sgr.objectives import OBJECTIVES
+from pymoo_sgr.model.objectives import OBJECTIVES
 from pymoo_sgr.search.sampler import ReachSampler
 from pymoo_sgr.survival.rank_partitioning import PENALTY_KEY
 

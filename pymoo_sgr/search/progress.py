@@ -12,7 +12,7 @@ from typing import Any, TextIO
 import numpy as np
 from pymoo.util.display.progress import ProgressBar
 
-from pymoo_sgr.objectives import OBJECTIVES
+from pymoo_sgr.model.objectives import OBJECTIVES
 from pymoo_sgr.survival.rank_partitioning import Ranking, scored
 
 

@@ -22,12 +22,12 @@ from pymoo.core.algorithm import Algorithm
 from pymoo.core.population import Population
 
 from pymoo_sgr.algorithms._base import RankedMixin
+from pymoo_sgr.core.validation import Problems
 from pymoo_sgr.output import SGROutput
 from pymoo_sgr.search.budget import SearchError
 from pymoo_sgr.search.landing import LANDED
 from pymoo_sgr.search.sampler import ReachSampler, corner_biased
 from pymoo_sgr.survival.rank_partitioning import Ranking
-from pymoo_sgr.validation import Problems
 
 #: Standard deviations (deg) of the joint turns and (cm) of the length steps.
 ANGLE_STEPS = (0.3, 1.0, 3.0, 10.0)

@@ -34,13 +34,13 @@ from typing import Any
 import numpy as np
 
 from pymoo_sgr.advice import DEFAULT_P
+from pymoo_sgr.core.validation import Problems, show
 from pymoo_sgr.problem import SGRProblem
 from pymoo_sgr.robustness import DEFAULT_SAMPLES, tolerance
 from pymoo_sgr.search.budget import SearchError
 from pymoo_sgr.survival.rank_partitioning import Ranking, scored
 from pymoo_sgr.task import Cylinder, Target, Task
 from pymoo_sgr.task.model import Fabrication
-from pymoo_sgr.validation import Problems, show
 
 #: The margin scales κ tried in turn (see the module docstring).
 MARGIN_SCALES = (0.0, 1.5, 3.0, 4.5)

@@ -17,7 +17,7 @@ from pymoo.core.termination import Termination
 from pymoo.optimize import minimize
 
 from pymoo_sgr.algorithms import GA
-from pymoo_sgr.objectives import OBJECTIVES
+from pymoo_sgr.model.objectives import OBJECTIVES
 from pymoo_sgr.problem import SGRProblem
 from pymoo_sgr.search.budget import SearchBudget
 from pymoo_sgr.search.lengths import DESIGN_KEY, LinkLengthProblem

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pymoo_sgr.material_loss import effective_lengths
+from pymoo_sgr.model.material_loss import effective_lengths
 from pymoo_sgr.search.budget import SamplerBudget, SearchError
 from pymoo_sgr.search.landing import LANDED, land
 from pymoo_sgr.search.targets import TargetSplit

@@ -21,12 +21,12 @@ from typing import Any
 from dash import Dash, Input, Output, State, ctx, dcc, html, no_update
 from flask import abort, send_file
 
-from pymoo_sgr.errors import SGRError
-from pymoo_sgr.readers import InputError, read_text
+from pymoo_sgr.core.errors import SGRError
+from pymoo_sgr.core.readers import InputError, read_text
+from pymoo_sgr.core.validation import escape
 from pymoo_sgr.studio import figures, form
 from pymoo_sgr.studio.layout import BUILDER_TEMPLATES, SLOTS, page
 from pymoo_sgr.studio.runs import RUN_FILES, RunManager, RunSpec
-from pymoo_sgr.validation import escape
 
 ASSETS = Path(__file__).parent / "assets"
 
@@ -235,14 +235,14 @@ class Studio:
                       State("valid-task", "data"), prevent_initial_call=True)
         @guarded(2, 1)
         def task_file(_d: Any, _s: Any, valid: dict[str, Any] | None) -> tuple[Any, Any]:
-            from pymoo_sgr.names import slug
+            from pymoo_sgr.core.names import slug
 
             if not valid:
                 raise SGRError("the task has problems: fix them first (see the messages)")
             name = f"{slug(valid['name'], lower=True)}.yaml"
             if _trigger() == "download-task":
                 return dcc.send_string(valid["text"], name), ""
-            from pymoo_sgr._atomic import write_text_atomic
+            from pymoo_sgr.core._atomic import write_text_atomic
 
             folder = self.out / "tasks"
             folder.mkdir(parents=True, exist_ok=True)

@@ -11,7 +11,7 @@ import io
 from typing import Any
 
 from pymoo_sgr.design import Design
-from pymoo_sgr.objectives import OBJECTIVES
+from pymoo_sgr.model.objectives import OBJECTIVES
 from pymoo_sgr.plot import drawn_nodes, scene_plotly
 from pymoo_sgr.task import Task
 

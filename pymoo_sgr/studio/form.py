@@ -13,8 +13,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from pymoo_sgr.errors import TaskError
-from pymoo_sgr.readers import parse_json, parse_yaml
+from pymoo_sgr.core.errors import TaskError
+from pymoo_sgr.core.readers import parse_json, parse_yaml
 from pymoo_sgr.task import (
     Target,
     Task,

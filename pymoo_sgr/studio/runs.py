@@ -19,9 +19,9 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from pymoo_sgr.names import slug
+from pymoo_sgr.core.names import slug
+from pymoo_sgr.core.validation import escape
 from pymoo_sgr.search import BUDGETS, SEARCH_NAME
-from pymoo_sgr.validation import escape
 
 #: The files a finished run offers for download: what ``pymoo-sgr optimize`` writes without
 #: ``--html`` (its list, ``cli._staging.OUTPUTS``, sits above the studio; a test keeps the

@@ -18,12 +18,12 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 from pymoo_sgr.algorithms.settings import Setting, known_settings
-from pymoo_sgr.constraints import n_constraints
-from pymoo_sgr.errors import SGRError, TaskError
-from pymoo_sgr.names import ALGORITHM_NAMES, SLUG_RULE
-from pymoo_sgr.objectives import OBJECTIVES
+from pymoo_sgr.core.errors import SGRError, TaskError
+from pymoo_sgr.core.names import ALGORITHM_NAMES, SLUG_RULE
+from pymoo_sgr.core.validation import Problems, is_integer, is_real, show
+from pymoo_sgr.model.constraints import n_constraints
+from pymoo_sgr.model.objectives import OBJECTIVES
 from pymoo_sgr.task import task_from_dict
-from pymoo_sgr.validation import Problems, is_integer, is_real, show
 
 from .seeds import seed_from_hash, task_digest
 

@@ -12,7 +12,7 @@ import os
 from collections.abc import Iterator
 from typing import Any
 
-from pymoo_sgr.errors import SGRError
+from pymoo_sgr.core.errors import SGRError
 from pymoo_sgr.versions import versions
 
 from .progress import Progress

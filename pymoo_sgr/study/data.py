@@ -14,9 +14,9 @@ from pathlib import Path
 from typing import Any
 
 from pymoo_sgr.algorithms.settings import algorithm_label
-from pymoo_sgr.errors import SGRError
-from pymoo_sgr.names import algorithm_order
-from pymoo_sgr.objectives import OBJECTIVES
+from pymoo_sgr.core.errors import SGRError
+from pymoo_sgr.core.names import algorithm_order
+from pymoo_sgr.model.objectives import OBJECTIVES
 from pymoo_sgr.study import store
 
 __all__ = [

@@ -16,8 +16,8 @@ from collections.abc import Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from pymoo_sgr._atomic import write_text_atomic
 from pymoo_sgr._owned import record_written, refuse_unless_ours
+from pymoo_sgr.core._atomic import write_text_atomic
 from pymoo_sgr.output_text import csv_cell
 from pymoo_sgr.plot.save import save_figure as plot_save_figure
 from pymoo_sgr.plot.study import (

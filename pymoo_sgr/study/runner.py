@@ -23,10 +23,10 @@ from typing import Any, TextIO
 
 import numpy as np
 
-from pymoo_sgr._malloc import tune_malloc
 from pymoo_sgr.algorithms import Setting
-from pymoo_sgr.errors import SGRError
-from pymoo_sgr.validation import Problems
+from pymoo_sgr.core._malloc import tune_malloc
+from pymoo_sgr.core.errors import SGRError
+from pymoo_sgr.core.validation import Problems
 from pymoo_sgr.versions import versions
 
 from . import store
@@ -95,7 +95,7 @@ def run_one(task: Mapping[str, Any], task_key: str, task_slug: str, task_name: s
     ``error`` {type, message, traceback}, and the driver decides whether to retry.
     """
     if _in_dask_worker():
-        tune_malloc()  # a study worker is ours: fewer page faults (pymoo_sgr._malloc)
+        tune_malloc()  # a study worker is ours: fewer page faults (pymoo_sgr.core._malloc)
     if not isinstance(setting, Setting):
         setting = Setting.from_dict(setting)
     fields = _spec_fields(task_key, task_slug, task_name, setting, run, seed, pop_size, n_gen)

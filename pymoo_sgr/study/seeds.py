@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from pymoo_sgr.errors import SGRError
+from pymoo_sgr.core.errors import SGRError
 from pymoo_sgr.task import Task, task_to_dict
 
 __all__ = ["canonical_task_json", "run_seed", "seed_from_hash", "task_digest", "task_hash"]

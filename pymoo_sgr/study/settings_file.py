@@ -29,9 +29,9 @@ from typing import Any
 import yaml
 
 from pymoo_sgr.algorithms.settings import Setting, SettingError, known_settings, load_factory
-from pymoo_sgr.errors import SGRError
-from pymoo_sgr.readers import InputError, parse_json, parse_yaml, read_text, yaml_message
-from pymoo_sgr.validation import Problems, escape, show
+from pymoo_sgr.core.errors import SGRError
+from pymoo_sgr.core.readers import InputError, parse_json, parse_yaml, read_text, yaml_message
+from pymoo_sgr.core.validation import Problems, escape, show
 
 __all__ = ["ENTRY_KEYS", "PROBLEM_KEYS", "SettingsFile", "SettingsFileError",
            "read_settings_file"]

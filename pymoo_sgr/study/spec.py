@@ -16,8 +16,9 @@ from pathlib import Path
 from typing import Any
 
 from pymoo_sgr.algorithms import Setting, known_settings, paper_settings
-from pymoo_sgr.errors import SGRError
-from pymoo_sgr.names import slug
+from pymoo_sgr.core.errors import SGRError
+from pymoo_sgr.core.names import slug
+from pymoo_sgr.core.validation import Problems, is_integer, show
 from pymoo_sgr.task import (
     Task,
     is_paper_spec,
@@ -27,7 +28,6 @@ from pymoo_sgr.task import (
     task_from_dict,
     task_to_dict,
 )
-from pymoo_sgr.validation import Problems, is_integer, show
 from pymoo_sgr.versions import versions
 
 from .checks import MANIFEST_INTS, MANIFEST_KIND, MANIFEST_SCHEMA, setting_problem

@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy import stats as _st
 
-from pymoo_sgr.errors import SGRError
+from pymoo_sgr.core.errors import SGRError
 
 __all__ = [
     "FriedmanResult",

@@ -7,7 +7,7 @@ import os
 from pathlib import Path
 from typing import Any
 
-from pymoo_sgr.validation import escape
+from pymoo_sgr.core.validation import escape
 
 from . import store
 

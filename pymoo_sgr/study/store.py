@@ -25,10 +25,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from pymoo_sgr._atomic import write_text_atomic
-from pymoo_sgr.errors import SGRError
+from pymoo_sgr.core._atomic import write_text_atomic
+from pymoo_sgr.core.errors import SGRError
+from pymoo_sgr.core.readers import InputError, parse_json, read_text
 from pymoo_sgr.export._json import jsonable
-from pymoo_sgr.readers import InputError, parse_json, read_text
 
 from .checks import RecordCheck, check_manifest
 

@@ -4,7 +4,7 @@ builders for walls / holes / boxes, and the paper's three tasks.
 Units: cm and degrees everywhere; z points down (the paper's floor is z = 150).
 """
 
-from ..errors import SGRError, TaskError
+from ..core.errors import SGRError, TaskError
 from .builders import BOX_SIDES, box_around, wall, wall_with_hole
 from .io import dumps_task, load_task, loads_task, save_task, task_format
 from .model import Cylinder, Fabrication, HomeBase, Target, Task

@@ -2,7 +2,7 @@
 
 Every builder returns a tuple of vertical :class:`Cylinder` obstacles (cm; z points down,
 ``z_base`` is the floor-side end of each cylinder). Invalid arguments raise
-:class:`~pymoo_sgr.errors.TaskError` naming the argument.
+:class:`~pymoo_sgr.core.errors.TaskError` naming the argument.
 """
 
 from __future__ import annotations
@@ -11,8 +11,8 @@ import math
 from collections.abc import Sequence
 from typing import Literal
 
-from ..errors import TaskError
-from ..validation import Problems, as_list, is_real, limit, limit_hint, show
+from ..core.errors import TaskError
+from ..core.validation import Problems, as_list, is_real, limit, limit_hint, show
 from .model import Cylinder, Target
 
 __all__ = ["wall", "wall_with_hole", "box_around", "BOX_SIDES"]

@@ -1,6 +1,6 @@
 """The task's field rules, shared by the file schema and :func:`validate_task`.
 
-Each rule checks one kind of field with a :class:`~pymoo_sgr.validation.Problems` and
+Each rule checks one kind of field with a :class:`~pymoo_sgr.core.validation.Problems` and
 returns the clean value (floats, tuples) or None after reporting; :func:`finish` adds the
 cross-field checks (targets and home base inside an obstacle or outside ``z_limits``, the
 size limits, stale segment ends and targets out of reach: :mod:`.sanity`) and builds the
@@ -12,8 +12,8 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from ..errors import TaskError
-from ..validation import Problems, is_real, join, show
+from ..core.errors import TaskError
+from ..core.validation import Problems, is_real, join, show
 from .model import (
     Cylinder,
     Fabrication,
@@ -155,7 +155,7 @@ def fabrication(p: Problems, path: str, v: object) -> Fabrication | None:
 def _radius_fits(p: Problems, f: dict[str, Any]) -> None:
     """A body radius so large that the shortest link, bent to the joint limits, has no
     length left is reported on ``body_radius`` (material_loss.body_radius_problem)."""
-    from ..material_loss import body_radius_problem
+    from ..model.material_loss import body_radius_problem
 
     r, lb = f.get("body_radius"), f.get("length_bounds")
     ax, ay = f.get("angle_bounds_x"), f.get("angle_bounds_y")

@@ -12,9 +12,9 @@ from typing import Any, Literal
 
 import yaml
 
-from .._atomic import write_text_atomic
-from ..errors import TaskError
-from ..readers import (
+from ..core._atomic import write_text_atomic
+from ..core.errors import TaskError
+from ..core.readers import (
     YAML_EXPONENT_FLOAT,
     YAML_FLOAT,
     YAML_INT,

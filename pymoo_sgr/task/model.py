@@ -118,7 +118,7 @@ class Task:
     collision; None (the default) is :func:`default_z_limits` of the home base's z:
     nothing above the mount, down to 150 cm below it (the paper's tasks give their own
     [-20, 150]). body_radius: the robot body's radius r in cm (≥ 0); r > 0 turns on the
-    model of material lost in bends (``pymoo_sgr.material_loss``): a bent link then
+    model of material lost in bends (``pymoo_sgr.model.material_loss``): a bent link then
     reaches less far than its material length. 0 (the default, the paper's model): none.
     pressure: the body's inflation pressure p in kPa (gauge, > 0), or None (the default:
     no wrinkling check). Given, every configuration must hold its own weight: the bending

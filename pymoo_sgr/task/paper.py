@@ -12,7 +12,7 @@ import re
 from importlib import resources
 from pathlib import Path
 
-from ..errors import TaskError
+from ..core.errors import TaskError
 from .io import load_task, loads_task
 from .model import Task
 from .schema import validate_task

@@ -33,8 +33,8 @@ import math
 
 import numpy as np
 
-from ..errors import TaskError
-from ..validation import Problems
+from ..core.errors import TaskError
+from ..core.validation import Problems
 from .model import Cylinder, HomeBase, Target, Task
 from .schema import validate_task
 

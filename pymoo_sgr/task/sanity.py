@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from ..validation import Problems
+from ..core.validation import Problems
 from .model import Target, approach_direction
 
 __all__ = ["SEGMENT_END_TOLERANCE", "check_reach", "check_segment_ends", "task_warnings"]
@@ -69,7 +69,7 @@ def check_reach(p: Problems, f: dict[str, Any], targets: Sequence[Target | None]
     base = np.asarray(home.position, dtype=float)
     first = None
     if f.get("first_joint_fixed") and f.get("first_joint_angle") is not None:
-        from ..kinematics import rotation_xy  # the robot's frames (a numba kernel module)
+        from ..model.kinematics import rotation_xy  # the robot's frames (a numba kernel module)
 
         first = rotation_xy(*home.orientation) @ approach_direction(f["first_joint_angle"])
     for i, t in enumerate(targets):

@@ -1,7 +1,7 @@
 """The task file schema (version 1): dict <-> :class:`Task`.
 
 The dict form is what YAML and JSON task files hold (see ``docs/task_files.md``). Every
-problem found is reported, one per line, in a single :class:`~pymoo_sgr.errors.TaskError`
+problem found is reported, one per line, in a single :class:`~pymoo_sgr.core.errors.TaskError`
 whose ``problems`` name the offending field, e.g.
 ``targets[1].position: expected 3 finite numbers, got [1, nan, 2]``. Nothing is clipped or
 repaired silently. The field rules (shared with :func:`validate_task`, re-exported here)
@@ -14,8 +14,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from ..errors import TaskError
-from ..validation import MISSING, Problems, is_real, join, show
+from ..core.errors import TaskError
+from ..core.validation import MISSING, Problems, is_real, join, show
 from . import builders
 from .checks import bounds, cylinder, finish, home, scalar_fields, target, validate_task
 from .model import Cylinder, Target, Task, default_z_limits

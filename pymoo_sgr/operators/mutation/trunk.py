@@ -1,7 +1,7 @@
 """Trunk sharing: a mutation that lets configurations share their first joints' angles.
 
 Between two targets the robot retracts to the first joint where the two configurations
-differ (see :mod:`pymoo_sgr.plan`). Random continuous angles never coincide, so with the
+differ (see :mod:`pymoo_sgr.model.plan`). Random continuous angles never coincide, so with the
 paper's operators every move retracts to joint 2 and the order of the targets hardly
 matters. This operator copies the angles (θx and θy) of joints 1..m of one configuration
 (the donor) into some of the others, so that they share links 1..m as long as they evert

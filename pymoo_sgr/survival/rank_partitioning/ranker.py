@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pymoo.core.population import Population
 
-from pymoo_sgr.objectives import TRAVEL, objective_names
+from pymoo_sgr.model.objectives import TRAVEL, objective_names
 from pymoo_sgr.survival.rank_partitioning.penalty import (
     PENALTY_KEY,
     PENALTY_MODES,

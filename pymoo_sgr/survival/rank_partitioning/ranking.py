@@ -23,8 +23,8 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from pymoo_sgr.errors import SGRError
-from pymoo_sgr.objectives import ALL_OBJECTIVES, OBJECTIVES, TRAVEL
+from pymoo_sgr.core.errors import SGRError
+from pymoo_sgr.model.objectives import ALL_OBJECTIVES, OBJECTIVES, TRAVEL
 
 #: The paper's priority order (most important first): SGRProblem's column order. For an F
 #: with more columns (e.g. TRAVEL) the default priority goes on through them in order.
@@ -150,7 +150,7 @@ def ranking_spec(priority: Priority = None, bins: Bins = None,
     """Validate and freeze Rank Partitioning settings.
 
     Args:
-        priority: objectives (names from :data:`~pymoo_sgr.objectives.ALL_OBJECTIVES`:
+        priority: objectives (names from :data:`~pymoo_sgr.model.objectives.ALL_OBJECTIVES`:
             IK, LtS, UND, LoS, LEN, TRAVEL, case-insensitive, or F columns), most
             important first. Objectives left out are not used for ranking. Default: every
             column of an F with ``n_obj`` columns in column order, at least the paper's

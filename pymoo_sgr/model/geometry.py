@@ -13,10 +13,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ._jit import kernel
-from .errors import SGRError
-from .task.model import Task, approach_direction
-from .validation import Problems
+from ..core._jit import kernel
+from ..core.errors import SGRError
+from ..core.validation import Problems
+from ..task.model import Task, approach_direction
 
 #: Column layout of the obstacle array used by the kernels.
 CYL_X, CYL_Y, CYL_ZTOP, CYL_ZBOT, CYL_R = range(5)

@@ -9,14 +9,14 @@ always gets the same kind of message: ``"<field path>: <what is wrong>"``, e.g.
 A :class:`Problems` either collects every problem and raises them together
 (:meth:`Problems.raise_if_any`, as the task schema does), or raises at the first one
 (``first=True``, as the design file reader does); either way the exception class is the
-caller's (an :class:`~pymoo_sgr.errors.SGRError` subclass).
+caller's (an :class:`~pymoo_sgr.core.errors.SGRError` subclass).
 
-The checks compare sizes and magnitudes with the limits of :mod:`pymoo_sgr.limits`
+The checks compare sizes and magnitudes with the limits of :mod:`pymoo_sgr.core.limits`
 (re-exported here), so a mistyped or hostile input never allocates gigabytes or runs for
 hours; ``PYMOO_SGR_LIMITS`` raises them (see ``docs/task_files.md``).
 
-This module sits at the bottom of the package: it imports only :mod:`pymoo_sgr.errors`
-and :mod:`pymoo_sgr.limits`.
+This module sits at the bottom of the package: it imports only :mod:`pymoo_sgr.core.errors`
+and :mod:`pymoo_sgr.core.limits`.
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ from typing import Any
 from .errors import TaskError
 from .limits import LIMITS, LIMITS_ENV, MAX_ANGLE, Limit, limit, limit_hint
 
-__all__ = [  # the limits are pymoo_sgr.limits', re-exported with the checks that use them
+__all__ = [  # the limits are pymoo_sgr.core.limits', re-exported with the checks that use them
     "LIMITS",
     "LIMITS_ENV",
     "MAX_ANGLE",
@@ -172,7 +172,7 @@ class Problems:
 
     Args:
         error: builds the exception from the list of problems (default
-            :class:`~pymoo_sgr.errors.TaskError`).
+            :class:`~pymoo_sgr.core.errors.TaskError`).
         first: raise at the first problem instead of collecting them.
     """
 

@@ -6,7 +6,7 @@ solvers, as numba kernels:
 
 * Held–Karp's dynamic programme over subsets (exact; 2^|t|·|t| states);
 * the closed form when every pair of configurations shares the same length (see
-  :func:`pymoo_sgr.plan.plan_visits`): the targets' own order with the longest last;
+  :func:`pymoo_sgr.model.plan.plan_visits`): the targets' own order with the longest last;
 * a heuristic: nearest neighbour from home, then 2-opt and Or-opt moves until none
   improves; also run from the targets' own order, and the better of the two is kept, so
   it is never worse than that order.
@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .errors import SGRError
+from ..core.errors import SGRError
 
 #: Largest number of targets for which the plan is exact (Held–Karp: 2^|t|·|t| states).
 EXACT_MAX_TARGETS = 12

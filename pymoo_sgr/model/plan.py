@@ -18,11 +18,11 @@ never worse than visiting the targets in their own order), and the plan says whi
 When every pair of configurations shares the same length (the usual case for continuous
 angles: only the fixed first joint is common), every order costs the same but for the
 last target, and the plan is exact in closed form for any number of targets. The
-solvers live in :mod:`pymoo_sgr.ordering`.
+solvers live in :mod:`pymoo_sgr.model.ordering`.
 
 Everything here works on arrays — as-built joint angles A (..., |t|, n, 2) in degrees and
 everted lengths E (..., |t|, n) in cm — so that :func:`plan_totals` can score a whole
-population at once; :func:`as_built <pymoo_sgr.phenotype.as_built>` makes A and E from an
+population at once; :func:`as_built <pymoo_sgr.model.phenotype.as_built>` makes A and E from an
 evaluation, and :meth:`pymoo_sgr.Design.visiting_plan` from a design.
 """
 
@@ -240,7 +240,7 @@ def plan_totals(A: np.ndarray, E: np.ndarray, return_home: bool = False,
     """The plan's total (cm) for each of N designs at once: (N,).
 
     A: (N, |t|, n, 2) as-built joint angles (degrees), E: (N, |t|, n) everted lengths (cm),
-    e.g. from :func:`pymoo_sgr.phenotype.as_built` on a population's evaluation. Equal to
+    e.g. from :func:`pymoo_sgr.model.phenotype.as_built` on a population's evaluation. Equal to
     ``VisitingPlan.total`` of each design.
     """
     A, E = _check_arrays(A, E, batched=True)

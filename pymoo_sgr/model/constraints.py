@@ -5,14 +5,14 @@ g1..g4: θε within the joint bounds (deg); g5: room for the gripper on a lone f
 original's walk); g8: steering without collision (flag); g9: shortfall of an
 unreachable configuration (cm); g10, only when the task gives a pressure: the worst
 bending moment from the robot's own weight over the wrinkling moment, minus 1
-(:mod:`pymoo_sgr.bending`). 0 = satisfied, > 0 = violation size.
+(:mod:`pymoo_sgr.model.bending`). 0 = satisfied, > 0 = violation size.
 """
 
 from __future__ import annotations
 
 import math
 
-from ._jit import kernel
+from ..core._jit import kernel
 from .geometry import (
     CYL_R,
     CYL_X,

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from ._jit import kernel
+from ..core._jit import kernel
 
 # fdlibm's __kernel_sin / __kernel_cos coefficients, valid for |x| ≤ π/4
 _S1 = -1.66666666666666324348e-01

@@ -5,7 +5,7 @@ f1 IK: mean node–segment distance of node ε (cm); f2 LtS ("links to segment")
 Σ (ε_i − 1); f3 UND: undulation as an integer percentage; f4 LoS ("links on segment"):
 Σ (n̄_i − ε_i + 1); f5 LEN: everted length of the longest configuration (cm). The
 optional sixth, TRAVEL, is the visiting plan's total retract + grow length
-(cm); it is computed outside the kernel (:mod:`pymoo_sgr.plan`).
+(cm); it is computed outside the kernel (:mod:`pymoo_sgr.model.plan`).
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from ._jit import kernel
+from ..core._jit import kernel
 
 #: Objective names in SGRProblem's column order (the paper's priority order).
 OBJECTIVES: tuple[str, ...] = ("IK", "LtS", "UND", "LoS", "LEN")

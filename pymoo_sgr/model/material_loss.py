@@ -37,10 +37,10 @@ import math
 import numpy as np
 from numba import njit
 
-from ._jit import kernel
-from .errors import SGRError
+from ..core._jit import kernel
+from ..core.errors import SGRError
+from ..core.validation import is_real, show
 from .kinematics import forward_kinematics, rotation_xy, sincos_deg, sincos_deg_array
-from .validation import is_real, show
 
 __all__ = [
     "MaterialLossError", "body_radius_problem", "bend_length", "built_nodes",

@@ -6,15 +6,15 @@ anything is built, SGRProblem checks its options against the same :data:`RANGES`
 the command line's help and errors read them too, so a bad value is one error naming the
 option wherever it comes from (``GA(alpha=1e308)``, ``--alpha 1e308``, a study setting,
 a design file): not infinite offspring a generation later. ``elitist="no"`` is an error,
-not True. This module imports only :mod:`pymoo_sgr.validation` and the errors.
+not True. This module imports only :mod:`pymoo_sgr.core.validation` and the errors.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from pymoo_sgr.errors import SGRError
-from pymoo_sgr.validation import Problems, is_real, show
+from pymoo_sgr.core.errors import SGRError
+from pymoo_sgr.core.validation import Problems, is_real, show
 
 __all__ = ["RANGES", "AlgorithmSettingsError", "check_choice", "check_options", "range_text"]
 

@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from ._jit import kernel
+from ..core._jit import kernel
 
 #: Standard gravity (m/s²).
 GRAVITY = 9.80665

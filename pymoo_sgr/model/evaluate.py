@@ -14,7 +14,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
-from ._numba_cache import ensure_consistent_cache, kernels_cached
+from ..core._numba_cache import ensure_consistent_cache, kernels_cached
 
 ensure_consistent_cache()
 

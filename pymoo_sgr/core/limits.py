@@ -1,11 +1,11 @@
 """The size and magnitude limits of every input, and how to raise them.
 
 A mistyped or hostile input must not allocate gigabytes or run for hours: the readers and
-checks (:mod:`pymoo_sgr.validation`, :mod:`pymoo_sgr.readers`) compare sizes and
+checks (:mod:`pymoo_sgr.core.validation`, :mod:`pymoo_sgr.core.readers`) compare sizes and
 magnitudes with these limits before any work starts. Each can be raised (or lowered) with
 the environment variable ``PYMOO_SGR_LIMITS``, e.g.
 ``PYMOO_SGR_LIMITS="links=5000,cylinders=20000"``; ``docs/task_files.md`` lists them.
-This module imports only :mod:`pymoo_sgr.errors`.
+This module imports only :mod:`pymoo_sgr.core.errors`.
 """
 
 from __future__ import annotations

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from ._jit import kernel
+from ..core._jit import kernel
 from .kinematics import reaim, sincos_deg
 from .material_loss import effective_length, material_length
 
