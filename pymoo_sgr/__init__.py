@@ -14,8 +14,10 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
+from .core._moved import install_moved_modules
 from .core._numba_cache import ensure_consistent_cache
 
+install_moved_modules(__name__)  # pymoo_sgr.geometry etc. still import (see core/_moved.py)
 ensure_consistent_cache()
 
 __version__ = "0.1.0"
@@ -29,13 +31,13 @@ _EXPORTS: dict[str, str] = {
     **dict.fromkeys(("BBBC", "DE", "GA", "PSO", "Setting", "paper_settings"), "algorithms"),
     "ConvergenceCallback": "callbacks",
     **dict.fromkeys(("CONSTRAINTS", "Configuration", "Design"), "design"),
-    **dict.fromkeys(("SGRError", "TaskError"), "errors"),
+    **dict.fromkeys(("SGRError", "TaskError"), "core.errors"),
     **dict.fromkeys(("load_design", "save_design", "write_build_sheet", "write_cutlist",
                      "write_drawing"), "export"),
-    **dict.fromkeys(("approach_direction", "orientation_from_direction"), "geometry"),
-    "OBJECTIVES": "objectives",
+    **dict.fromkeys(("approach_direction", "orientation_from_direction"), "model.geometry"),
+    "OBJECTIVES": "model.objectives",
     "SGROutput": "output",
-    "VisitingPlan": "plan",
+    "VisitingPlan": "model.plan",
     "SGRProblem": "problem",
     **dict.fromkeys(("Tolerance", "tolerance"), "robustness"),
     **dict.fromkeys(("Statics", "statics"), "weight"),

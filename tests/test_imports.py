@@ -110,13 +110,16 @@ def test_the_cycle_finder_finds_cycles():
 
 
 #: The package's rooms, bottom to top (docs/architecture.md): a module may import its own
-#: room and the rooms below it, never one above.
+#: room and the rooms below it, never one above. A room is a top-level module or
+#: subpackage; the model (``model/``) has two floors, named by module, with the task
+#: model between them (kinematics and material loss know no task; geometry does).
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("errors", "limits", "validation", "readers", "options", "names", "versions", "_jit",
-     "_malloc", "_numba_cache", "_atomic", "output_text"),
-    ("kinematics", "material_loss", "bending", "objectives", "ordering"),
+    ("core", "versions"),
+    ("model", "model.kinematics", "model.material_loss", "model.bending", "model.objectives",
+     "model.ordering"),
     ("task",),
-    ("geometry", "constraints", "phenotype", "evaluate", "plan"),
+    ("model.geometry", "model.constraints", "model.phenotype", "model.evaluate",
+     "model.plan", "model.statics"),
     ("survival",),
     ("design", "problem", "robustness", "weight", "advice"),
     ("operators", "output", "callbacks"),
@@ -130,11 +133,33 @@ LAYERS: tuple[tuple[str, ...], ...] = (
 
 
 def _layer(module: str) -> int:
-    room = module.split(".")[1]
-    for k, rooms in enumerate(LAYERS):
-        if room in rooms:
-            return k
+    parts = module.split(".")
+    for room in (".".join(parts[1:3]), parts[1]):  # a floor of a subpackage, or a room
+        for k, rooms in enumerate(LAYERS):
+            if room in rooms:
+                return k
     raise AssertionError(f"{module} is in no layer of LAYERS (add its room)")
+
+
+#: at most this many modules directly under pymoo_sgr/ (the rest live in the rooms)
+MAX_ROOT_MODULES = 12
+
+
+def test_the_package_root_shows_the_rooms():
+    root = sorted(p.name for p in PACKAGE.glob("*.py"))
+    assert len(root) <= MAX_ROOT_MODULES, root
+
+
+def test_the_old_module_paths_still_import_the_same_modules():
+    import importlib
+
+    from pymoo_sgr.core._moved import MOVED
+
+    for old, new in MOVED.items():
+        if (PACKAGE / (new.replace(".", "/") + ".py")).exists():
+            a = importlib.import_module(f"{ROOT}.{old}")
+            assert a is importlib.import_module(f"{ROOT}.{new}"), old
+            assert a.__name__ == f"{ROOT}.{new}"
 
 
 def test_every_import_goes_down_the_layers():

@@ -12,7 +12,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from numba import njit
 
-from pymoo_sgr import HomeBase, SGRProblem, _jit, paper_task
+from pymoo_sgr import HomeBase, SGRProblem, paper_task
+from pymoo_sgr.core import _jit
 from pymoo_sgr.model.kinematics import rotation_xy, sincos_deg, sincos_deg_array
 
 

@@ -12,29 +12,32 @@ import shutil
 from pathlib import Path
 
 import pymoo_sgr
-from pymoo_sgr import _numba_cache
+from pymoo_sgr.core import _numba_cache
 
 PACKAGE = Path(pymoo_sgr.__file__).parent
+GUARD = "core/_numba_cache.py"  # the guard itself, relative to the package
 
 
 def _guard_in(folder: Path):
     """The guard module loaded from ``folder`` (so it looks after that folder's cache)."""
-    for name in (*_numba_cache._KERNEL_MODULES, "_numba_cache.py"):
+    for name in (*_numba_cache._KERNEL_MODULES, GUARD):
         (folder / name).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy(PACKAGE / name, folder / name)
-    spec = importlib.util.spec_from_file_location("guard_copy", folder / "_numba_cache.py")
+    spec = importlib.util.spec_from_file_location("guard_copy", folder / GUARD)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
 
 
 def _cache_files(folder: Path) -> list[str]:
-    return sorted(p.name for p in (folder / "__pycache__").glob("*.nb[ic]"))
+    return sorted(p.name for p in (folder / "model" / "__pycache__").glob("*.nb[ic]"))
 
 
 def test_a_changed_kernel_source_drops_every_kernel_cache_file(tmp_path):
     guard = _guard_in(tmp_path)
-    cache = tmp_path / "__pycache__"
+    cache = tmp_path / "model" / "__pycache__"  # numba's cache of the model's kernels
+    cache.mkdir(parents=True)
+    marker = tmp_path / "__pycache__" / "sgr_kernels.sha256"
     guard.ensure_consistent_cache()  # first call: records the sources' stamp
     files = ["evaluate._evaluate_range-1.py311.nbi", "evaluate._evaluate_range-1.py311.1.nbc",
              "geometry.segment_hits_cylinder-5.py311.nbi", "design.other-1.py311.nbi"]
@@ -43,19 +46,19 @@ def test_a_changed_kernel_source_drops_every_kernel_cache_file(tmp_path):
     guard.ensure_consistent_cache()  # nothing changed: the cache stays
     assert _cache_files(tmp_path) == sorted(files)
 
-    with (tmp_path / "geometry.py").open("a") as fh:  # one kernel module changes ...
+    with (tmp_path / "model" / "geometry.py").open("a") as fh:  # one kernel module changes ...
         fh.write("\n# edited\n")
     guard.ensure_consistent_cache()
     # ... and the cache of every kernel module goes, not only geometry's; others stay
     assert _cache_files(tmp_path) == ["design.other-1.py311.nbi"]
-    stamp = (cache / "sgr_kernels.sha256").read_text()
+    stamp = marker.read_text()
     guard.ensure_consistent_cache()
-    assert (cache / "sgr_kernels.sha256").read_text() == stamp  # stable once recorded
+    assert marker.read_text() == stamp  # stable once recorded
 
 
 def test_the_guard_never_raises(tmp_path):
     guard = _guard_in(tmp_path)
-    (tmp_path / "phenotype.py").unlink()  # an unreadable source: best effort, no error
+    (tmp_path / "model" / "phenotype.py").unlink()  # an unreadable source: best effort, no error
     guard.ensure_consistent_cache()
 
 
@@ -74,7 +77,7 @@ def test_kernels_in_a_subpackage_are_looked_after_too(tmp_path):
     sub.mkdir(parents=True, exist_ok=True)
     (sub / "landing._land_kernel-1.py311.nbi").write_bytes(b"cached")
     (sub / "other.f-1.py311.nbi").write_bytes(b"cached")
-    with (tmp_path / "kinematics.py").open("a") as fh:  # a kernel it calls changes
+    with (tmp_path / "model" / "kinematics.py").open("a") as fh:  # a kernel it calls changes
         fh.write("\n# edited\n")
     guard.ensure_consistent_cache()
     assert sorted(p.name for p in sub.iterdir()) == ["other.f-1.py311.nbi"]

@@ -11,25 +11,26 @@ from __future__ import annotations
 import hashlib
 from pathlib import Path
 
+#: the kernel modules, relative to the package's folder
 _KERNEL_MODULES = (
-    "_jit.py",
-    "geometry.py",
-    "kinematics.py",
-    "material_loss.py",
-    "bending.py",
-    "phenotype.py",
-    "objectives.py",
-    "constraints.py",
-    "evaluate.py",
+    "core/_jit.py",
+    "model/geometry.py",
+    "model/kinematics.py",
+    "model/material_loss.py",
+    "model/bending.py",
+    "model/phenotype.py",
+    "model/objectives.py",
+    "model/constraints.py",
+    "model/evaluate.py",
     "robustness.py",
-    "ordering.py",
+    "model/ordering.py",
     "search/landing.py",
 )
 
 
 def ensure_consistent_cache() -> None:
     """Delete stale numba cache files of the kernel modules (best effort, never raises)."""
-    here = Path(__file__).parent
+    here = Path(__file__).resolve().parents[1]  # the package's folder
     try:
         digest = hashlib.sha256()
         for name in _KERNEL_MODULES:
