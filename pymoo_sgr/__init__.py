@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 from .core._moved import install_moved_modules
 from .core._numba_cache import ensure_consistent_cache
 
-install_moved_modules(__name__)  # pymoo_sgr.geometry etc. still import (see core/_moved.py)
+install_moved_modules(__name__)  # pymoo_sgr.model.geometry etc. still import (see core/_moved.py)
 ensure_consistent_cache()
 
 __version__ = "0.1.0"

@@ -14,8 +14,8 @@ from pymoo.core.population import Population
 from pymoo.core.variable import get
 
 from pymoo_sgr.core.errors import SGRError
+from pymoo_sgr.core.output_text import csv_cell
 from pymoo_sgr.model.objectives import COUNT_OBJECTIVES, OBJECTIVES, objective_names
-from pymoo_sgr.output_text import csv_cell
 from pymoo_sgr.survival.rank_partitioning import (
     current_best,
     objective_matrix,

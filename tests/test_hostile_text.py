@@ -18,7 +18,7 @@ import pytest
 
 from conftest import run_cli
 from pymoo_sgr import SGRProblem, paper_task
-from pymoo_sgr.output_text import CSV_TRIGGERS, csv_cell, csv_comment, shown, xml_text
+from pymoo_sgr.core.output_text import CSV_TRIGGERS, csv_cell, csv_comment, shown, xml_text
 from pymoo_sgr.task.schema import task_from_dict, task_to_dict
 
 HOSTILE = [

@@ -10,8 +10,8 @@ from pathlib import Path
 from typing import Any
 
 from pymoo_sgr.core._atomic import write_text_atomic
+from pymoo_sgr.core.output_text import csv_comment, shown
 from pymoo_sgr.design import APPROACH_TOL_DEG, REACH_TOL_CM, Design
-from pymoo_sgr.output_text import csv_comment, shown
 from pymoo_sgr.weight import has_statics
 
 #: The build sheet's columns.

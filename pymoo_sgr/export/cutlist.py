@@ -9,8 +9,8 @@ from pathlib import Path
 from typing import Any
 
 from pymoo_sgr.core._atomic import write_text_atomic
+from pymoo_sgr.core.output_text import csv_comment
 from pymoo_sgr.design import Design
-from pymoo_sgr.output_text import csv_comment
 
 
 def cutlist_rows(design: Design) -> list[dict[str, Any]]:

@@ -22,8 +22,8 @@ from typing import Any
 
 from pymoo_sgr.core._atomic import write_bytes_atomic, write_text_atomic
 from pymoo_sgr.core.errors import SGRError
+from pymoo_sgr.core.output_text import shown, xml_text
 from pymoo_sgr.design import Design
-from pymoo_sgr.output_text import shown, xml_text
 
 _INK, _RED, _GREY, _BLUE = "#000000", "#c00000", "#707070", "#1f4e9a"
 #: Paper sizes (width, height) in cm, landscape, of :func:`drawing_pdf`.

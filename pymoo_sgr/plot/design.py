@@ -7,8 +7,8 @@ from collections.abc import Sequence
 
 from matplotlib.figure import Figure
 
+from ..core.output_text import shown
 from ..design import APPROACH_TOL_DEG, REACH_TOL_CM, Design
-from ..output_text import shown
 from ..weight import has_statics
 from .scene import PlotError, scene_figure
 from .statics import draw_moment_ratios

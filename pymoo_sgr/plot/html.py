@@ -7,9 +7,9 @@ from typing import Any
 
 import numpy as np
 
+from ..core.output_text import html_text, shown
 from ..design import Design
 from ..model.geometry import approach_direction
-from ..output_text import html_text, shown
 from ..task.model import Cylinder, Task
 from . import _style
 from .design import design_caption

@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike
 
 from pymoo_sgr.core.errors import SGRError
 from pymoo_sgr.core.names import algorithm_order
-from pymoo_sgr.output_text import shown
+from pymoo_sgr.core.output_text import shown
 
 __all__ = [
     "ALGORITHM_COLORS",

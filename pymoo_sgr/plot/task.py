@@ -6,7 +6,7 @@ from collections.abc import Sequence
 
 from matplotlib.figure import Figure
 
-from ..output_text import shown
+from ..core.output_text import shown
 from ..task.model import Task
 from .scene import PlotError, scene_figure
 

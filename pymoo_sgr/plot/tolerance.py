@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..output_text import shown
+from ..core.output_text import shown
 from ..robustness import Tolerance
 from . import _style
 from .scene import PlotError

@@ -15,8 +15,8 @@ import csv
 from pathlib import Path
 from typing import Any
 
+from pymoo_sgr.core.output_text import csv_cell
 from pymoo_sgr.model.objectives import COUNT_OBJECTIVES, OBJECTIVES
-from pymoo_sgr.output_text import csv_cell
 from pymoo_sgr.search.run import RunResult
 from pymoo_sgr.survival.rank_partitioning import Ranking, scored
 

@@ -24,9 +24,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from pymoo_sgr._owned import record_written, refuse_unless_ours
 from pymoo_sgr.algorithms.settings import algorithm_family
 from pymoo_sgr.core._atomic import write_text_atomic
+from pymoo_sgr.core._owned import record_written, refuse_unless_ours
 from pymoo_sgr.plot.compare import comparison_boxplot
 from pymoo_sgr.study.analysis import rank_rows, top_cut
 from pymoo_sgr.study.data import StudyAnalysisError, StudyData, algorithm_order, load_study

@@ -16,9 +16,9 @@ from collections.abc import Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from pymoo_sgr._owned import record_written, refuse_unless_ours
 from pymoo_sgr.core._atomic import write_text_atomic
-from pymoo_sgr.output_text import csv_cell
+from pymoo_sgr.core._owned import record_written, refuse_unless_ours
+from pymoo_sgr.core.output_text import csv_cell
 from pymoo_sgr.plot.save import save_figure as plot_save_figure
 from pymoo_sgr.plot.study import (
     critical_difference_diagram,
@@ -54,7 +54,7 @@ def _cell(v: Any) -> str:
 def write_csv(path: Path, columns: Sequence[str], rows: Iterable[Mapping[str, Any]]) -> Path:
     """Write ``rows`` (dicts) as CSV, atomically, with the usual file mode (0o666 & ~umask);
     booleans as Y/N, floats in full precision, text made safe for a spreadsheet
-    (:func:`pymoo_sgr.output_text.csv_cell`)."""
+    (:func:`pymoo_sgr.core.output_text.csv_cell`)."""
     buf = io.StringIO(newline="")
     w = csv.writer(buf)
     w.writerow(columns)
@@ -145,7 +145,7 @@ def analyze(
     so the folder holds exactly this report; other files in it are kept. A file of those
     names that the package did not write there (a ``report.md`` of your own, or a report
     file edited since) is not replaced: the analysis refuses before any work unless
-    ``overwrite`` (see :mod:`pymoo_sgr._owned`).
+    ``overwrite`` (see :mod:`pymoo_sgr.core._owned`).
     """
     data = load_study(directory)
     default = data.directory / "report"

@@ -15,8 +15,8 @@ import os
 from collections.abc import Iterable
 from pathlib import Path
 
-from .core._atomic import write_text_atomic
-from .core.errors import SGRError
+from ._atomic import write_text_atomic
+from .errors import SGRError
 
 __all__ = ["INDEX", "NotOursError", "not_ours", "record_written", "refuse_unless_ours"]
 

@@ -23,7 +23,7 @@ from __future__ import annotations
 from typing import Any
 from xml.sax.saxutils import escape as _xml_escape
 
-from .core.validation import escape
+from .validation import escape
 
 __all__ = ["CSV_TRIGGERS", "SHOWN_CHARS", "csv_cell", "csv_comment", "html_text", "shown",
            "xml_text"]
