@@ -41,6 +41,7 @@ from .design import Design
 from .errors import SGRError
 from .kinematics import forward_kinematics, sincos_deg_array
 from .material_loss import effective_lengths_row
+from .memory import check_memory
 from .phenotype import segment_distances
 from .problem import SGRProblem
 from .validation import Problems, escape, is_real, show
@@ -249,9 +250,11 @@ def tolerance(design: Design, samples: int = DEFAULT_SAMPLES,
     tau = _non_negative(tau, "tau")
     seed = _integer(seed, "seed", 0)
     task = design.task
+    T, n = task.n_targets, task.n_links
+    check_memory(f"samples: {samples} robots", 2 * samples * (8 * n + 9 * T)
+                 + min(samples, _BLOCK) * T * n * 2 * 8 * 2, ToleranceError)
     options = SGRProblem(task, **design.problem)  # the design's own evaluation options
     configs = design.configurations
-    T, n = task.n_targets, task.n_links
     A = np.ascontiguousarray(np.stack([c.joint_angles for c in configs]), dtype=float)
     E = np.ascontiguousarray(np.stack([c.everted_lengths for c in configs]), dtype=float)
     L = np.ascontiguousarray(design.link_lengths, dtype=float)

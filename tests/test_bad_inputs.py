@@ -341,3 +341,45 @@ def test_tolerance_does_not_replace_the_designs_picture(good_design, capsys, tmp
     assert (tmp_path / "design_tolerance.png").exists()
     assert cli(capsys, "tolerance", str(design), "--samples", "10", "--out",
                str(tmp_path / "design.png"), "--overwrite")[0] == 0
+
+
+# ----------------------------------------------------------------------------- raised limits
+
+@pytest.fixture
+def small_machine(monkeypatch):
+    """A machine with 1 GiB of memory, whatever this one has."""
+    import pymoo_sgr.memory
+
+    monkeypatch.setattr(pymoo_sgr.memory, "machine_memory", lambda: 2**30)
+
+
+def test_tolerance_estimates_its_memory(good_design, small_machine, monkeypatch, capsys,
+                                        tmp_path):
+    monkeypatch.setenv("PYMOO_SGR_LIMITS", "samples=1e11")
+    code, out, err = cli(capsys, "tolerance", str(good_design), "--samples", "10000000000",
+                         "--out", str(tmp_path / "t.png"))
+    assert_one_error(code, out, err, "samples: 10000000000 robots needs 3.2 TiB; this machine "
+                                     "has 1.0 GiB")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_huge_population_is_refused_before_it_is_made(small_machine, monkeypatch, capsys,
+                                                        tmp_path):
+    monkeypatch.setenv("PYMOO_SGR_LIMITS", "pop_size=1e8,pop_genes=1e12")
+    code, out, err = cli(capsys, "optimize", "paper:1", "-a", "ga", "--pop", "10000000",
+                         "--out", str(tmp_path / "o"))
+    assert_one_error(code, out, err, "--pop 10000000: a run with a population of 10000000 "
+                                     "needs", 2)
+    assert "this machine has 1.0 GiB" in err and list(tmp_path.iterdir()) == []
+
+
+def test_a_picture_of_huge_coordinates_is_refused(monkeypatch, capsys, tmp_path):
+    monkeypatch.setenv("PYMOO_SGR_LIMITS", "coordinate=1e300,length=1e300")
+    (tmp_path / "t.yaml").write_text("version: 1\ntargets: [{position: [100, 0, 100]}]\n"
+                                     "obstacles: [{x: 1e200, y: 0, z_base: 150, radius: 5, "
+                                     "height: 50}]\n")
+    code, out, err = cli(capsys, "tasks", "plot", str(tmp_path / "t.yaml"), "--out",
+                         str(tmp_path / "t.png"))
+    assert_one_error(code, out, err, "the scene reaches 1e+200 cm from the origin; a picture "
+                                     "can show at most 1e+15 cm")
+    assert not (tmp_path / "t.png").exists()

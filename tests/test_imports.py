@@ -113,7 +113,7 @@ def test_the_cycle_finder_finds_cycles():
 #: room and the rooms below it, never one above.
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("errors", "limits", "validation", "readers", "options", "names", "versions", "_jit",
-     "_malloc", "_numba_cache", "_atomic", "output_text"),
+     "_malloc", "_numba_cache", "_atomic", "_owned", "output_text", "memory"),
     ("kinematics", "material_loss", "objectives", "ordering"),
     ("task",),
     ("geometry", "constraints", "phenotype", "evaluate", "plan"),

@@ -453,7 +453,9 @@ def test_reanalysis_removes_its_own_stale_files_only(study: Path):
     assert "not enough data" in report.read_text()
     written = {"report.md", "ranks.csv", "best_designs.csv", "top_share.csv", "counts.csv",
                "friedman.csv", "rank_by_algorithm_paper-1.png", "rank_by_setting_paper-1.png"}
-    assert {p.name for p in out.iterdir()} == written | set(mine)
+    from pymoo_sgr._owned import INDEX  # what the package wrote there (and may replace)
+
+    assert {p.name for p in out.iterdir()} == written | set(mine) | {INDEX}
     for name, text in mine.items():
         assert (out / name).read_text() == text
     check_report_links(report)

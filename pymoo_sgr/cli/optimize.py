@@ -24,6 +24,7 @@ from pymoo_sgr.cli._types import (
     path_arg,
     probability_or_dynamic,
 )
+from pymoo_sgr.memory import MemoryNeedError, check_memory, population_bytes
 from pymoo_sgr.options import range_text
 from pymoo_sgr.search.budget import BUDGETS
 from pymoo_sgr.validation import escape, limit, limit_hint
@@ -247,6 +248,11 @@ def run(args: argparse.Namespace) -> int:
             args._parser.error(f"--pop {args.pop}: a population of {args.pop} × "
                                f"{problem.n_var} genes is more than {limit('pop_genes')} "
                                f"({limit_hint('pop_genes')})")
+        try:
+            check_memory(f"--pop {args.pop}: a run with a population of {args.pop}",
+                         population_bytes(args.pop, problem.n_var, task.n_targets))
+        except MemoryNeedError as exc:
+            args._parser.error(str(exc))
     _say_if_compiling(problem.threads)
     claimed = args.out is None
     out = args.out or claim_default_dir(task.name, info["algorithm"], args.seed)

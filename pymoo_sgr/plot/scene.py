@@ -76,12 +76,21 @@ def target_segments(task: Task,
     return np.stack([starts, ends], axis=1)
 
 
+#: The farthest point (cm from the origin) a picture draws: matplotlib's 3D projection
+#: squares the coordinates, and beyond about 1e150 it overflows (a singular matrix).
+MAX_DRAWN = 1e15
+
+
 def scene_bounds(task: Task, configurations: Sequence[Configuration] = (),
                  pad: float = 0.05) -> np.ndarray:
     """(2, 3) lower / upper corner (cm) holding the whole scene, padded by ``pad``·size.
 
     Includes the home base, targets, orientation segments, obstacles, drawn nodes and the
     z limits (the floor).
+
+    Raises:
+        PlotError: if the scene reaches farther than :data:`MAX_DRAWN` cm (possible only
+            with raised limits): no picture can show it.
     """
     pts = [np.asarray(task.home_base.position, dtype=float)[None]]
     pts.append(target_segments(task, configurations).reshape(-1, 3))
@@ -93,7 +102,12 @@ def scene_bounds(task: Task, configurations: Sequence[Configuration] = (),
     allp = np.concatenate(pts)
     lo, hi = allp.min(axis=0), allp.max(axis=0)
     lo[2], hi[2] = min(lo[2], task.z_limits[0]), max(hi[2], task.z_limits[1])
-    margin = pad * float(np.max(hi - lo)) if np.max(hi - lo) > 0 else 1.0
+    with np.errstate(over="ignore", invalid="ignore"):
+        far = float(np.max(np.abs(allp), initial=0.0))
+        margin = pad * float(np.max(hi - lo)) if np.max(hi - lo) > 0 else 1.0
+    if not (np.isfinite(far) and far <= MAX_DRAWN and np.isfinite(margin)):
+        raise PlotError(f"the scene reaches {far:g} cm from the origin; a picture can show at "
+                        f"most {MAX_DRAWN:g} cm")
     return np.stack([lo - margin, hi + margin])
 
 
