@@ -56,6 +56,8 @@ def check_memory(what: str, needed: float, error: type[SGRError] = MemoryNeedErr
 def population_bytes(pop_size: int, n_var: int, n_targets: int) -> float:
     """About what a paper algorithm's run holds for a population of ``pop_size``: parents
     and offspring (pymoo keeps each individual as an object with its x, F, G and the
-    phenotype) and the kernel's work arrays, all in float64."""
+    phenotype) and the kernel's work arrays, all in float64. Measured: GA on paper task 3
+    (324 genes, 8 targets) grows by 20 KB per individual (275 MiB at N = 1000, 638 MiB at
+    N = 20 000); the estimate is 1.5 times that."""
     per_design = 8 * (6 * n_var + 30 * n_targets + 16) + 1500  # arrays + an Individual
-    return 3.0 * pop_size * per_design
+    return 1.5 * pop_size * per_design
