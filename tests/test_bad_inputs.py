@@ -82,10 +82,10 @@ def snapshot(folder: Path) -> dict[str, str]:
 
 
 def edit(obj: Any, case: dict[str, Any]) -> Any:
-    """A deep copy of ``obj`` with the case's ``set`` ([path, value]) or ``delete``."""
+    """A deep copy of ``obj`` with the case's ``set`` ([path, value]), ``sets`` (a list of
+    them) or ``delete``."""
     obj = copy.deepcopy(obj)
-    if "set" in case:
-        path, value = case["set"]
+    for path, value in ([case["set"]] if "set" in case else []) + case.get("sets", []):
         target = obj
         for k in path[:-1]:
             target = target[k]
@@ -383,3 +383,21 @@ def test_a_picture_of_huge_coordinates_is_refused(monkeypatch, capsys, tmp_path)
     assert_one_error(code, out, err, "the scene reaches 1e+200 cm from the origin; a picture "
                                      "can show at most 1e+15 cm")
     assert not (tmp_path / "t.png").exists()
+
+
+@pytest.mark.parametrize("case", INDEX["studies"]["forged"],
+                         ids=[c["name"] for c in INDEX["studies"]["forged"]])
+def test_forged_record(case, base_study, capsys, tmp_path):
+    """Numbers forged consistently (F, objectives, penalty, feasible; x untouched) pass the
+    record's own checks, but not the analysis, which evaluates every record's x again."""
+    d = _copy_study(base_study, tmp_path / "s")
+    rec = d / "runs" / "paper-1" / "s001" / "r001.json"
+    write_case(rec, json.loads(rec.read_text()), case)
+    before = snapshot(d)
+    for command in ("analyze", "compare"):
+        code, out, err = cli(capsys, "study", command, str(d))
+        msg = assert_one_error(code, out, err, case["expect"])
+        assert "record paper-1/s001/r001" in msg and "runs it again" in msg
+    assert snapshot(d) == before
+    code, out, err = cli(capsys, "study", "analyze", str(d), "--no-verify")  # as stored
+    assert code == 0, err

@@ -24,6 +24,7 @@ from pymoo_sgr.plot.study import (
     rank_boxplot_by_algorithm,
     rank_boxplot_by_setting,
 )
+from pymoo_sgr.problem import SGRProblem
 from pymoo_sgr.study.analysis import best_designs, friedman_per_task, global_ranks, top_share
 from pymoo_sgr.study.checks import _design_sizes
 from pymoo_sgr.study.data import StudyAnalysisError, load_study
@@ -31,6 +32,15 @@ from pymoo_sgr.study.report import analyze
 from pymoo_sgr.study.seeds import run_seed
 from pymoo_sgr.study.stats import friedman
 from pymoo_sgr.task import paper_task, task_to_dict
+
+
+@pytest.fixture(autouse=True)
+def _hand_made_records(monkeypatch):
+    """The records here are made by hand (worked numbers, x all zeros), so no x gives
+    them: the analysis's re-evaluation of every record (study.recheck) is left out."""
+    import pymoo_sgr.study.recheck
+
+    monkeypatch.setattr(pymoo_sgr.study.recheck, "recheck_records", lambda *a, **k: None)
 
 # the paper's settings 1, 2, 13, 40 (a manifest's paper ids carry the paper's settings)
 SETTINGS = [{"id": s.id, "algorithm": s.algorithm, "name": s.name, "params": s.params}
@@ -68,11 +78,16 @@ def _path(d: Path, task: dict, sid: int, run: int, failed: bool = False) -> Path
     return d / "runs" / task["slug"] / f"s{sid:03d}" / name
 
 
+def _lower_bounds(task_key: str) -> list[float]:
+    """A design within the task's bounds (the records' numbers are made by hand)."""
+    return SGRProblem(paper_task(task_key)).xl.tolist()
+
+
 def write_ok(d: Path, task: dict, setting: dict, run: int, F, penalty: float = 0.0,
              **extra: Any) -> None:
     n_var, n_g = _design_sizes(task_to_dict(paper_task(task["key"])))  # as a run writes
     rec = {**_spec(task, setting, run), "status": "ok", "n_eval": 30, "wall_time": 0.5,
-           "attempts": 1, "x": [0.0] * n_var, "F": list(F), "G": [0.0] * n_g,
+           "attempts": 1, "x": _lower_bounds(task["key"]), "F": list(F), "G": [0.0] * n_g,
            "penalty": penalty,
            "feasible": penalty == 0.0,
            "objectives": dict(zip(("IK", "LtS", "UND", "LoS", "LEN"), F, strict=False)),

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from pymoo_sgr import paper_task
+from pymoo_sgr import SGRProblem, paper_task
 from pymoo_sgr.cli import main
 from pymoo_sgr.study.compare import (
     COMPARISON_COLUMNS,
@@ -23,6 +23,15 @@ from pymoo_sgr.study.data import StudyAnalysisError
 from pymoo_sgr.study.original import LABEL_NOTE, original_runs
 from pymoo_sgr.study.seeds import run_seed
 from pymoo_sgr.task import task_to_dict
+
+
+@pytest.fixture(autouse=True)
+def _hand_made_records(monkeypatch):
+    """The records here are made by hand (worked numbers, x all zeros), so no x gives
+    them: the analysis's re-evaluation of every record (study.recheck) is left out."""
+    import pymoo_sgr.study.recheck
+
+    monkeypatch.setattr(pymoo_sgr.study.recheck, "recheck_records", lambda *a, **k: None)
 
 REFERENCE = Path(__file__).resolve().parents[2] / "shared" / "reference"
 
@@ -112,6 +121,10 @@ def test_paper_tasks_are_recognised_by_content():
     assert paper_task_number({}) is None
 
 
+#: A design of paper task 1 within its bounds (the records' numbers are made by hand).
+_X1 = SGRProblem(paper_task(1)).xl.tolist()
+
+
 def write_study(d: Path, records: list[tuple[int, int, list[float], float]], pop: int = 500,
                 gen: int = 350) -> None:
     """A study of paper:1 and one file task; records: (setting, run, F, penalty)."""
@@ -136,7 +149,7 @@ def write_study(d: Path, records: list[tuple[int, int, list[float], float]], pop
                "task_name": "paper-task-1", "setting_id": sid, "algorithm": a,
                "setting_name": name, "params": params, "run": r,
                "seed": run_seed(0, paper_task(1), sid, r),  # the seed the manifest implies
-               "pop_size": pop, "n_gen": gen, "x": [0.0] * 96, "F": F, "G": [0.0] * 18,
+               "pop_size": pop, "n_gen": gen, "x": _X1, "F": F, "G": [0.0] * 18,
                "penalty": pen, "feasible": pen == 0.0,
                "objectives": dict(zip(("IK", "LtS", "UND", "LoS", "LEN"), F, strict=True)),
                "wall_time": 1.0}

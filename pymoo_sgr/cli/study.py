@@ -97,7 +97,8 @@ def _analyze(args: argparse.Namespace) -> int:
     from pymoo_sgr.study import analyze
 
     try:
-        path = analyze(args.directory, args.out, overwrite=args.overwrite)
+        path = analyze(args.directory, args.out, overwrite=args.overwrite,
+                       verify=args.verify)
     except ImportError as exc:
         print(f"pymoo-sgr study analyze: the analysis is not available ({exc})",
               file=sys.stderr)
@@ -113,11 +114,18 @@ def _compare(args: argparse.Namespace) -> int:
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", ComparisonWarning)
-        result = compare(args.directory, args.out, overwrite=args.overwrite)
+        result = compare(args.directory, args.out, overwrite=args.overwrite,
+                         verify=args.verify)
     for w in caught:
         print(f"pymoo-sgr study compare: warning: {w.message}", file=sys.stderr)
     print(result.report)
     return EXIT_OK
+
+
+#: What --verify / --no-verify of analyze and compare do.
+_VERIFY_HELP = ("evaluate every run's x again and refuse a record whose stored numbers its "
+                "x does not give (the default); --no-verify skips that: the stored "
+                "objectives and penalties are then ranked as they are, even if edited")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -185,6 +193,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     a.add_argument("--overwrite", action="store_true",
                    help="replace report files in FOLDER that this package did not write "
                         "there (or that were edited since); without it the analysis refuses")
+    a.add_argument("--verify", action=argparse.BooleanOptionalAction, default=True,
+                   help=_VERIFY_HELP)
     a.set_defaults(func=_analyze)
 
     c = ssub.add_parser(
@@ -203,4 +213,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     c.add_argument("--overwrite", action="store_true",
                    help="replace files in FOLDER that this package did not write there (or "
                         "that were edited since); without it the comparison refuses")
+    c.add_argument("--verify", action=argparse.BooleanOptionalAction, default=True,
+                   help=_VERIFY_HELP)
     c.set_defaults(func=_compare)

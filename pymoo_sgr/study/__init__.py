@@ -38,10 +38,11 @@ __all__ = [
 
 
 def analyze(directory: str | os.PathLike[str], out: str | os.PathLike[str] | None = None,
-            *, overwrite: bool = False) -> Path:
+            *, overwrite: bool = False, verify: bool = True) -> Path:
     """Analyse the study in ``directory`` into ``out`` (default ``DIR/report``); returns the
     report's path. See :func:`pymoo_sgr.study.report.analyze` (imported on first use: it
-    loads matplotlib); ``overwrite`` replaces report files the package did not write."""
+    loads matplotlib); ``overwrite`` replaces report files the package did not write;
+    ``verify=False`` skips evaluating every record's x again."""
     from .report import analyze as _analyze
 
-    return _analyze(directory, out, overwrite=overwrite)
+    return _analyze(directory, out, overwrite=overwrite, verify=verify)

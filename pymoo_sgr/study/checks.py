@@ -17,6 +17,8 @@ import re
 from collections.abc import Callable, Mapping
 from typing import Any
 
+import numpy as np
+
 from pymoo_sgr.algorithms.settings import Setting, known_settings
 from pymoo_sgr.constraints import N_G
 from pymoo_sgr.errors import SGRError, TaskError
@@ -175,6 +177,7 @@ class RecordCheck:
         self._hash = {slug: int(task_digest(t["task"])[:8], 16)
                       for slug, t in self.tasks.items()}
         self._sizes = {slug: _design_sizes(t["task"]) for slug, t in self.tasks.items()}
+        self._bounds: dict[tuple[str, bool], tuple[Any, Any]] = {}
 
     def problem(self, rec: Any, key: tuple[str, int, int], failed: bool) -> str | None:
         p = Problems(lambda probs: SGRError(probs[0]), first=True)
@@ -217,20 +220,30 @@ class RecordCheck:
                       f"{list(OBJECTIVES)}, got {show(F)}")
         for name, v in zip(OBJECTIVES, F, strict=True):
             _number_or_null(p, f"F[{name}]", v)
-        for name in ("x", "G"):
-            vals = rec[name]
-            if not isinstance(vals, list) or not all(v is None or is_real(v) for v in vals):
+        for name in ("x", "G", "link_lengths", "used_link_lengths"):
+            vals = rec.get(name, [])
+            if not isinstance(vals, list) or not all(is_real(v) for v in vals):
                 p.add("", f"{name} must be a list of numbers, got {show(vals)}")
-        _number_or_null(p, "penalty", rec["penalty"])
-        _number_or_null(p, "wall_time", rec.get("wall_time"))
+        p.number("penalty", rec["penalty"], minimum=0.0,
+                 what="a number >= 0 (a penalty R·Σ terms)")
+        if rec.get("wall_time") is not None:
+            p.number("wall_time", rec["wall_time"], minimum=0.0, what="a number of seconds")
+        for name, minimum in (("n_eval", 0), ("attempts", 1)):
+            if name in rec:
+                p.integer(name, rec[name], minimum)
+        _phenotype(p, rec.get("phenotype", {}))
+        log = rec.get("log", {})
+        if p.mapping("log", log, "an object (columns of the run's log)") is not None:
+            for k, v in log.items():
+                if not isinstance(v, list):
+                    p.add(f"log.{k}", f"expected a list (one value per generation), got "
+                                      f"{show(v)}")
         feasible = p.boolean("feasible", rec["feasible"])
         p.mapping("objectives", rec["objectives"], "an object")
         # what the numbers mean: a penalty R·Σ terms is never negative, it is 0 exactly
         # for a feasible design, and the objectives repeat F
         pen = rec["penalty"]
-        if pen is not None and pen < 0:
-            p.add("penalty", f"a penalty is never negative, got {show(pen)}")
-        if pen is not None and feasible is not None and feasible != (pen == 0):
+        if feasible is not None and feasible != (pen == 0):
             p.add("feasible", f"{show(feasible)} does not fit the penalty {show(pen)} (a design "
                               "is feasible exactly when its penalty is 0)")
         if dict(rec["objectives"]) != dict(zip(OBJECTIVES, F, strict=True)):
@@ -260,6 +273,32 @@ class RecordCheck:
             for name, size in (("x", n_var), ("G", n_g)):
                 if len(rec[name]) != size:
                     p.add(name, f"has {len(rec[name])} values, the task's design has {size}")
+            xl, xu = self.bounds(slug, (setting.get("params") or {}).get("noise") == "original")
+            with np.errstate(invalid="ignore"):
+                x = np.asarray(rec["x"], dtype=float)
+                out = np.flatnonzero(~((x >= xl) & (x <= xu)))
+            if out.size:
+                k = int(out[0])
+                p.add(f"x[{k}]", f"{show(rec['x'][k])} is outside the task's bounds "
+                                 f"[{xl[k]:g}, {xu[k]:g}] (deg, or cm for a link length)")
+
+    def bounds(self, slug: str, original_noise: bool = False) -> tuple[Any, Any]:
+        """(xl, xu) of the task's design (SGRProblem's, as the runs used), made once; with
+        ``original_noise`` (BBBC's big bang of the original code, which ignores the joint
+        bounds) the angles' range is the original's."""
+        if (slug, original_noise) not in self._bounds:
+            from pymoo_sgr.algorithms.bbbc import ORIGINAL_ANGLE_RANGE
+            from pymoo_sgr.problem import SGRProblem
+
+            problem = SGRProblem(task_from_dict(self.tasks[slug]["task"]))
+            xl, xu = np.array(problem.xl, float), np.array(problem.xu, float)
+            if original_noise:  # the angle genes: all but the n link lengths at the end
+                angle = np.arange(xl.size) < xl.size - problem.task.n_links
+                free = angle & (xl < xu)
+                xl[free] = np.minimum(xl[free], ORIGINAL_ANGLE_RANGE[0])
+                xu[free] = np.maximum(xu[free], ORIGINAL_ANGLE_RANGE[1])
+            self._bounds[slug, original_noise] = (xl, xu)
+        return self._bounds[slug, original_noise]
 
 
 def _design_sizes(task: Mapping[str, Any]) -> tuple[int, int]:
@@ -269,6 +308,22 @@ def _design_sizes(task: Mapping[str, Any]) -> tuple[int, int]:
     n, T = t.n_links, t.n_targets
     n_var = (2 * T + 1) * n - (2 * T if t.first_joint_fixed else 0)
     return n_var, N_G * T
+
+
+#: A record's phenotype: one list entry per target.
+_PHENOTYPE_KEYS = ("eps", "n_bar", "l_cut", "theta_eps", "reached")
+
+
+def _phenotype(p: Problems, ph: Any) -> None:
+    """A record's phenotype: an object of lists, one entry per target (checked against x
+    by the analysis, which evaluates x again)."""
+    if p.mapping("phenotype", ph, "an object (eps, n_bar, l_cut, theta_eps, reached)") is None:
+        return
+    for k, v in ph.items():
+        if k not in _PHENOTYPE_KEYS:
+            p.add(f"phenotype.{show(k)}", f"unknown key (expected one of {_PHENOTYPE_KEYS})")
+        if not isinstance(v, list):
+            p.add(f"phenotype.{k}", f"expected a list (one entry per target), got {show(v)}")
 
 
 def _number_or_null(p: Problems, name: str, v: Any) -> None:

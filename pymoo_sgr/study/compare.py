@@ -224,13 +224,14 @@ def _markdown(cmp: OriginalComparison, directory: Path, figure: str | None) -> s
 
 
 def compare(directory: str | os.PathLike[str], out: str | os.PathLike[str] | None = None,
-            *, overwrite: bool = False) -> OriginalComparison:
+            *, overwrite: bool = False, verify: bool = True) -> OriginalComparison:
     """Compare the study in ``directory`` with the original's stored runs; writes
     ``original_comparison.csv``, ``.md`` and ``.png`` into ``out`` (default DIR/report)
     and returns the comparison (``report``: the path of the ``.md``).
 
     A file of those names that the package did not write there is not replaced unless
-    ``overwrite`` (the command refuses before any work).
+    ``overwrite`` (the command refuses before any work). Every record's x is evaluated
+    again first (``verify``, see :func:`~pymoo_sgr.study.data.load_study`).
 
     Warns (:class:`ComparisonWarning`, also listed in the result and the Markdown) when the
     study's N or G differ from the original's 500 / 350 or some tasks are not paper tasks.
@@ -238,7 +239,7 @@ def compare(directory: str | os.PathLike[str], out: str | os.PathLike[str] | Non
     Raises:
         StudyAnalysisError: the study has no paper task or no finished run of one.
     """
-    data = load_study(directory)
+    data = load_study(directory, verify=verify)
     default = data.directory / "report"
     dest = default if out is None else Path(out)
     if dest.is_dir():

@@ -132,13 +132,16 @@ def _manifest_lists(
     return tasks, settings, manifest["runs"]
 
 
-def load_study(directory: str | os.PathLike[str]) -> StudyData:
+def load_study(directory: str | os.PathLike[str], *, verify: bool = True) -> StudyData:
     """Read DIR/manifest.json and every valid record under DIR/runs (the study contract).
 
     Records are read with :func:`pymoo_sgr.study.store.iter_records`. Ok records become
     :attr:`StudyData.rows`; failed records count per cell only when the run has no ok record
     (a later successful retry supersedes them). Skipped files (corrupt, outside the grid)
-    and records whose task key is not the manifest's are noted in ``notes``.
+    and records whose task key is not the manifest's are noted in ``notes``. By default
+    (``verify``) every ok record's x is evaluated again and a record whose stored numbers
+    it does not give is refused (:func:`pymoo_sgr.study.recheck.recheck_records`);
+    ``verify=False`` takes the stored numbers as they are.
     """
     d = Path(directory)
     if not d.is_dir():
@@ -151,6 +154,7 @@ def load_study(directory: str | os.PathLike[str]) -> StudyData:
     seen: dict[tuple[str, int, int], str] = {}
     failed_runs: set[tuple[str, int, int]] = set()
     notes: list[str] = []
+    ok_records: list[dict[str, Any]] = []
     for where, rec in _iter_raw_records(d):
         if rec["status"] == "failed":
             failed_runs.add((rec["task_key"], rec["setting_id"], rec["run"]))
@@ -175,6 +179,11 @@ def load_study(directory: str | os.PathLike[str]) -> StudyData:
                              "name": row["setting_name"]})
             notes.append(f"setting {row['setting_id']} has records but is not in the manifest")
         rows.append(row)
+        ok_records.append(rec)
+    if verify:
+        from pymoo_sgr.study.recheck import recheck_records
+
+        recheck_records(manifest, ok_records, StudyAnalysisError)
     skipped = len(store.scan(d, load=False).done) - len(rows)
     if skipped > 0:
         notes.append(f"{skipped} record file(s) skipped: corrupt or outside the manifest's grid "

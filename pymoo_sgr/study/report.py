@@ -133,6 +133,7 @@ def analyze(
     alpha: float = 0.05,
     fraction: float = 0.15,
     overwrite: bool = False,
+    verify: bool = True,
 ) -> Path:
     """Analyse a (possibly partial) study and write its report; returns the report.md path.
 
@@ -144,9 +145,10 @@ def analyze(
     so the folder holds exactly this report; other files in it are kept. A file of those
     names that the package did not write there (a ``report.md`` of your own, or a report
     file edited since) is not replaced: the analysis refuses before any work unless
-    ``overwrite`` (see :mod:`pymoo_sgr._owned`).
+    ``overwrite`` (see :mod:`pymoo_sgr._owned`). Every record's x is evaluated again first
+    (``verify``, see :func:`~pymoo_sgr.study.data.load_study`).
     """
-    data = load_study(directory)
+    data = load_study(directory, verify=verify)
     default = data.directory / "report"
     dest = default if out is None else Path(out)
     if dest.is_dir():
