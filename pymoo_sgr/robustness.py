@@ -48,6 +48,7 @@ from .model.geometry import segment_hits_cylinder
 from .model.kinematics import forward_kinematics, sincos_deg_array
 from .model.material_loss import effective_lengths_row
 from .model.phenotype import segment_distances
+from .memory import check_memory
 from .problem import SGRProblem
 from .task.model import Fabrication
 
@@ -374,8 +375,10 @@ def tolerance(design: Design, samples: int = DEFAULT_SAMPLES,
     sigma_angle = _non_negative(sigma_angle, "sigma_angle", "angle")
     tau = _non_negative(tau, "tau")
     seed = _integer(seed, "seed", 0)
+    T, n = design.task.n_targets, design.task.n_links
+    check_memory(f"samples: {samples} robots", 2 * samples * (8 * n + 9 * T)
+                 + min(samples, _BLOCK) * T * n * 2 * 8 * 2, ToleranceError)
     built = BuiltDesign.of(design)
-    T, n = built.A.shape[0], built.A.shape[1]
     rng_length, rng_angle = (np.random.default_rng(s)
                              for s in np.random.SeedSequence(seed).spawn(2))
     dL = sigma_length * rng_length.standard_normal((samples, n))

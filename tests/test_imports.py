@@ -119,7 +119,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
      "model.ordering"),
     ("task",),
     ("model.geometry", "model.constraints", "model.phenotype", "model.evaluate",
-     "model.plan", "model.statics"),
+     "model.plan"),
     ("survival",),
     ("design", "problem", "robustness", "weight", "advice"),
     ("operators", "output", "callbacks"),

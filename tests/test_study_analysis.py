@@ -24,6 +24,7 @@ from pymoo_sgr.plot.study import (
     rank_boxplot_by_algorithm,
     rank_boxplot_by_setting,
 )
+from pymoo_sgr.problem import SGRProblem
 from pymoo_sgr.study.analysis import best_designs, friedman_per_task, global_ranks, top_share
 from pymoo_sgr.study.checks import _design_sizes
 from pymoo_sgr.study.data import StudyAnalysisError, load_study
@@ -31,6 +32,15 @@ from pymoo_sgr.study.report import analyze
 from pymoo_sgr.study.seeds import run_seed
 from pymoo_sgr.study.stats import friedman
 from pymoo_sgr.task import paper_task, task_to_dict
+
+
+@pytest.fixture(autouse=True)
+def _hand_made_records(monkeypatch):
+    """The records here are made by hand (worked numbers, x all zeros), so no x gives
+    them: the analysis's re-evaluation of every record (study.recheck) is left out."""
+    import pymoo_sgr.study.recheck
+
+    monkeypatch.setattr(pymoo_sgr.study.recheck, "recheck_records", lambda *a, **k: None)
 
 # the paper's settings 1, 2, 13, 40 (a manifest's paper ids carry the paper's settings)
 SETTINGS = [{"id": s.id, "algorithm": s.algorithm, "name": s.name, "params": s.params}
@@ -470,7 +480,9 @@ def test_reanalysis_removes_its_own_stale_files_only(study: Path):
     assert "not enough data" in report.read_text()
     written = {"report.md", "ranks.csv", "best_designs.csv", "top_share.csv", "counts.csv",
                "friedman.csv", "rank_by_algorithm_paper-1.png", "rank_by_setting_paper-1.png"}
-    assert {p.name for p in out.iterdir()} == written | set(mine)
+    from pymoo_sgr._owned import INDEX  # what the package wrote there (and may replace)
+
+    assert {p.name for p in out.iterdir()} == written | set(mine) | {INDEX}
     for name, text in mine.items():
         assert (out / name).read_text() == text
     check_report_links(report)

@@ -15,7 +15,7 @@ from types import ModuleType
 MOVED: dict[str, str] = {
     **{m: f"core.{m}" for m in ("errors", "limits", "validation", "readers", "options",
                                 "names", "_atomic", "_jit", "_numba_cache", "_malloc",
-                                "output_text", "_owned")},
+                                "output_text", "_owned", "memory")},
     **{m: f"model.{m}" for m in ("kinematics", "geometry", "phenotype", "objectives",
                                  "constraints", "material_loss", "evaluate", "plan",
                                  "ordering", "bending")},
