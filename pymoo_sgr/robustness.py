@@ -40,6 +40,7 @@ import numpy as np
 from numba import njit
 
 from .core.errors import SGRError
+from .core.memory import check_memory
 from .core.validation import Problems, escape, is_real, show
 from .design import Design
 from .model.bending import max_moment
@@ -48,7 +49,6 @@ from .model.geometry import segment_hits_cylinder
 from .model.kinematics import forward_kinematics, sincos_deg_array
 from .model.material_loss import effective_lengths_row
 from .model.phenotype import segment_distances
-from .memory import check_memory
 from .problem import SGRProblem
 from .task.model import Fabrication
 

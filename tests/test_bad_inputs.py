@@ -348,9 +348,9 @@ def test_tolerance_does_not_replace_the_designs_picture(good_design, capsys, tmp
 @pytest.fixture
 def small_machine(monkeypatch):
     """A machine with 1 GiB of memory, whatever this one has."""
-    import pymoo_sgr.memory
+    import pymoo_sgr.core.memory
 
-    monkeypatch.setattr(pymoo_sgr.memory, "machine_memory", lambda: 2**30)
+    monkeypatch.setattr(pymoo_sgr.core.memory, "machine_memory", lambda: 2**30)
 
 
 def test_tolerance_estimates_its_memory(good_design, small_machine, monkeypatch, capsys,

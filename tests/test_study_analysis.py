@@ -24,7 +24,6 @@ from pymoo_sgr.plot.study import (
     rank_boxplot_by_algorithm,
     rank_boxplot_by_setting,
 )
-from pymoo_sgr.problem import SGRProblem
 from pymoo_sgr.study.analysis import best_designs, friedman_per_task, global_ranks, top_share
 from pymoo_sgr.study.checks import _design_sizes
 from pymoo_sgr.study.data import StudyAnalysisError, load_study
@@ -480,7 +479,7 @@ def test_reanalysis_removes_its_own_stale_files_only(study: Path):
     assert "not enough data" in report.read_text()
     written = {"report.md", "ranks.csv", "best_designs.csv", "top_share.csv", "counts.csv",
                "friedman.csv", "rank_by_algorithm_paper-1.png", "rank_by_setting_paper-1.png"}
-    from pymoo_sgr._owned import INDEX  # what the package wrote there (and may replace)
+    from pymoo_sgr.core._owned import INDEX  # what the package wrote there (and may replace)
 
     assert {p.name for p in out.iterdir()} == written | set(mine) | {INDEX}
     for name, text in mine.items():

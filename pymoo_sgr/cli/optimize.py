@@ -28,9 +28,9 @@ from pymoo_sgr.cli._types import (
     path_arg,
     probability_or_dynamic,
 )
+from pymoo_sgr.core.memory import MemoryNeedError, check_memory, population_bytes
 from pymoo_sgr.core.options import range_text
 from pymoo_sgr.core.validation import escape, limit, limit_hint
-from pymoo_sgr.memory import MemoryNeedError, check_memory, population_bytes
 from pymoo_sgr.search.budget import BUDGETS
 
 #: Algorithm-specific options: flag dest -> algorithms that accept it.

@@ -17,11 +17,11 @@ from typing import Any
 
 import numpy as np
 
-from pymoo_sgr.objectives import OBJECTIVES
+from pymoo_sgr.core.validation import show
+from pymoo_sgr.model.objectives import OBJECTIVES
 from pymoo_sgr.problem import SGRProblem
 from pymoo_sgr.survival.rank_partitioning.penalty import PENALTY_KEY
 from pymoo_sgr.task import task_from_dict
-from pymoo_sgr.validation import show
 
 __all__ = ["recheck_records"]
 

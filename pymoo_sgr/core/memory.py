@@ -4,7 +4,7 @@ With the limits raised (``PYMOO_SGR_LIMITS``) a run can ask for more memory than
 machine has; numpy would then die deep inside with a ``MemoryError`` (or the system would
 swap for hours). The commands estimate what they are about to allocate and refuse with
 the figures first: ``tolerance: --samples 10000000000 needs 596 GiB; this machine has
-23 GiB``. This module imports only :mod:`pymoo_sgr.errors`.
+23 GiB``. This module imports only :mod:`pymoo_sgr.core.errors`.
 """
 
 from __future__ import annotations
