@@ -88,16 +88,16 @@ def trim_allowance(design: Design) -> tuple[int, float, float] | None:
 
 
 def _cut_note(design: Design, tau: float) -> str:
-    from pymoo_sgr.robustness import cutting_tolerance
+    from pymoo_sgr.robustness import CUT_CONFIDENCE, CUT_SIGMAS, cutting_tolerance
 
     sigma = cutting_tolerance(design, tau=tau)
     if sigma is None:
         return (f"Cutting tolerance: none found that keeps every target within {tau:g} cm "
-                "(the design's own IK is larger, or it needs finer than 0.5 mm): cut as "
-                "exactly as you can.")
-    return (f"Cut every link to ± {10 * sigma:g} mm (1 σ): in 95 % of builds cut that "
-            f"precisely every target stays within {tau:g} cm (joint angles exact; see "
-            "pymoo-sgr tolerance).")
+                f"(the design's own IK is larger, or it needs finer than "
+                f"{10 * CUT_SIGMAS[0]:g} mm): cut as exactly as you can.")
+    return (f"Cut every link to ± {10 * sigma:g} mm (1 σ): in {100 * CUT_CONFIDENCE:g} % of "
+            f"builds cut that precisely every target stays within {tau:g} cm (joint angles "
+            "exact; see pymoo-sgr tolerance).")
 
 
 def _sheet(design: Design, scale: float, strip_width_cm: float, tau: float) -> _Sheet:
