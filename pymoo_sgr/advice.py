@@ -25,7 +25,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .design import Design
-from .limits import MAX_ANGLE, limit
 from .robustness import BuiltDesign, Tolerance, ToleranceError
 
 #: The probability of no collision the advice keeps (the robust search's default too).
@@ -38,6 +37,10 @@ _STEPS = 5
 _CHUNK = 500
 #: The largest error scale tried (× the analysed σ).
 _MAX_SCALE = 64.0
+#: The largest errors tried: σ_L up to this share of the shortest link, σ_θ up to this
+#: many degrees (beyond, the advice says "any error").
+LENGTH_CAP = 0.25
+ANGLE_CAP = 10.0
 
 
 @dataclass(frozen=True)
@@ -63,7 +66,8 @@ class Advice:
     errors (cm, degrees, 1 σ) at which P(no collision) ≥ ``p``: ``sigma_length`` and
     ``sigma_angle`` together (``scale`` × the analysed ones; None when neither was
     analysed above 0), ``sigma_length_alone`` (exact steering) and ``sigma_angle_alone``
-    (exact cutting). A value is ``inf`` when even the largest scale tried keeps P ≥ p, 0
+    (exact cutting). A value is ``inf`` when even the largest error tried (σ_L a quarter
+    of the shortest link, σ_θ 10 degrees, or 64 × the analysed errors) keeps P ≥ p, 0
     when the design collides as designed. ``samples``: copies per estimate."""
 
     targets: tuple[TargetAdvice, ...]
@@ -75,6 +79,8 @@ class Advice:
     sigma_angle_alone: float
     samples: int
     tau: float
+    length_cap: float = float("inf")
+    angle_cap: float = ANGLE_CAP
 
     def summary(self) -> str:
         """The advice in words."""
@@ -95,26 +101,35 @@ class Advice:
             lines.append("  the design collides as designed: no precision keeps it clear")
             return "\n".join(lines)
         if self.sigma_length is not None and self.sigma_angle is not None:
-            lines.append(f"  cut to ± {_mm(self.sigma_length)} and steer to "
-                         f"± {_deg(self.sigma_angle)} for this design (1 σ; "
-                         f"{_times(self.scale)} the errors analysed)")
-        lines.append(f"  with exact steering: cut to ± {_mm(self.sigma_length_alone)}; "
-                     f"with exact cutting: steer to ± {_deg(self.sigma_angle_alone)}")
+            if np.isfinite(self.sigma_length) and np.isfinite(self.sigma_angle):
+                lines.append(f"  cut to ± {_mm(self.sigma_length)} and steer to "
+                             f"± {_deg(self.sigma_angle)} for this design (1 σ; "
+                             f"{_times(self.scale)} the errors analysed)")
+            else:
+                lines.append("  errors of the analysed kind do not matter, up to the "
+                             "largest tried")
+        cut = (f"cut to ± {_mm(self.sigma_length_alone)}"
+               if np.isfinite(self.sigma_length_alone) else
+               f"cutting errors up to ± {_mm(self.length_cap)} do not matter")
+        steer = (f"steer to ± {_deg(self.sigma_angle_alone)}"
+                 if np.isfinite(self.sigma_angle_alone) else
+                 f"steering errors up to ± {_deg(self.angle_cap)} do not matter")
+        lines.append(f"  with exact steering: {cut}; with exact cutting: {steer}")
         return "\n".join(lines)
 
     __str__ = summary
 
 
 def _mm(cm: float) -> str:
-    return "any error" if not np.isfinite(cm) else f"{10 * cm:.1f} mm"
+    return f"{10 * cm:.2g} mm"
 
 
 def _deg(deg: float) -> str:
-    return "any error" if not np.isfinite(deg) else f"{deg:.2f} deg"
+    return f"{deg:.2g} deg"
 
 
 def _times(scale: float | None) -> str:
-    return "any multiple of" if scale is None or not np.isfinite(scale) else f"{scale:.2f} ×"
+    return f"{scale:.2f} ×"
 
 
 def _hit_names(design: Design) -> list[str]:
@@ -158,17 +173,20 @@ def _sensitivity(built: BuiltDesign) -> tuple[np.ndarray, np.ndarray]:
     return joints, links
 
 
-def _largest_scale(f: Callable[[float], float], p: float) -> float:
-    """The largest s in [0, _MAX_SCALE] with f(s) >= p (bisection in log s; below 1 down
-    to 2**-10): 0 if f is below p even there, inf if f(_MAX_SCALE) >= p."""
-    if f(1.0) >= p:
-        lo, hi = 1.0, 2.0
+def _largest_scale(f: Callable[[float], float], p: float, top: float = _MAX_SCALE) -> float:
+    """The largest s in [0, top] with f(s) >= p (bisection in log s; below 1 down to
+    2**-10): 0 if f is below p even there, inf if f(top) >= p."""
+    if f(min(1.0, top)) >= p:
+        if top <= 1.0:
+            return float("inf")
+        lo, hi = 1.0, min(2.0, top)
         while f(hi) >= p:
-            lo, hi = hi, 2 * hi
-            if hi > _MAX_SCALE:
+            if hi >= top:
                 return float("inf")
+            lo, hi = hi, min(2 * hi, top)
     else:
-        lo, hi = 0.5, 1.0
+        hi = min(1.0, top)
+        lo = hi / 2
         while f(lo) < p:
             lo, hi = lo / 2, lo
             if lo < 2.0 ** -10:
@@ -216,15 +234,16 @@ def advise(design: Design, result: Tolerance, p: float = DEFAULT_P,
                 return min(p, 1.0 - bad / S) - 1e-12
         return 1.0 - bad / S
 
-    big_l, big_a = limit("length"), MAX_ANGLE
+    cap_l, cap_a = LENGTH_CAP * design.task.length_bounds[0], ANGLE_CAP
     unit_l = result.sigma_length or 0.5
     unit_a = result.sigma_angle or 1.0
-    s_l = _largest_scale(lambda s: p_clear(min(s * unit_l, big_l), 0.0), p)
-    s_a = _largest_scale(lambda s: p_clear(0.0, min(s * unit_a, big_a)), p)
+    s_l = _largest_scale(lambda s: p_clear(s * unit_l, 0.0), p, cap_l / unit_l)
+    s_a = _largest_scale(lambda s: p_clear(0.0, s * unit_a), p, cap_a / unit_a)
     both = scale = None
     if result.sigma_length > 0 and result.sigma_angle > 0:
+        top = min(cap_l / result.sigma_length, cap_a / result.sigma_angle, _MAX_SCALE)
         scale = _largest_scale(lambda s: p_clear(s * result.sigma_length,
-                                                 s * result.sigma_angle), p)
+                                                 s * result.sigma_angle), p, top)
         both = (scale * result.sigma_length, scale * result.sigma_angle)
     joints, links = _sensitivity(built)
     hits = _hits(result.cause, _hit_names(design))
@@ -238,7 +257,7 @@ def advise(design: Design, result: Tolerance, p: float = DEFAULT_P,
                   sigma_length=None if both is None else both[0],
                   sigma_angle=None if both is None else both[1], scale=scale,
                   sigma_length_alone=s_l * unit_l, sigma_angle_alone=s_a * unit_a,
-                  samples=S, tau=result.tau)
+                  samples=S, tau=result.tau, length_cap=cap_l, angle_cap=cap_a)
 
 
 __all__ = ["ADVICE_SAMPLES", "DEFAULT_P", "Advice", "TargetAdvice", "advise"]

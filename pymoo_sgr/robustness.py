@@ -5,7 +5,8 @@ each built from the design with random errors, and measures every configuration 
 each again:
 
 * **link material**: every link's length L_m + N(0, σ_L), one draw per link and sample,
-  shared by all configurations (the robot is cut once). Lengths below 0 count as 0.
+  shared by all configurations (the robot is cut once). Lengths below 0 count as 0
+  (as 1e-9 cm, so that the link's direction stays defined).
 * **everted lengths**: the robot does not re-plan. A link the configuration everts fully
   is fully everted at its perturbed length; the partially everted last link n̄ keeps its
   everted length l_n̄ — the eversion is controlled, not the cut — unless the perturbed link
@@ -53,6 +54,9 @@ DEFAULT_SIGMA_LENGTH = Fabrication.sigma_length
 DEFAULT_SIGMA_ANGLE = Fabrication.sigma_angle
 DEFAULT_TAU = 0.5
 DEFAULT_SEED = 0
+#: cm: a link cut shorter than this (an error of its whole length or more) is this long, so
+#: that its direction stays defined.
+_SHORTEST = 1e-9
 #: Samples per block of angle errors (bounds the memory; results do not depend on it).
 _BLOCK = 4096
 
@@ -226,7 +230,7 @@ def _sample_kernel(A, E, full, L, dL, dA, first, eps, nbar, scene, ik, hit, caus
     for r in range(dA.shape[0]):
         s = first + r
         for m in range(n):
-            Lp[m] = max(L[m] + dL[s, m], 0.0)
+            Lp[m] = max(L[m] + dL[s, m], _SHORTEST)
         for k in range(T):
             for m in range(n):
                 ang[2 * k, m] = A[k, m, 0] + dA[r, k, m, 0]
