@@ -12,7 +12,8 @@ robust design beside the default search's and the paper's rank 1, and the time r
 robust / default. The machine's load average (1 min) is printed with every row: the
 times are wall times on a shared machine.
 
-    nice -n 10 python benchmarks/bench_robust.py [--tasks 1 2 3] [--json out.json]
+    nice -n 10 python benchmarks/bench_robust.py [--tasks 1 2 3] [--budget tiny]
+        [--json out.json]
 """
 
 from __future__ import annotations
@@ -44,12 +45,14 @@ def _cells(o: dict) -> str:
             f"{o['LEN']:.2f}")
 
 
-def run_task(task: str) -> dict:
-    """The robust search on ``task`` and the tolerance check of its design."""
+def run_task(task: str, budget: str = "default") -> dict:
+    """The robust search on ``task`` (with the search's ``budget``) and the tolerance
+    check of its design."""
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "out"
         cmd = [sys.executable, "-m", "pymoo_sgr.cli", "optimize", task, "--robust",
-               "--seed", "1", "--out", str(out), "--no-plot", "--display", "none"]
+               "--seed", "1", "--budget", budget, "--out", str(out), "--no-plot",
+               "--display", "none"]
         load0 = os.getloadavg()[0]
         t0 = time.perf_counter()
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
@@ -72,6 +75,8 @@ def main() -> None:
     ap.add_argument("--tasks", nargs="+", default=["1", "2", "3"],
                     help="paper task numbers or task files (default 1 2 3)")
     ap.add_argument("--json", type=Path, help="also write the rows to this JSON file")
+    ap.add_argument("--budget", default="default", choices=("default", "tiny"),
+                    help="the search's budget (default: default; tiny: a quick trial)")
     args = ap.parse_args()
     rows = []
     print("| task | design | P(no collision) | IK | LtS | UND | LoS | LEN | feasible | "
@@ -79,7 +84,7 @@ def main() -> None:
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     for t in args.tasks:
         spec = f"paper:{t}" if t.isdigit() else t
-        r = run_task(spec)
+        r = run_task(spec, args.budget)
         rows.append(r)
         rb = r["robust"]
         first = rb["tries"][0]
