@@ -251,3 +251,23 @@ def test_settings_file_docs_example_is_valid():
     assert [s.id for s in sf.settings] == [60, 61, 62, 63, 64, 65]
     assert all(s.id > 59 for s in sf.settings)
     assert textwrap.dedent(sf.content) == sf.content
+
+
+def test_search_factory_spends_the_budget_in_whole_runs_and_repeats_with_its_seed():
+    from pymoo.optimize import minimize
+
+    from pymoo_sgr import SGRProblem, paper_task
+    from pymoo_sgr.study.factories import search
+
+    def run(budget: int) -> tuple[int, int, np.ndarray]:
+        res = minimize(SGRProblem(paper_task(1)), search(budget="tiny"), ("n_evals", budget),
+                       seed=7)
+        alg = res.algorithm
+        spent = sum(r.configurations for r in alg.search_runs)
+        assert alg.evaluator.n_eval == -(-spent // 2) + 1  # designs (2 targets) + the result
+        assert spent >= budget * 2 > spent - alg.search_runs[-1].configurations
+        return len(alg.search_runs), alg.evaluator.n_eval, res.X
+
+    few, many = run(50), run(400)
+    assert many[0] > few[0] >= 1
+    np.testing.assert_array_equal(run(50)[2], few[2])
