@@ -165,3 +165,14 @@ def test_pymoo_own_single_objective_algorithms_run(algorithm, constraints):
         pop = res.pop
         best = rank_partitioning(F5, pop.get(PENALTY_KEY))[0]
         assert float(res.F[0]) <= float(pop[best].F[0])
+
+
+def test_the_packages_own_ga_ranks_a_rank_key_problem_by_its_five_objectives():
+    """pymoo_sgr's GA ranks by the stored five objectives: the same run either way."""
+    from pymoo_sgr import GA
+
+    a = minimize(SGRProblem(paper_task(1)), GA(pop_size=10), ("n_gen", 3), seed=5)
+    b = minimize(SGRProblem(paper_task(1), rank_key=True), GA(pop_size=10), ("n_gen", 3),
+                 seed=5)
+    np.testing.assert_array_equal(a.X, b.X)
+    np.testing.assert_array_equal(a.F, b.opt.get(OBJECTIVES_KEY)[0])

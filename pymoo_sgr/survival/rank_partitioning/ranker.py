@@ -130,6 +130,8 @@ class Ranking:
         """Raise RankPartitioningError, before any evaluation, if the priority names an
         objective the problem does not have (e.g. TRAVEL without ``travel=True``)."""
         n_obj = getattr(problem, "n_obj", None)
+        if getattr(problem, "rank_key", False) is True:  # F is one number; five are ranked
+            n_obj = len(objective_names(problem))
         if not isinstance(n_obj, int | np.integer):
             return
         spec = self.spec_for(int(n_obj))
