@@ -81,11 +81,13 @@ class Cylinder:
 DEFAULT_DROP = 150.0
 
 
-def default_z_limits(home_z: float) -> Pair:
+def default_z_limits(home_z: float, margin: float = 0.0) -> Pair:
     """The z-limits of a task that gives none: from the home base's height down to
     :data:`DEFAULT_DROP` cm below it (z points down), so that no node rises above the
-    mount the robot hangs from."""
-    return (float(home_z), float(home_z) + DEFAULT_DROP)
+    mount the robot hangs from. With a collision margin d (``body_radius + clearance``,
+    cm) the upper limit is d above the mount: the collision checks keep the centre line d
+    inside the limits, so it may still come up to the mount's height, not above."""
+    return (float(home_z) - float(margin), float(home_z) + DEFAULT_DROP)
 
 
 @dataclass(frozen=True)
@@ -164,7 +166,10 @@ class Task:
             z = home[2] if isinstance(home, tuple | list) and len(home) == 3 else 0.0
             if isinstance(z, bool) or not isinstance(z, int | float) or not math.isfinite(z):
                 z = 0.0  # a bad home base: validate_task names it
-            object.__setattr__(self, "z_limits", default_z_limits(z))
+            margin = (self.body_radius, self.clearance)
+            margin = sum(v for v in margin if isinstance(v, int | float)
+                         and not isinstance(v, bool) and math.isfinite(v) and v > 0)
+            object.__setattr__(self, "z_limits", default_z_limits(z, margin))
 
     @property
     def n_targets(self) -> int:

@@ -98,9 +98,11 @@ def task_warnings(task: Any) -> list[str]:
     out = []
     zmin, zmax = task.z_limits
     zh = task.home_base.position[2]
-    if zmin < zh:
-        out.append(f"z_limits: [{zmin:g}, {zmax:g}] let the body rise up to {zh - zmin:g} cm "
-                   f"above its home base (z = {zh:g}; z points down), which a robot hanging "
-                   f"from its mount cannot do; use z_limits [{zh:g}, {zmax:g}] (or leave "
-                   "the field out) unless the robot can go there")
+    d = task.body_radius + task.clearance  # the checks keep the centre line d inside
+    if zmin + d < zh:
+        out.append(f"z_limits: [{zmin:g}, {zmax:g}] let the body rise up to "
+                   f"{zh - zmin - d:g} cm above its home base (z = {zh:g}; z points down), "
+                   f"which a robot hanging from its mount cannot do; use z_limits "
+                   f"[{zh - d:g}, {zmax:g}] (or leave the field out) unless the robot can go "
+                   "there")
     return out

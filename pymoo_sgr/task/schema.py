@@ -11,6 +11,7 @@ live in :mod:`pymoo_sgr.task.checks`; compound obstacles are expanded by
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Any
 
@@ -161,7 +162,9 @@ def _fields_from(p: Problems, d: Mapping[str, Any]) -> dict[str, Any]:
         f["home_base"] = home(p, "home_base", hb.get("position", _DEFAULT.home_base.position),
                               hb.get("orientation", _DEFAULT.home_base.orientation))
     if "z_limits" not in d and f.get("home_base") is not None:
-        f["z_limits"] = default_z_limits(f["home_base"].position[2])  # nothing above the mount
+        margin = sum(v for v in (d.get("body_radius"), d.get("clearance"))  # checked later
+                     if is_real(v) and math.isfinite(v) and v > 0)
+        f["z_limits"] = default_z_limits(f["home_base"].position[2], margin)  # not above it
     return f
 
 
