@@ -467,3 +467,18 @@ def test_the_studio_offers_every_file_the_command_writes():
     from pymoo_sgr.studio.runs import RUN_FILES
 
     assert RUN_FILES == tuple(n for n in OUTPUTS if n != "design.html")  # no --html run
+
+
+def test_a_port_in_use_is_one_clear_error(capsys, tmp_path):
+    import socket
+
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        code, out, err = run_cli(capsys, "studio", "--port", str(port), "--no-browser",
+                                 "--out", str(tmp_path / "out"))
+    assert code == 1 and out == ""
+    assert err.strip() == (f"pymoo-sgr studio: error: cannot serve on 127.0.0.1 port {port}: "
+                           "Address already in use (choose another with --port; 0 takes any "
+                           "free one)")

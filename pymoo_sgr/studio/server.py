@@ -3,13 +3,17 @@ terminal), opening the browser, and cancelling a run that is still going at the 
 
 from __future__ import annotations
 
+import errno
 import logging
+import os
+import socket
 import sys
 import threading
 import webbrowser
 from pathlib import Path
 from typing import TextIO
 
+from pymoo_sgr.errors import SGRError
 from pymoo_sgr.studio.app import Studio
 
 #: Requests the page makes all the time (its callbacks, its scripts): logged only when they
@@ -39,7 +43,16 @@ def serve(out: Path, host: str = "127.0.0.1", port: int = 8050, browser: bool = 
         handler.addFilter(quiet_routine)
         log.addHandler(handler)
         log.setLevel(logging.INFO)
-    server = make_server(host, port, studio.app.server, threaded=True)
+    try:  # bound here, so that a taken port is our message (werkzeug would exit)
+        sock = socket.create_server((host, port), family=socket.AF_INET6 if ":" in host
+                                    else socket.AF_INET)
+    except OSError as exc:  # the port is taken, the address is not this computer's, ...
+        hint = " (choose another with --port; 0 takes any free one)" if isinstance(
+            exc, PermissionError) or exc.errno in (errno.EADDRINUSE, errno.EACCES) else ""
+        why = os.strerror(exc.errno) if exc.errno else str(exc)
+        raise SGRError(f"cannot serve on {host} port {port}: {why}{hint}") from None
+    server = make_server(host, sock.getsockname()[1], studio.app.server, threaded=True,
+                         fd=sock.fileno())
     shown = f"[{host}]" if ":" in host else host
     url = f"http://{shown}:{server.server_port}/"
     print(f"pymoo-sgr studio: {url}  (writes into {studio.out}; Ctrl-C stops it)",
