@@ -482,3 +482,33 @@ def test_a_port_in_use_is_one_clear_error(capsys, tmp_path):
     assert err.strip() == (f"pymoo-sgr studio: error: cannot serve on 127.0.0.1 port {port}: "
                            "Address already in use (choose another with --port; 0 takes any "
                            "free one)")
+
+
+def test_the_command_serves_the_page_on_a_free_port_and_stops_on_ctrl_c(tmp_path):
+    import os
+    import re
+    import signal
+    import subprocess
+    import sys
+    import urllib.request
+
+    root = Path(__file__).resolve().parents[1]
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(
+        filter(None, (str(root), os.environ.get("PYTHONPATH"))))}
+    proc = subprocess.Popen([sys.executable, "-m", "pymoo_sgr.cli", "studio", "--port", "0",
+                             "--no-browser", "--out", str(tmp_path / "out")], env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            cwd=tmp_path)
+    try:
+        line = proc.stdout.readline()
+        m = re.match(r"pymoo-sgr studio: (http://127\.0\.0\.1:(\d+)/) ", line)
+        assert m and int(m.group(2)) > 0, line
+        with urllib.request.urlopen(m.group(1), timeout=60) as page:
+            assert page.status == 200 and b"<title>pymoo-sgr studio</title>" in page.read()
+    finally:
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 0  # Ctrl-C is how a server stops
+    assert '"GET / HTTP/1.1" 200' in err  # the request log, on the terminal
+    assert err.strip().endswith("pymoo-sgr studio: stopped")
+    assert not (tmp_path / "out").exists()  # nothing written until there is something to

@@ -51,10 +51,10 @@ def serve(out: Path, host: str = "127.0.0.1", port: int = 8050, browser: bool = 
             exc, PermissionError) or exc.errno in (errno.EADDRINUSE, errno.EACCES) else ""
         why = os.strerror(exc.errno) if exc.errno else str(exc)
         raise SGRError(f"cannot serve on {host} port {port}: {why}{hint}") from None
-    server = make_server(host, sock.getsockname()[1], studio.app.server, threaded=True,
-                         fd=sock.fileno())
+    bound = sock.getsockname()[1]  # the free one, for port 0
+    server = make_server(host, bound, studio.app.server, threaded=True, fd=sock.fileno())
     shown = f"[{host}]" if ":" in host else host
-    url = f"http://{shown}:{server.server_port}/"
+    url = f"http://{shown}:{bound}/"
     print(f"pymoo-sgr studio: {url}  (writes into {studio.out}; Ctrl-C stops it)",
           file=stream, flush=True)
     if host not in ("127.0.0.1", "localhost", "::1"):
@@ -64,7 +64,8 @@ def serve(out: Path, host: str = "127.0.0.1", port: int = 8050, browser: bool = 
     if browser:
         threading.Thread(target=webbrowser.open, args=(url,), daemon=True).start()
     try:
-        server.serve_forever()
+        server.serve_forever()  # werkzeug's: returns on Ctrl-C
     finally:
         studio.runs.shutdown()
         server.server_close()
+    print("pymoo-sgr studio: stopped", file=sys.stderr, flush=True)
