@@ -13,7 +13,7 @@ import webbrowser
 from pathlib import Path
 from typing import TextIO
 
-from pymoo_sgr.errors import SGRError
+from pymoo_sgr.core.errors import SGRError
 from pymoo_sgr.studio.app import Studio
 
 #: Requests the page makes all the time (its callbacks, its scripts): logged only when they
