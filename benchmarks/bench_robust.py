@@ -82,6 +82,11 @@ def main() -> None:
     print("| task | design | P(no collision) | IK | LtS | UND | LoS | LEN | feasible | "
           "wall | load |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
+    # warm-up: numba's caches filled (by the worker processes too) before anything is timed
+    subprocess.run([sys.executable, "-m", "pymoo_sgr.cli", "optimize", "paper:1", "--budget",
+                    "tiny", "--workers", "2", "--robust", "--p-no-collision", "0.01",
+                    "--out", tempfile.mkdtemp(), "--no-plot", "--display", "none"],
+                   check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     for t in args.tasks:
         spec = f"paper:{t}" if t.isdigit() else t
         r = run_task(spec, args.budget)
