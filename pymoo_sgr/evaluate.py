@@ -47,7 +47,7 @@ class Evaluation:
 
     @property
     def G(self) -> np.ndarray:
-        return self.g.reshape(self.g.shape[0], -1)
+        return self.g.reshape(self.g.shape[0], int(np.prod(self.g.shape[1:])))  # N = 0 too
 
     @property
     def ik(self) -> np.ndarray:

@@ -138,9 +138,9 @@ def _check_arrays(A: Any, E: Any, batched: bool) -> tuple[np.ndarray, np.ndarray
     except (TypeError, ValueError) as exc:
         raise PlanError(f"joint angles / everted lengths: expected numbers ({exc})") from None
     want = "(N, |t|, n)" if batched else "(|t|, n)"
-    if E.ndim != lead + 1 or E.shape[-2] < 1 or E.shape[-1] < 1 or (batched and not len(E)):
-        raise PlanError(f"everted lengths: expected shape {want} with at least one "
-                        f"{'design, ' if batched else ''}target and one link, got {E.shape}")
+    if E.ndim != lead + 1 or E.shape[-2] < 1 or E.shape[-1] < 1:
+        raise PlanError(f"everted lengths: expected shape {want} with at least one target "
+                        f"and one link, got {E.shape}")
     if A.shape != (*E.shape, 2):
         raise PlanError(f"joint angles: expected shape {(*E.shape, 2)} (θx, θy per "
                         f"configuration and joint), got {A.shape}")
@@ -245,6 +245,10 @@ def plan_totals(A: np.ndarray, E: np.ndarray, return_home: bool = False,
     """
     A, E = _check_arrays(A, E, batched=True)
     angle_tol = _check_options(return_home, angle_tol)
+    if not len(E):  # no design, no total (an empty population evaluates to nothing)
+        T = E.shape[1]
+        return order_totals(np.zeros((0, T, T)), np.zeros((0, T)), np.zeros((0, T)),
+                            np.zeros(0, dtype=bool), method)  # still checks ``method``
     C, start, finish, _, _, uniform = _costs(A, E, bool(return_home), angle_tol)
     return order_totals(C, start, finish, uniform, method)
 

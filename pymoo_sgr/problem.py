@@ -252,8 +252,6 @@ class SGRProblem(Problem):
             raise SGRError(f"x: expected shape (N, {self.n_var}), got {a.shape}")
         else:
             src = self._src_x
-        if a.shape[0] == 0:
-            raise SGRError(f"{kind}: an empty population (0 designs); expected at least one")
         n = self.n_links
 
         def where(i: int, j: int) -> str:

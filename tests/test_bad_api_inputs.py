@@ -19,9 +19,18 @@ def problem():
     return SGRProblem(paper_task(1))
 
 
+@pytest.mark.parametrize("travel", [False, True])
+def test_an_empty_population_evaluates_to_nothing(travel):
+    """As pymoo's evaluator does for an empty population: empty outputs of the right
+    shapes (the search evaluates one when a stage has nothing left to try)."""
+    p = SGRProblem(paper_task(1), travel=travel)
+    out = p.evaluate(np.zeros((0, p.n_var)), return_as_dictionary=True,
+                     return_values_of=["F", "G", "sgr_penalty", *p.PHENOTYPE_KEYS])
+    assert out["F"].shape == (0, 5 + travel) and out["G"].shape == (0, 18)
+    assert out["sgr_penalty"].shape == (0,) and out["sgr_theta_eps"].shape == (0, 2, 2)
+
+
 @pytest.mark.parametrize(("call", "message"), [
-    (lambda p: p.evaluate(np.zeros((0, p.n_var))), r"x: an empty population \(0 designs\)"),
-    (lambda p: p.evaluation(np.zeros((0, p.n_var))), "x: an empty population"),
     (lambda p: p.psi_from_x(5.0), r"x: expected shape \(96,\) or \(N, 96\), got \(\)"),
     (lambda p: p.psi_from_x("five"), "x: expected an array of numbers, got 'five'"),
 ])
@@ -31,8 +40,11 @@ def test_problem(problem, call, message):
 
 
 def test_plan_totals_of_no_design():
-    with pytest.raises(PlanError, match=r"at least one design.*got \(0, 2, 20\)"):
-        plan_totals(np.zeros((0, 2, 20, 2)), np.zeros((0, 2, 20)))
+    assert plan_totals(np.zeros((0, 2, 20, 2)), np.zeros((0, 2, 20))).shape == (0,)
+    with pytest.raises(PlanError, match="method: expected 'auto', 'exact' or 'heuristic'"):
+        plan_totals(np.zeros((0, 2, 20, 2)), np.zeros((0, 2, 20)), method="best")
+    with pytest.raises(PlanError, match=r"at least one target and one link, got \(\)"):
+        plan_totals(np.zeros(()), np.zeros(()))
 
 
 def test_builders():
