@@ -192,7 +192,7 @@ def test_design_file_saves_and_loads_travel(tmp_path):
     assert back.objectives == design.objectives and back.problem["travel"] is True
     data["objectives"][TRAVEL] += 1.0
     (tmp_path / "edited.json").write_text(json.dumps(data))
-    with pytest.raises(Exception, match="objectives.TRAVEL: differs"):
+    with pytest.raises(Exception, match="objectives.TRAVEL: stored .*, but evaluating x gives"):
         load_design(tmp_path / "edited.json", verify=True)
     del data["objectives"][TRAVEL]
     (tmp_path / "cut.json").write_text(json.dumps(data))
