@@ -512,3 +512,59 @@ def test_the_command_serves_the_page_on_a_free_port_and_stops_on_ctrl_c(tmp_path
     assert '"GET / HTTP/1.1" 200' in err  # the request log, on the terminal
     assert err.strip().endswith("pymoo-sgr studio: stopped")
     assert not (tmp_path / "out").exists()  # nothing written until there is something to
+
+
+ROBOT_KEYS = {"clearance": 1.5, "fabrication": {"sigma_length": 0.2, "sigma_angle": 0.5},
+              "pressure": 20.0, "body_mass": 0.8, "tip_mass": 30.0}
+
+
+def test_the_robots_optional_keys_have_their_fields_and_round_trip():
+    d = {**task_to_dict(paper_task(1)), "body_radius": 2.0, **ROBOT_KEYS}
+    s = form.form_from_dict(d)
+    assert {f: s.numbers[f] for f in form.OPTIONAL_FIELDS} == {
+        "clearance": 1.5, "sigma_length": 0.2, "sigma_angle": 0.5, "pressure": 20.0,
+        "body_mass": 0.8, "tip_mass": 30.0}
+    assert not any(k in s.other for k in ROBOT_KEYS)  # not in the other keys' text
+    back, extra = _dict(s)
+    assert extra == [] and {k: back[k] for k in ROBOT_KEYS} == ROBOT_KEYS
+    assert back["body_radius"] == 2.0 and set(back) == set(d)
+    assert form.check(back).task == form.check(d).task
+    checked = form.check(back)
+    assert checked.ok and checked.task.clearance == 1.5 and checked.task.pressure == 20.0
+    assert checked.task.fabrication.sigma_angle == 0.5
+    # empty fields: the keys absent (their defaults), a lone σ: only that key
+    empty = {**s.numbers, **dict.fromkeys(form.OPTIONAL_FIELDS), "sigma_length": 0.3}
+    back, _ = _dict(s, numbers=empty)
+    assert set(back) == set(d) - set(ROBOT_KEYS) | {"fabrication"}
+    assert back["fabrication"] == {"sigma_length": 0.3}
+    # a paper task has none of them: every field empty, the task unchanged
+    assert all(_state().numbers[f] is None for f in form.OPTIONAL_FIELDS)
+
+
+@pytest.mark.parametrize("changes, slot, path, words", [
+    ({"pressure": -1.0, "body_radius": 2.0}, "pressure", "pressure", "got -1"),
+    ({"pressure": 20.0}, "pressure", "pressure", "give body_radius > 0"),  # no body radius
+    ({"clearance": -0.5}, "clearance", "clearance", "got -0.5"),
+    ({"sigma_angle": -1.0}, "fabrication", "fabrication.sigma_angle", "(deg), got -1"),
+    ({"body_mass": -2.0}, "body_mass", "body_mass", "(g per cm), got -2"),
+    ({"tip_mass": -3.0}, "tip_mass", "tip_mass", "(g), got -3"),
+])
+def test_a_bad_robot_key_is_shown_beside_its_field(changes, slot, path, words):
+    s = _state()
+    checked = form.check(*_dict(s, numbers={**s.numbers, **changes}))
+    assert list(checked.problems) == [slot]
+    (line,) = checked.problems[slot]
+    assert line.split(": ", 1)[0] == path and words in line, line
+
+
+def test_a_fabrication_the_fields_cannot_hold_stays_in_the_other_keys():
+    d = {**task_to_dict(paper_task(1)), "fabrication": {"sigma_len": 1.0}}
+    s = form.form_from_dict(d)
+    assert s.numbers["sigma_length"] is None and "sigma_len" in s.other
+    back, extra = _dict(s)
+    assert extra == [] and back["fabrication"] == d["fabrication"]
+    (line,) = form.check(back).problems["fabrication"]
+    assert "sigma_len" in line
+    # with a σ in its field too, the other keys' fabrication is one too many
+    twice = form.check(*_dict(s, numbers={**s.numbers, "sigma_length": 0.2}))
+    assert twice.problems["general"] == ["other keys: 'fabrication' is edited in its own field"]

@@ -43,8 +43,20 @@ HOME_FIELDS: dict[str, tuple[str, int]] = {
     "home_x": ("position", 0), "home_y": ("position", 1), "home_z": ("position", 2),
     "home_rx": ("orientation", 0), "home_ry": ("orientation", 1),
 }
+#: The robot's optional keys: page id -> (file key, sub-key or None). An empty field is
+#: the key absent (its default); the fabrication's two σ are the keys of its mapping.
+OPTIONAL_FIELDS: dict[str, tuple[str, str | None]] = {
+    "clearance": ("clearance", None),
+    "sigma_length": ("fabrication", "sigma_length"),
+    "sigma_angle": ("fabrication", "sigma_angle"),
+    "pressure": ("pressure", None),
+    "body_mass": ("body_mass", None), "tip_mass": ("tip_mass", None),
+}
+#: The sub-keys of the fabrication mapping the form edits.
+FABRICATION_KEYS = tuple(sub for key, sub in OPTIONAL_FIELDS.values() if key == "fabrication")
 #: Every number field of the form, in page order.
-NUMBER_FIELDS: tuple[str, ...] = (*SCALAR_FIELDS, *ANGLE_FIELDS, *HOME_FIELDS)
+NUMBER_FIELDS: tuple[str, ...] = (*SCALAR_FIELDS, *OPTIONAL_FIELDS, *ANGLE_FIELDS,
+                                  *HOME_FIELDS)
 
 #: The message slots beside the form's groups: slot -> the file fields whose problems it
 #: shows (a problem goes to the first slot one of whose fields starts its path).
@@ -52,7 +64,9 @@ MESSAGE_SLOTS: dict[str, tuple[str, ...]] = {
     "n_links": ("n_links",), "length_bounds": ("length_bounds",),
     "angle_bounds": ("angle_bounds",), "first_joint": ("first_joint_fixed",
                                                        "first_joint_angle"),
-    "body_radius": ("body_radius",), "z_limits": ("z_limits",), "home_base": ("home_base",),
+    "body_radius": ("body_radius",), "clearance": ("clearance",),
+    "fabrication": ("fabrication",), "pressure": ("pressure",), "body_mass": ("body_mass",),
+    "tip_mass": ("tip_mass",), "z_limits": ("z_limits",), "home_base": ("home_base",),
     "targets": ("targets",), "obstacles": ("obstacles",),
 }
 #: The slot of every other problem (the name, unknown keys, the other keys' text).
@@ -65,7 +79,18 @@ BUILDER_KINDS = ("wall", "wall_with_hole", "box")
 #: schema's) is kept in the "other keys" text and validated with the rest.
 FORM_KEYS = ("version", "name", "n_links", "length_bounds", "angle_bounds",
              "first_joint_fixed", "first_joint_angle", "home_base", "z_limits",
-             "body_radius", "targets", "obstacles")
+             "body_radius", "targets", "obstacles",
+             *dict.fromkeys(key for key, _ in OPTIONAL_FIELDS.values()))
+
+
+def _form_holds(key: str, value: object) -> bool:
+    """Whether the form's fields hold this top-level key's value: every key of FORM_KEYS,
+    except a fabrication that is not a mapping of its σ keys (e.g. one with a misspelt
+    key): that one stays in the other keys' text, as it is, for the schema to name."""
+    if key == "fabrication":
+        return value is None or (isinstance(value, Mapping)
+                                 and all(k in FABRICATION_KEYS for k in value))
+    return key in FORM_KEYS
 
 #: Decimals of the approach direction shown beside the angles (a unit vector: 1e-6 is
 #: 0.00006 deg); the angles themselves are kept as they are.
@@ -208,6 +233,11 @@ def form_from_dict(d: Mapping[str, Any]) -> FormState:
         if key == "first_joint_angle" and isinstance(v, int | float):
             v = [v, v]
         numbers[fid] = v if i is None else _at(v, i)
+    for fid, (key, sub) in OPTIONAL_FIELDS.items():
+        v = d.get(key)
+        if sub is not None:
+            v = v.get(sub) if isinstance(v, Mapping) and _form_holds(key, v) else None
+        numbers[fid] = v
     ab = d.get("angle_bounds")
     for fid, (axis, i) in ANGLE_FIELDS.items():
         numbers[fid] = _at(ab.get(axis), i) if isinstance(ab, Mapping) else _at(ab, i)
@@ -222,7 +252,7 @@ def form_from_dict(d: Mapping[str, Any]) -> FormState:
         if not _is_cylinder(o) and isinstance(o, Mapping):
             kind = next(k for k in BUILDER_KINDS if k in o)
             builders.append({"kind": kind, "parameters": _flow(o[kind])})
-    other = {k: v for k, v in d.items() if k not in FORM_KEYS}
+    other = {k: v for k, v in d.items() if not _form_holds(k, v)}
     return FormState(
         numbers=numbers,
         first_joint_fixed=bool(d.get("first_joint_fixed", True)) if isinstance(
@@ -266,9 +296,12 @@ def dict_from_form(numbers: Mapping[str, Any], first_joint_fixed: bool, name: st
             problems.append(f"other keys: not YAML ({str(exc).splitlines()[0]})")
         else:
             if isinstance(parsed, Mapping):
-                extra = {k: v for k, v in parsed.items() if k not in FORM_KEYS}
+                fab_empty = all(numbers.get(f) is None for f, (key, _) in
+                                OPTIONAL_FIELDS.items() if key == "fabrication")
+                extra = {k: v for k, v in parsed.items() if k not in FORM_KEYS
+                         or (k == "fabrication" and fab_empty and v is not None)}
                 for k in parsed:
-                    if k in FORM_KEYS:
+                    if k in FORM_KEYS and k not in extra:
                         problems.append(f"other keys: {k!r} is edited in its own field")
             elif parsed is not None:
                 problems.append("other keys: expected 'key: value' lines")
@@ -310,6 +343,14 @@ def dict_from_form(numbers: Mapping[str, Any], first_joint_fixed: bool, name: st
     r = d["body_radius"]
     if isinstance(r, int | float) and not isinstance(r, bool) and r == 0:
         d.pop("body_radius")  # the default (no material lost in bends), as the file omits it
+    for fid, (key, sub) in OPTIONAL_FIELDS.items():
+        v = numbers.get(fid)
+        if v is None:  # an empty field: the key absent, its default
+            continue
+        if sub is None:
+            d[key] = v
+        else:
+            d.setdefault(key, {})[sub] = v
     d.update(extra)
     return d, problems
 

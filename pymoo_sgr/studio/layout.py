@@ -93,6 +93,17 @@ def task_panel() -> html.Div:
             msg("first_joint"),
             number("body_radius", "body radius (cm; 0: no material lost in bends)"),
             msg("body_radius"),
+            number("clearance", "clearance (cm; empty: 0, a margin on top of the body radius "
+                   "in every collision check)"),
+            msg("clearance"),
+            number("sigma_length", "building precision σ length (cm; empty: "
+                   f"{DEFAULT_SIGMA_LENGTH:g})"),
+            number("sigma_angle", f"σ angle (deg; empty: {DEFAULT_SIGMA_ANGLE:g})"),
+            msg("fabrication"),
+            number("pressure", "pressure (kPa; empty: no wrinkling check)"),
+            msg("pressure"),
+            number("body_mass", "body mass (g per cm; empty: 0)"), msg("body_mass"),
+            number("tip_mass", "tip mass (g; empty: 0)"), msg("tip_mass"),
         ]),
         html.H3("Home base and scene"),
         html.Div(className="fields", children=[
