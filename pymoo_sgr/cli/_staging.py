@@ -15,11 +15,10 @@ from pathlib import Path
 from typing import IO
 
 from pymoo_sgr.core.errors import SGRError
-from pymoo_sgr.core.names import slug
+from pymoo_sgr.core.names import RUN_OUTPUTS, slug
 
-#: Every file a run may write, in the order the summary lists them.
-OUTPUTS = ("design.json", "cutlist.csv", "build_sheet.csv", "drawing.svg", "drawing_a4.pdf",
-           "drawing_letter.pdf", "design.png", "log.csv", "design.html")
+#: Every file a run may write, in the order the summary lists them (one list: core.names).
+OUTPUTS = RUN_OUTPUTS
 #: The order in which finished files replace the old ones: the design file last, so a
 #: design.json is never newer than the files made from it.
 _PUBLISH_ORDER = (*OUTPUTS[1:], OUTPUTS[0])
