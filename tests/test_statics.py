@@ -345,3 +345,48 @@ def test_a_study_expects_ten_constraints_per_target_with_a_pressure():
     n_var, n_g = _design_sizes(d)
     assert n_g == 10 * 4 and n_var == SGRProblem(task_from_dict(d)).n_var
     assert _design_sizes(task_to_dict(paper_task(2)))[1] == 9 * 4
+
+
+def test_html_view_colours_links_by_moment_ratio():
+    pytest.importorskip("plotly")
+    from matplotlib import colormaps
+    from matplotlib.colors import to_hex
+
+    from pymoo_sgr.plot import scene_plotly
+
+    p, x = _horizontal(0.3, 20.0, pressure=20.0)  # wrinkles at the base: 0.343 / 0.251 N·m
+    d = p.decode(x)
+    ratios = statics(d).node_ratio[0]
+    assert ratios[0] > 1.25 > 1.0 > ratios[1] > ratios[2]  # beyond the scale's red end
+    fig = scene_plotly(d)
+    bands = [t for t in fig.data if t.name.startswith("moment ratio ")]
+    assert [t.name for t in bands] == ["moment ratio 1-1", "moment ratio 1-2",
+                                       "moment ratio 1-3"]
+    nodes = d.configurations[0].nodes
+    for j, t in enumerate(bands):  # each band spans its link, root node j to node j + 1
+        np.testing.assert_allclose(np.column_stack([t.x, t.y, t.z]), nodes[j:j + 2])
+    # the colour rule by hand: red-yellow-green reversed over 0 .. 1.25, clipped above
+    cmap = colormaps["RdYlGn_r"]
+    assert [t.line.color for t in bands] == [to_hex(cmap(min(r / 1.25, 1.0))) for r in ratios]
+    bars = [t for t in fig.data if getattr(t, "marker", None) is not None
+            and t.marker.showscale]
+    assert len(bars) == 1
+    bar = bars[0].marker
+    assert bands[0].line.color == bar.colorscale[-1][1] == to_hex(cmap(1.0))  # the top
+    assert bar.cmin == 0.0 and bar.cmax == 1.25
+    np.testing.assert_allclose(bar.color, ratios)  # at the root nodes 1..3
+    np.testing.assert_allclose(np.column_stack([bars[0].x, bars[0].y, bars[0].z]), nodes[:3])
+    assert bar.colorbar.title.text.startswith("bending moment / wrinkling moment at 20 kPa")
+    assert len({t.line.color for t in bands}) == 3
+
+    # the masses without a pressure: no bands, no colour bar, the same traces as a task
+    # that says nothing about the weight
+    p0, x0 = _horizontal(0.3, 20.0, pressure=None)
+    plain = scene_plotly(p0.decode(x0))
+    assert not [t for t in plain.data if t.name.startswith("moment ratio")]
+    assert not [t for t in plain.data if getattr(t, "marker", None) is not None
+                and t.marker.showscale]
+    assert len(plain.data) == len(fig.data) - 4
+    p1 = SGRProblem(validate_task(dataclasses.replace(p0.task, body_mass=0.0, tip_mass=0.0)))
+    bare = scene_plotly(p1.decode(x0))  # the very same traces (only the caption differs)
+    assert bare.to_json().split('"layout"')[0] == plain.to_json().split('"layout"')[0]

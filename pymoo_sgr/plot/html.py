@@ -6,6 +6,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from matplotlib.colors import to_hex
 
 from ..core.output_text import html_text, shown
 from ..design import Design
@@ -21,6 +22,7 @@ from .scene import (
     scene_bounds,
     target_segments,
 )
+from .statics import RATIO_MAX, link_ratios, ratio_color, ratio_colorscale, ratio_label
 
 
 def _plotly() -> Any:
@@ -51,11 +53,45 @@ def _cylinder_mesh(go: Any, cyl: Cylinder, name: str, first: bool, n: int = 36) 
                      legendgroup="obstacles", showlegend=first)
 
 
+def _moment_traces(go: Any, design: Design) -> list[Any]:
+    """Each everted link j of configuration I as a wide band in the colour of its root
+    node's moment ratio (name ``"moment ratio I-J"``, 1-based), and the root nodes as
+    markers on the same scale carrying the colour bar (name ``"moment ratios"``); its
+    legend entry toggles them all."""
+    st = design.statics()
+    group = "moment ratios"
+    bands, roots, values, labels = [], [], [], []
+    for c, ratios in zip(design.configurations, link_ratios(design, st), strict=True):
+        q = drawn_nodes(c)
+        for j, r in enumerate(ratios):
+            label = f"T{c.target + 1} link {j + 1}: bending / wrinkling moment {r:.2f}"
+            xs, ys, zs = q[j:j + 2].T
+            bands.append(go.Scatter3d(
+                x=xs, y=ys, z=zs, mode="lines", name=f"moment ratio {c.target + 1}-{j + 1}",
+                legendgroup=group, showlegend=False, opacity=0.5, hoverinfo="text",
+                hovertext=label, line={"color": to_hex(ratio_color(r)), "width": 16}))
+            roots.append(q[j])
+            values.append(float(r))
+            labels.append(label)
+    xs, ys, zs = np.reshape(roots, (-1, 3)).T
+    bar = go.Scatter3d(
+        x=xs, y=ys, z=zs, mode="markers", name=group, legendgroup=group, hoverinfo="text",
+        hovertext=labels, marker={"size": 5, "color": values, "cmin": 0.0, "cmax": RATIO_MAX,
+                                  "colorscale": ratio_colorscale(), "showscale": True,
+                                  "colorbar": {"title": {"text": ratio_label(st),
+                                                         "side": "right"},
+                                               "x": 0.0, "xanchor": "left", "len": 0.6}})
+    return [*bands, bar]
+
+
 def scene_plotly(design_or_task: Design | Task) -> Any:
     """The scene as a plotly Figure: obstacles, floor, home base, targets with approach
     cone and orientation segment, and one trace per configuration (name
-    ``"configuration I"``, 1-based). Equal aspect (``aspectmode="data"``), z (and y)
-    reversed as in the matplotlib views (see ``pymoo_sgr.plot.scene``), cm.
+    ``"configuration I"``, 1-based). When a design's task gives a ``pressure``, each
+    everted link is also banded in the colour of its root node's bending moment over the
+    wrinkling moment (the scale of the matplotlib picture), with a colour bar. Equal
+    aspect (``aspectmode="data"``), z (and y) reversed as in the matplotlib views (see
+    ``pymoo_sgr.plot.scene``), cm.
     """
     go = _plotly()
     if isinstance(design_or_task, Design):
@@ -104,6 +140,8 @@ def scene_plotly(design_or_task: Design | Task) -> Any:
             hovertext=configuration_label(c), line={"color": _style.config_color(c.target),
                                                     "width": 6},
             marker={"size": 3, "color": _style.config_color(c.target)}))
+    if isinstance(design_or_task, Design) and task.checks_wrinkling:
+        traces += _moment_traces(go, design_or_task)
     axis = {"x": "x (cm)", "y": "y (cm)", "z": "z (cm, down)"}
     scene = {f"{a}axis": {"title": {"text": t}} for a, t in axis.items()}
     scene["yaxis"]["autorange"] = "reversed"
