@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from pymoo_sgr import SGRProblem, Target, Task, TaskError, paper_task, statics, validate_task
@@ -129,9 +129,17 @@ def test_statics_match_a_plain_implementation(task, loss, f, mu, mt, seed):
     radius = f * largest_body_radius(lmin, wx, wy) if loss else 0.0
     # a tiny pressure makes every loaded configuration violate g10 by ratio − 1, so the
     # kernel's worst ratio can be read back from G
-    task = validate_task(dataclasses.replace(task, body_radius=radius, body_mass=mu,
-                                             tip_mass=mt,
-                                             pressure=1e-6 if loss else None))
+    # the body's radius also counts in the collision checks: the home base must keep it
+    # from the z-limits (as the default limits do) and from every obstacle
+    zmin, zmax = task.z_limits
+    zl = (min(zmin, task.home_base.position[2] - radius), zmax)
+    try:
+        task = validate_task(dataclasses.replace(task, body_radius=radius, body_mass=mu,
+                                                 tip_mass=mt, z_limits=zl,
+                                                 pressure=1e-6 if loss else None))
+    except TaskError as exc:
+        assume("home_base.position" not in str(exc))  # an obstacle within the radius
+        raise
     p = SGRProblem(task)
     X = np.random.default_rng(seed).uniform(p.xl, p.xu, (3, p.n_var))
     ev = p.evaluation(X)
