@@ -275,15 +275,20 @@ def test_tolerance_reports_the_share_that_holds(loaded_design):
 
 # --- the search and the paper's GA on a paper task ----------------------------------------
 
-#: Paper Task 2 with a 2.5 cm tube of 0.1 g/cm and a 5 g tip: the designs found without a
-#: pressure need up to 8.2–8.35 kPa, so at 8 kPa the check is active, and satisfiable.
+#: A 2.5 cm tube of 0.1 g/cm with a 5 g tip on a paper task. The tube's radius also counts
+#: in the collision checks, which leaves the designs little room: without a pressure the
+#: search's design (tiny budget, seed 1) for Task 1 needs 8.05 kPa and the paper GA's
+#: (setting 1, N = G = 100, seed 2) for Task 2 needs 8.12 kPa, so at the pressures below
+#: the check is active, and satisfiable (measured: 7.96 and 7.93 kPa needed). A pressure
+#: only a few per mille below what a design needs is not: a violation of g10 below 0.005
+#: costs less than Rank Partitioning's first bin (docs/statics.md).
 PAPER_STATICS = {"body_radius": 2.5, "body_mass": 0.1, "tip_mass": 5.0}
-PRESSURE = 8.0
+SEARCH_TASK, SEARCH_PRESSURE = 1, 7.97
+GA_TASK, GA_PRESSURE = 2, 7.95
 
 
-@pytest.fixture(scope="module")
-def task2() -> Task:
-    return validate_task(dataclasses.replace(paper_task(2), **PAPER_STATICS))
+def _task(key: int) -> Task:
+    return validate_task(dataclasses.replace(paper_task(key), **PAPER_STATICS))
 
 
 def _holds(design, pressure: float) -> None:
@@ -293,16 +298,17 @@ def _holds(design, pressure: float) -> None:
     assert f"statics: holds its weight at {pressure:g} kPa" in design.summary()
 
 
-def test_the_default_search_returns_a_design_that_holds(task2):
+def test_the_default_search_returns_a_design_that_holds():
     from pymoo_sgr import design_robot
 
-    free = design_robot(task2, seed=1, workers=1, budget="tiny").design
-    assert statics(free).max_pressure_needed > PRESSURE  # the check is active
-    task = dataclasses.replace(task2, pressure=PRESSURE)
-    _holds(design_robot(task, seed=1, workers=1, budget="tiny").design, PRESSURE)
+    free_task = _task(SEARCH_TASK)
+    free = design_robot(free_task, seed=1, workers=1, budget="tiny").design
+    assert statics(free).max_pressure_needed > SEARCH_PRESSURE  # the check is active
+    task = dataclasses.replace(free_task, pressure=SEARCH_PRESSURE)
+    _holds(design_robot(task, seed=1, workers=1, budget="tiny").design, SEARCH_PRESSURE)
 
 
-def test_the_paper_ga_returns_a_design_that_holds(task2):
+def test_the_paper_ga_returns_a_design_that_holds():
     from pymoo.optimize import minimize
 
     from pymoo_sgr import paper_settings
@@ -312,8 +318,9 @@ def test_the_paper_ga_returns_a_design_that_holds(task2):
         res = minimize(p, paper_settings()[0].build(pop_size=100), ("n_gen", 100), seed=2)
         return p.decode(res.X)
 
-    assert statics(run(task2)).max_pressure_needed > PRESSURE
-    _holds(run(dataclasses.replace(task2, pressure=PRESSURE)), PRESSURE)
+    free_task = _task(GA_TASK)
+    assert statics(run(free_task)).max_pressure_needed > GA_PRESSURE
+    _holds(run(dataclasses.replace(free_task, pressure=GA_PRESSURE)), GA_PRESSURE)
 
 
 def test_the_command_line_reads_the_keys_and_writes_the_pressure_needed(tmp_path, capsys):
