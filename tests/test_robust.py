@@ -215,10 +215,10 @@ def test_tolerance_cli_prints_the_advice(capsys, tmp_path):
     path = tmp_path / "design.json"
     save_design(hand_design(post=True), path)
     code, out, _ = run_cli(capsys, "tolerance", str(path), "--samples", "500",
-                           "--out", str(tmp_path / "t.png"))
+                           "--out", str(tmp_path / "t_tolerance.png"))
     assert code == 0
     assert "target 2: hits obstacles[0] at (0, 0)" in out
     assert "To keep P(no collision) >= 0.99" in out
     code, out, _ = run_cli(capsys, "tolerance", str(path), "--samples", "500", "--no-advice",
-                           "--out", str(tmp_path / "t.png"))
+                           "--out", str(tmp_path / "t_tolerance.png"))
     assert code == 0 and "To keep" not in out

@@ -35,12 +35,21 @@ def test_the_default_and_a_small_budget_are_fine():
 
 
 def test_the_work_cap_is_a_share_of_one_paper_ga_run_per_run():
-    from pymoo_sgr.search.budget import GA_RUN_DESIGNS
+    from pymoo_sgr.search.budget import FIRST_RUNS, GA_OVERHEAD, GA_RUN_DESIGNS, ga_run_work
 
     assert GA_RUN_DESIGNS == 500 * 500  # 500 initial designs + 499 generations of 500
+    assert ga_run_work(3) == GA_RUN_DESIGNS * (3 + GA_OVERHEAD)
     b = SearchBudget(runs=4, work=2.0, pop_size=10)
-    assert b.run_share(3) == 2.0 * GA_RUN_DESIGNS * 3 // 4
-    assert b.sample_cap() == 2.0 * GA_RUN_DESIGNS // 4 // (2 * 10)
-    assert SearchBudget(work=0.0).run_share(3) is None and SearchBudget(work=0).sample_cap() is None
+    unit = ga_run_work(3)
+    # without the fallback every run has an equal share of the cap
+    assert b.run_shares(3, fallback=False) == (int(2.0 / 4 * unit), int(2.0 / 4 * unit))
+    # with it, the GA takes one paper GA run and the later runs share what is left
+    later = (2.0 - 1.0 - 2.0 / 4 * FIRST_RUNS) / (4 - FIRST_RUNS)
+    assert b.run_shares(3, fallback=True) == (int(2.0 / 4 * unit),
+                                              int(max(later, 0.05) * unit))
+    share = b.run_shares(3, fallback=False)[0]
+    assert b.sample_cap(share, 3) == max(SamplerBudget().per_dim, share // (4 * 10 * 3))
+    assert SearchBudget(work=0.0).run_shares(3, fallback=True) == (None, None)
+    assert b.sample_cap(None, 3) is None
     # never fewer samples per node than per_dim
-    assert SearchBudget(work=1e-6).sample_cap() == SamplerBudget().per_dim
+    assert SearchBudget(work=1e-6).sample_cap(1, 3) == SamplerBudget().per_dim
