@@ -253,7 +253,7 @@ def test_settings_file_docs_example_is_valid():
     assert textwrap.dedent(sf.content) == sf.content
 
 
-def test_search_factory_spends_the_budget_in_whole_runs_and_repeats_with_its_seed():
+def test_search_factory_spends_the_budget_cuts_the_last_run_short_and_repeats_with_its_seed():
     from pymoo.optimize import minimize
 
     from pymoo_sgr import SGRProblem, paper_task
@@ -270,4 +270,13 @@ def test_search_factory_spends_the_budget_in_whole_runs_and_repeats_with_its_see
 
     few, many = run(50), run(400)
     assert many[0] > few[0] >= 1
+
+    # the last run stops where the budget ends (within one of its steps), so a setting
+    # of the search gets the budget of the others, not most of an extra run
+    task = paper_task(3)
+    res = minimize(SGRProblem(task), search(budget="tiny"), ("n_evals", 3000), seed=7)
+    runs = res.algorithm.search_runs
+    over = sum(r.configurations for r in runs) - 3000 * task.n_targets
+    assert 0 <= over < runs[-1].configurations / 2
+    assert res.algorithm.evaluator.n_eval <= 3000 * 1.05
     np.testing.assert_array_equal(run(50)[2], few[2])

@@ -104,9 +104,10 @@ class SearchAlgorithm(Algorithm):
     this process) until they have evaluated as many configurations as the run's budget of
     designs times the number of targets (the termination's ``n_max_evals``; one full design
     is one configuration per target), or ``runs`` runs when the termination has no budget
-    of evaluations. The result is the best of the runs by Rank Partitioning;
-    ``evaluator.n_eval`` counts the configurations in designs (rounded up), plus the one
-    evaluation of the result.
+    of evaluations. Each run may do at most the work left of that budget, so the last one
+    is cut short where the budget ends (within one of its steps). The result is the best
+    of the runs by Rank Partitioning; ``evaluator.n_eval`` counts the configurations in
+    designs (rounded up), plus the one evaluation of the result.
     """
 
     def __init__(self, budget: str = "default", runs: int | None = None,
@@ -130,7 +131,10 @@ class SearchAlgorithm(Algorithm):
         while (limit is None and len(runs) < (self.runs or self.budget.runs)) or (
                 limit is not None and spent < limit * task.n_targets):
             seed = np.random.SeedSequence(root.entropy, spawn_key=(len(runs),))
-            runs.append(run_one(task, len(runs), seed, self.budget))
+            # the last run stops where the budget does (its work counts every
+            # configuration, so it evaluates at most what is left, give or take a step)
+            share = None if limit is None else limit * task.n_targets - spent
+            runs.append(run_one(task, len(runs), seed, self.budget, share=share))
             spent += runs[-1].configurations
         self.search_runs = runs
         self.evaluator.n_eval += -(-spent // task.n_targets)
