@@ -426,18 +426,14 @@ def _page_marks(fig: Any, ax: Any, sheet: _Sheet, k: int, n: int, r: int, c: int
     ov = PAGE_OVERLAP
     dash = {"color": _GREY, "linewidth": 0.6, "linestyle": (0, (4, 3))}
     neighbours = []
-    if c > 0:
-        ax.axvline(xs + ov, **dash)
-        neighbours.append(f"left edge: page {k - 1}")
-    if c < cols - 1:
-        ax.axvline(xs + pw - ov, **dash)
-        neighbours.append(f"right edge: page {k + 1}")
-    if r > 0:
-        ax.axhline(ys + ov, **dash)
-        neighbours.append(f"top edge: page {k - cols}")
-    if r < rows - 1:
-        ax.axhline(ys + ph - ov, **dash)
-        neighbours.append(f"bottom edge: page {k + cols}")
+    for present, line, at, edge, page_k in (  # the overlap with each neighbouring page
+            (c > 0, ax.axvline, xs + ov, "left", k - 1),
+            (c < cols - 1, ax.axvline, xs + pw - ov, "right", k + 1),
+            (r > 0, ax.axhline, ys + ov, "top", k - cols),
+            (r < rows - 1, ax.axhline, ys + ph - ov, "bottom", k + cols)):
+        if present:
+            line(at, **dash)
+            neighbours.append(f"{edge} edge: page {page_k}")
     inch = fig.dpi_scale_trans
 
     def cm(x: float, y: float) -> tuple[float, float]:
