@@ -222,3 +222,55 @@ def test_tolerance_cli_prints_the_advice(capsys, tmp_path):
     code, out, _ = run_cli(capsys, "tolerance", str(path), "--samples", "500", "--no-advice",
                            "--out", str(tmp_path / "t_tolerance.png"))
     assert code == 0 and "To keep" not in out
+
+
+def test_optimize_robust_end_to_end(capsys, tmp_path):
+    """`optimize TASK --robust` with the tiny budget on the hand task (a post above
+    target 2) from a task file whose `fabrication:` block sets the errors: design.json
+    keeps meta.robust, the summary prints P, the tolerance command with the same seed
+    measures the same P, and the same seed gives the same design."""
+    import json
+
+    from pymoo_sgr import load_design
+
+    d = task_to_dict(hand_task(post=True))
+    d["fabrication"] = {"sigma_length": 0.2, "sigma_angle": 0.5}
+    task_path = tmp_path / "hand.json"
+    task_path.write_text(json.dumps(d))
+    designs = []
+    for k in (1, 2):
+        out_dir = tmp_path / f"o{k}"
+        code, out, err = run_cli(capsys, "optimize", str(task_path), "--robust", "--budget",
+                                 "tiny", "--workers", "1", "--p-no-collision", "0.5",
+                                 "--out", str(out_dir), "--no-plot", "--display", "none")
+        assert code == 0, err
+        design = load_design(out_dir / "design.json", verify=True)
+        info = design.meta["robust"]
+        assert (info["sigma_length"], info["sigma_angle"], info["p_target"],
+                info["samples"]) == (0.2, 0.5, 0.5, 10_000)  # the task file's errors
+        assert info["seed"] == robust_seed(1) and info["reached"]
+        assert len(info["tries"]) == 1 and info["margin_scale"] == 0.0  # P ≥ 0.5 at κ 0
+        assert 0.5 <= info["p_no_collision"] < 1.0
+        assert (f"P(no collision) = {info['p_no_collision']:.4f} when cut to ± 0.2 cm and "
+                "steered to ± 0.5 deg") in out and "reaches the target 0.5" in out
+        assert "the robust search: 1 margin scale tried" in out
+        designs.append(design)
+    np.testing.assert_array_equal(designs[0].x, designs[1].x)
+    assert designs[0].meta["robust"]["p_no_collision"] == designs[1].meta["robust"][
+        "p_no_collision"]
+    # the tolerance command, with the search's seed, measures the same P (the task's errors)
+    code, out, _ = run_cli(capsys, "tolerance", str(tmp_path / "o1" / "design.json"),
+                           "--seed", str(info["seed"]), "--no-advice",
+                           "--out", str(tmp_path / "t_tolerance.png"))
+    assert code == 0
+    assert f"P(no collision)                = {info['p_no_collision']:.4f}" in out
+    # a flag overrides the task file's fabrication
+    code, out, err = run_cli(capsys, "optimize", str(task_path), "--robust", "--budget",
+                             "tiny", "--workers", "1", "--sigma-angle", "2",
+                             "--p-no-collision", "0.999", "--out", str(tmp_path / "o3"),
+                             "--no-plot", "--display", "none")
+    assert code == 0, err
+    info = load_design(tmp_path / "o3" / "design.json").meta["robust"]
+    assert (info["sigma_length"], info["sigma_angle"]) == (0.2, 2.0)
+    assert not info["reached"] and len(info["tries"]) == len(MARGIN_SCALES)
+    assert "is BELOW the target 0.999" in out
