@@ -10,6 +10,7 @@ from typing import Any
 
 import numpy as np
 
+from .collision_floor import ceiling_text
 from .core.validation import escape
 from .model.constraints import CONSTRAINT_NAMES, N_G
 from .model.evaluate import Evaluation
@@ -323,10 +324,14 @@ def reach_errors(nodes: np.ndarray, target_position: np.ndarray,
 def _robust_line(r: dict[str, Any]) -> str:
     """The summary's line on a robust search's design (its ``meta.robust``)."""
     verdict = "reaches" if r.get("reached") else "is BELOW"
-    return (f"  P(no collision) = {r['p_no_collision']:.4f} when cut to ± "
+    line = (f"  P(no collision) = {r['p_no_collision']:.4f} when cut to ± "
             f"{r['sigma_length']:g} cm and steered to ± {r['sigma_angle']:g} deg (1 σ; "
             f"{r['samples']} copies, seed {r['seed']}): {verdict} the target "
             f"{r['p_target']:g}")
+    ceiling = r.get("ceiling")
+    why = None if r.get("reached") or not isinstance(ceiling, dict) else ceiling_text(
+        ceiling, r["p_target"])
+    return line + ("" if why is None else f"\n    ({why})")
 
 
 def decode_design(task: Task, x: np.ndarray, psi: np.ndarray, ev: Evaluation,

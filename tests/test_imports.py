@@ -121,7 +121,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("model.geometry", "model.constraints", "model.phenotype", "model.evaluate",
      "model.plan"),
     ("survival",),
-    ("design", "problem", "robustness", "weight", "advice"),
+    ("design", "problem", "robustness", "weight", "advice", "collision_floor"),
     ("operators", "output", "callbacks"),
     ("algorithms",),
     ("search",),

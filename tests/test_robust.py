@@ -139,6 +139,22 @@ def test_robust_search_returns_the_most_robust_design_when_none_reaches_p():
     assert r2.design.meta["robust"]["tries"] == info["tries"]
 
 
+def test_robust_search_says_when_no_design_can_reach_p():
+    """Task 3's targets sit 5 cm above their pillars: whatever the design, the first
+    steered joint's errors alone drop a tip onto its pillar too often for 0.99 (see
+    tests/test_collision_floor.py); meta.robust.ceiling keeps the numbers and the
+    summary says so. The design of the (fake) search is returned all the same."""
+    problem = SGRProblem(paper_task(3))
+    d = problem.decode(problem.xl)
+    s = RobustSettings(0.5, 1.0, p=0.99, samples=2000)
+    r = robust_search(d.task, s, 1, _fake_plain([d], []))
+    info = r.design.meta["robust"]
+    assert not info["reached"] and info["ceiling"]["p_one"] < 0.99
+    assert [t["target"] for t in info["ceiling"]["targets"]] == [3, 4, 5, 6]
+    assert "no design can reach 0.99: target 3 sits 5 cm above obstacles[10]" in \
+        r.design.summary()
+
+
 # --- the advice --------------------------------------------------------------------------------
 def test_advice_names_the_post_and_the_sensitivities_by_hand():
     """Straight links 20, 30, 40, 50 cm; ε = 3 at (0, 0, 50). Target A's segment runs at

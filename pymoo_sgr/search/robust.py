@@ -19,6 +19,11 @@ arm of the steering errors) — and measures each design it finds on the task it
    the feasible designs with P ≥ p found so far, the best by Rank Partitioning; when
    none reaches p, the feasible design (any design, if none is feasible) with the
    highest P, and says so (``meta.robust.reached`` False).
+4. It also says how robust any design of the task can be at most
+   (:func:`~pymoo_sgr.collision_floor.collision_floor`: targets that sit just above an
+   obstacle's top get a floor under their collision probability from the first steered
+   joint's errors alone): ``meta.robust.ceiling``, and the summary says when no design
+   can reach p.
 
 So it costs one to four plain searches and is deterministic for a seed.
 """
@@ -34,6 +39,7 @@ from typing import Any
 import numpy as np
 
 from pymoo_sgr.advice import DEFAULT_P
+from pymoo_sgr.collision_floor import collision_floor
 from pymoo_sgr.core.validation import Problems, show
 from pymoo_sgr.problem import SGRProblem
 from pymoo_sgr.robustness import DEFAULT_SAMPLES, tolerance
@@ -151,6 +157,7 @@ def robust_search(task: Task, settings: RobustSettings, seed: int,
     ends = problem.segment_ends
     tol_seed = robust_seed(seed)
     t0 = time.perf_counter()
+    floor = collision_floor(task, settings.sigma_length, settings.sigma_angle)
     tries: list[dict[str, Any]] = []
     found: list[tuple[Any, Any, float]] = []  # (design, search result, P)
     for kappa in MARGIN_SCALES:
@@ -182,7 +189,7 @@ def robust_search(task: Task, settings: RobustSettings, seed: int,
     info = {"sigma_length": settings.sigma_length, "sigma_angle": settings.sigma_angle,
             "p_target": settings.p, "p_no_collision": p_clear, "samples": settings.samples,
             "seed": tol_seed, "reached": bool(robust), "margin_scale": MARGIN_SCALES[pick],
-            "tries": tries, "wall_time_s": round(wall, 3)}
+            "ceiling": floor.as_dict(), "tries": tries, "wall_time_s": round(wall, 3)}
     provenance = {**result.provenance, "robust": info, "wall_time_s": round(wall, 3)}
     design = replace(design, meta={**design.meta, **result.provenance, "robust": info,
                                    "wall_time_s": round(wall, 3)})
