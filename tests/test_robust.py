@@ -155,6 +155,32 @@ def test_robust_search_says_when_no_design_can_reach_p():
         r.design.summary()
 
 
+def test_refinement_turns_the_joints_of_the_most_robust_design():
+    """No try reaches 0.99 on Task 1 (every try returns the default search's design, P
+    about 0.79): the last step turns each target's joints toward fewer collisions — the
+    same lengths, IK and feasibility, a higher P on the estimate's own independent
+    copies — and the same seed gives the same design."""
+    from pymoo_sgr import load_design
+
+    d = load_design("docs/data/paper-task-1-search/design.json")
+    s = RobustSettings(0.5, 1.0, p=0.99, samples=4000)
+    r = robust_search(d.task, s, 2, _fake_plain([d], []))
+    info = r.design.meta["robust"]
+    *margins, last = info["tries"]
+    assert len(margins) == len(MARGIN_SCALES) and not any("refined" in t for t in margins)
+    assert last["refined"] and info["refined"] and not info["reached"]
+    assert last["p_no_collision"] == info["p_no_collision"] > margins[0]["p_no_collision"] + 0.05
+    assert r.design.feasible and r.design.objectives["IK"] == d.objectives["IK"] == 0.0
+    np.testing.assert_array_equal(r.design.link_lengths, d.link_lengths)
+    assert info["p_no_collision"] == tolerance(r.design, samples=4000,
+                                               seed=robust_seed(2)).p_collision_free
+    again = robust_search(d.task, s, 2, _fake_plain([d], []))
+    np.testing.assert_array_equal(again.design.x, r.design.x)
+    off = robust_search(d.task, replace(s, refine=False), 2, _fake_plain([d], []))
+    assert len(off.design.meta["robust"]["tries"]) == len(MARGIN_SCALES)
+    np.testing.assert_array_equal(off.design.x, d.x)
+
+
 # --- the advice --------------------------------------------------------------------------------
 def test_advice_names_the_post_and_the_sensitivities_by_hand():
     """Straight links 20, 30, 40, 50 cm; ε = 3 at (0, 0, 50). Target A's segment runs at

@@ -16,16 +16,20 @@ arm of the steering errors) — and measures each design it finds on the task it
    analysis with ``samples`` (10 000) copies and a seed of its own, independent of the
    search's (derived from the seed with :data:`ROBUST_SEED_TAG`).
 3. The search stops at the first κ whose design is feasible with P ≥ p and returns, of
-   the feasible designs with P ≥ p found so far, the best by Rank Partitioning; when
-   none reaches p, the feasible design (any design, if none is feasible) with the
-   highest P, and says so (``meta.robust.reached`` False).
+   the feasible designs with P ≥ p found so far, the best by Rank Partitioning. When
+   none reaches p, the most robust feasible one is refined
+   (:mod:`~pymoo_sgr.search.robust_refine`: each target's joints turned toward fewer
+   collisions, on copies of its own seed) and measured as in 2.; if that reaches p it
+   is returned, else the feasible design (any design, if none is feasible) with the
+   highest P, and the search says so (``meta.robust.reached`` False).
 4. It also says how robust any design of the task can be at most
    (:func:`~pymoo_sgr.collision_floor.collision_floor`: targets that sit just above an
    obstacle's top get a floor under their collision probability from the first steered
    joint's errors alone): ``meta.robust.ceiling``, and the summary says when no design
    can reach p.
 
-So it costs one to four plain searches and is deterministic for a seed.
+So it costs one to four plain searches (and a refinement of seconds) and is
+deterministic for a seed.
 """
 
 from __future__ import annotations
@@ -44,6 +48,7 @@ from pymoo_sgr.core.validation import Problems, show
 from pymoo_sgr.problem import SGRProblem
 from pymoo_sgr.robustness import DEFAULT_SAMPLES, tolerance
 from pymoo_sgr.search.budget import SearchError
+from pymoo_sgr.search.robust_refine import refine_robust
 from pymoo_sgr.survival.rank_partitioning import Ranking, scored
 from pymoo_sgr.task import Cylinder, Target, Task
 from pymoo_sgr.task.model import Fabrication
@@ -60,12 +65,15 @@ ROBUST_SEED_TAG = 0x0B057
 @dataclass(frozen=True)
 class RobustSettings:
     """What "robust" means: σ_L (cm), σ_θ (deg) of the building errors, the probability
-    ``p`` of no collision to reach, and the copies of the estimate."""
+    ``p`` of no collision to reach, the copies of the estimate, and whether the last
+    step turns the joints of the most robust design when no try reaches ``p``."""
 
     sigma_length: float
     sigma_angle: float
     p: float = DEFAULT_P
     samples: int = DEFAULT_SAMPLES
+    #: when no try reaches p, refine the most robust feasible one (robust_refine)
+    refine: bool = True
 
 
 def resolve_robust(robust: Any, task: Task) -> RobustSettings | None:
@@ -147,6 +155,12 @@ def robust_seed(seed: int) -> int:
     return int(np.random.SeedSequence([int(seed), ROBUST_SEED_TAG]).generate_state(1)[0])
 
 
+def refine_seed(seed: int) -> int:
+    """The seed of the refinement's copies (independent of the search's streams and of
+    the tolerance estimate's)."""
+    return int(np.random.SeedSequence([int(seed), ROBUST_SEED_TAG, 1]).generate_state(1)[0])
+
+
 def robust_search(task: Task, settings: RobustSettings, seed: int,
                   plain: Callable[..., Any], **search: Any) -> Any:
     """The robust search (see the module docstring). ``plain`` is the plain search
@@ -176,6 +190,29 @@ def robust_search(task: Task, settings: RobustSettings, seed: int,
         if design.feasible and p_clear >= settings.p:
             break
     robust = [k for k, (d, _, p) in enumerate(found) if d.feasible and p >= settings.p]
+    kappas = list(MARGIN_SCALES[:len(found)])
+    if not robust and settings.refine:
+        feasible = [k for k, (d, _, _) in enumerate(found) if d.feasible]
+        if feasible:  # the most robust feasible design, its joints turned (robust_refine)
+            src = max(feasible, key=lambda k: (found[k][2], -k))
+            t1 = time.perf_counter()
+            x, _ = refine_robust(problem, found[src][0].x, settings.sigma_length,
+                                 settings.sigma_angle, refine_seed(seed))
+            if not np.array_equal(x, found[src][0].x):
+                design = problem.decode(x)
+                p_clear = tolerance(design, samples=settings.samples,
+                                    sigma_length=settings.sigma_length,
+                                    sigma_angle=settings.sigma_angle,
+                                    seed=tol_seed).p_collision_free
+                found.append((design, found[src][1], p_clear))
+                kappas.append(MARGIN_SCALES[src])
+                tries.append({"margin_scale": MARGIN_SCALES[src], "refined": True,
+                              "feasible": bool(design.feasible), "p_no_collision": p_clear,
+                              "objectives": {k: float(v) for k, v in
+                                             design.objectives.items()},
+                              "penalty": float(design.penalty),
+                              "wall_time_s": round(time.perf_counter() - t1, 3)})
+                robust = [len(found) - 1] if design.feasible and p_clear >= settings.p else []
     if robust:
         pick = robust[Ranking().best(None, scored(
             [np.array(list(found[k][0].objectives.values())) for k in robust],
@@ -188,7 +225,8 @@ def robust_search(task: Task, settings: RobustSettings, seed: int,
     wall = time.perf_counter() - t0
     info = {"sigma_length": settings.sigma_length, "sigma_angle": settings.sigma_angle,
             "p_target": settings.p, "p_no_collision": p_clear, "samples": settings.samples,
-            "seed": tol_seed, "reached": bool(robust), "margin_scale": MARGIN_SCALES[pick],
+            "seed": tol_seed, "reached": bool(robust), "margin_scale": kappas[pick],
+            "refined": bool(tries[pick].get("refined", False)),
             "ceiling": floor.as_dict(), "tries": tries, "wall_time_s": round(wall, 3)}
     provenance = {**result.provenance, "robust": info, "wall_time_s": round(wall, 3)}
     design = replace(design, meta={**design.meta, **result.provenance, "robust": info,
