@@ -129,9 +129,10 @@ def test_robust_search_returns_the_most_robust_design_when_none_reaches_p():
     calls: list = []
     s = RobustSettings(0.5, 1.0, p=0.999, samples=2000)
     r = robust_search(bad.task, s, 1, _fake_plain([bad, other], calls))
-    assert len(calls) == len(MARGIN_SCALES)
     info = r.design.meta["robust"]
     ps = [t["p_no_collision"] for t in info["tries"]]
+    # the margins stop at the first try that is not more robust than the best before it
+    assert len(calls) == len(ps) == (3 if ps[1] > ps[0] else 2) and ps[-1] <= max(ps[:-1])
     assert not info["reached"] and info["p_no_collision"] == max(ps)
     assert "is BELOW the target 0.999" in r.design.summary()
     # deterministic
@@ -167,7 +168,7 @@ def test_refinement_turns_the_joints_of_the_most_robust_design():
     r = robust_search(d.task, s, 2, _fake_plain([d], []))
     info = r.design.meta["robust"]
     *margins, last = info["tries"]
-    assert len(margins) == len(MARGIN_SCALES) and not any("refined" in t for t in margins)
+    assert len(margins) == 2 and not any("refined" in t for t in margins)  # P not higher
     assert last["refined"] and info["refined"] and not info["reached"]
     assert last["p_no_collision"] == info["p_no_collision"] > margins[0]["p_no_collision"] + 0.05
     assert r.design.feasible and r.design.objectives["IK"] == d.objectives["IK"] == 0.0
@@ -177,7 +178,7 @@ def test_refinement_turns_the_joints_of_the_most_robust_design():
     again = robust_search(d.task, s, 2, _fake_plain([d], []))
     np.testing.assert_array_equal(again.design.x, r.design.x)
     off = robust_search(d.task, replace(s, refine=False), 2, _fake_plain([d], []))
-    assert len(off.design.meta["robust"]["tries"]) == len(MARGIN_SCALES)
+    assert len(off.design.meta["robust"]["tries"]) == 2
     np.testing.assert_array_equal(off.design.x, d.x)
 
 
@@ -314,5 +315,7 @@ def test_optimize_robust_end_to_end(capsys, tmp_path):
     assert code == 0, err
     info = load_design(tmp_path / "o3" / "design.json").meta["robust"]
     assert (info["sigma_length"], info["sigma_angle"]) == (0.2, 2.0)
-    assert not info["reached"] and len(info["tries"]) == len(MARGIN_SCALES)
+    ps = [t["p_no_collision"] for t in info["tries"]]
+    assert not info["reached"] and 2 <= len(ps) <= len(MARGIN_SCALES)
+    assert len(ps) == len(MARGIN_SCALES) or ps[-1] <= max(ps[:-1])  # margins stopped helping
     assert "is BELOW the target 0.999" in out

@@ -15,7 +15,8 @@ arm of the steering errors) — and measures each design it finds on the task it
 2. Each design, decoded on the task itself, gets P(no collision) from the tolerance
    analysis with ``samples`` (10 000) copies and a seed of its own, independent of the
    search's (derived from the seed with :data:`ROBUST_SEED_TAG`).
-3. The search stops at the first κ whose design is feasible with P ≥ p and returns, of
+3. The search stops at the first κ whose design is feasible with P ≥ p, or whose P is
+   not above the best of the κ before it (wider margins stopped helping), and returns, of
    the feasible designs with P ≥ p found so far, the best by Rank Partitioning. When
    none reaches p, the most robust feasible one is refined
    (:mod:`~pymoo_sgr.search.robust_refine`: each target's joints turned toward fewer
@@ -181,6 +182,7 @@ def robust_search(task: Task, settings: RobustSettings, seed: int,
                             sigma_length=settings.sigma_length,
                             sigma_angle=settings.sigma_angle,
                             seed=tol_seed).p_collision_free
+        before = max((f[2] for f in found), default=None)
         found.append((design, result, p_clear))
         tries.append({"margin_scale": kappa, "feasible": bool(design.feasible),
                       "p_no_collision": p_clear,
@@ -189,6 +191,8 @@ def robust_search(task: Task, settings: RobustSettings, seed: int,
                       "wall_time_s": result.provenance["wall_time_s"]})
         if design.feasible and p_clear >= settings.p:
             break
+        if before is not None and p_clear <= before:
+            break  # a wider margin did not help: the margins have done what they can
     robust = [k for k, (d, _, p) in enumerate(found) if d.feasible and p >= settings.p]
     kappas = list(MARGIN_SCALES[:len(found)])
     if not robust and settings.refine:
