@@ -97,8 +97,9 @@ def main() -> None:
         print(f"| {t} | default search | {first['p_no_collision']:.4f} | "
               f"{_cells(first['objectives'])} | {'yes' if first['feasible'] else 'no'} | "
               f"{first['wall_time_s']:.0f} s | {load} |")
-        print(f"| {t} | robust (margin scale {rb['margin_scale']:g}, "
-              f"{len(rb['tries'])} tries) | {rb['p_no_collision']:.4f} (seed {CHECK_SEED}: "
+        print(f"| {t} | robust (margin scale {rb['margin_scale']:g}"
+              f"{', refined' if rb.get('refined') else ''}, {len(rb['tries'])} tries) | "
+              f"{rb['p_no_collision']:.4f} (seed {CHECK_SEED}: "
               f"{r['p_check']:.4f}) | {_cells(r['objectives'])} | "
               f"{'yes' if r['feasible'] else 'no'} | {rb['wall_time_s']:.0f} s "
               f"(× {rb['wall_time_s'] / first['wall_time_s']:.2f}) | {load} |")
@@ -109,11 +110,15 @@ def main() -> None:
     for r in rows:
         rb = r["robust"]
         ratio = rb["wall_time_s"] / rb["tries"][0]["wall_time_s"]
+        ceiling = rb.get("ceiling") or {}
+        bound = (f"; any design at most about {ceiling['p_all']:.4f} (one target alone "
+                 f"{ceiling['p_one']:.4f})" if ceiling.get("targets") else "")
         print(f"{r['task']}: P ≥ {rb['p_target']:g} {'reached' if rb['reached'] else 'NOT reached'}"
-              f" (check {r['p_check']:.4f}); time ratio {ratio:.2f} "
+              f" (check {r['p_check']:.4f}){bound}; time ratio {ratio:.2f} "
               f"({'within' if ratio <= MAX_RATIO else 'ABOVE'} {MAX_RATIO:g}); tries: "
-              + ", ".join(f"κ={x['margin_scale']:g}: P={x['p_no_collision']:.4f}"
-                          f"{'' if x['feasible'] else ' infeasible'}" for x in rb["tries"]))
+              + ", ".join(f"κ={x['margin_scale']:g}{' refined' if x.get('refined') else ''}: "
+                          f"P={x['p_no_collision']:.4f}{'' if x['feasible'] else ' infeasible'}"
+                          f" ({x['wall_time_s']:.0f} s)" for x in rb["tries"]))
     if args.json:
         args.json.write_text(json.dumps(rows, indent=1))
 

@@ -188,9 +188,9 @@ def ceiling_text(ceiling: dict, p: float) -> str | None:
         return None
     worst = max(targets, key=lambda t: t["p_collision"])
     where = (f"target {worst['target']} sits {worst['gap']:g} cm above obstacles"
-             f"[{worst['obstacle']}], {worst['lever']:.0f} cm from the first steered joint, "
-             f"so its tip drops onto it in at least {100 * worst['p_collision']:.2f} % of "
-             "the builds")
+             f"[{worst['obstacle']}], and the first steered joint's errors alone (a lever "
+             f"of at least {worst['lever']:.0f} cm) drop its tip onto it in at least "
+             f"{100 * worst['p_collision']:.2f} % of the builds")
     n = len(targets)
     if ceiling["p_one"] < p:
         return (f"no design can reach {p:g}: {where}; the {n} target{'s' if n > 1 else ''}"
