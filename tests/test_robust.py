@@ -129,14 +129,57 @@ def test_robust_search_returns_the_most_robust_design_when_none_reaches_p():
     calls: list = []
     s = RobustSettings(0.5, 1.0, p=0.999, samples=2000)
     r = robust_search(bad.task, s, 1, _fake_plain([bad, other], calls))
-    assert len(calls) == len(MARGIN_SCALES)
     info = r.design.meta["robust"]
     ps = [t["p_no_collision"] for t in info["tries"]]
+    # the margins stop at the first try that is not more robust than the best before it
+    assert len(calls) == len(ps) == (3 if ps[1] > ps[0] else 2) and ps[-1] <= max(ps[:-1])
     assert not info["reached"] and info["p_no_collision"] == max(ps)
     assert "is BELOW the target 0.999" in r.design.summary()
     # deterministic
     r2 = robust_search(bad.task, s, 1, _fake_plain([bad, other], []))
     assert r2.design.meta["robust"]["tries"] == info["tries"]
+
+
+def test_robust_search_says_when_no_design_can_reach_p():
+    """Task 3's targets sit 5 cm above their pillars: whatever the design, the first
+    steered joint's errors alone drop a tip onto its pillar too often for 0.99 (see
+    tests/test_collision_floor.py); meta.robust.ceiling keeps the numbers and the
+    summary says so. The design of the (fake) search is returned all the same."""
+    problem = SGRProblem(paper_task(3))
+    d = problem.decode(problem.xl)
+    s = RobustSettings(0.5, 1.0, p=0.99, samples=2000)
+    r = robust_search(d.task, s, 1, _fake_plain([d], []))
+    info = r.design.meta["robust"]
+    assert not info["reached"] and info["ceiling"]["p_one"] < 0.99
+    assert [t["target"] for t in info["ceiling"]["targets"]] == [3, 4, 5, 6]
+    assert "no design can reach 0.99: target 3 sits 5 cm above obstacles[10]" in \
+        r.design.summary()
+
+
+def test_refinement_turns_the_joints_of_the_most_robust_design():
+    """No try reaches 0.99 on Task 1 (every try returns the default search's design, P
+    about 0.79): the last step turns each target's joints toward fewer collisions — the
+    same lengths, IK and feasibility, a higher P on the estimate's own independent
+    copies — and the same seed gives the same design."""
+    from pymoo_sgr import load_design
+
+    d = load_design("docs/data/paper-task-1-search/design.json")
+    s = RobustSettings(0.5, 1.0, p=0.99, samples=4000)
+    r = robust_search(d.task, s, 2, _fake_plain([d], []))
+    info = r.design.meta["robust"]
+    *margins, last = info["tries"]
+    assert len(margins) == 2 and not any("refined" in t for t in margins)  # P not higher
+    assert last["refined"] and info["refined"] and not info["reached"]
+    assert last["p_no_collision"] == info["p_no_collision"] > margins[0]["p_no_collision"] + 0.05
+    assert r.design.feasible and r.design.objectives["IK"] == d.objectives["IK"] == 0.0
+    np.testing.assert_array_equal(r.design.link_lengths, d.link_lengths)
+    assert info["p_no_collision"] == tolerance(r.design, samples=4000,
+                                               seed=robust_seed(2)).p_collision_free
+    again = robust_search(d.task, s, 2, _fake_plain([d], []))
+    np.testing.assert_array_equal(again.design.x, r.design.x)
+    off = robust_search(d.task, replace(s, refine=False), 2, _fake_plain([d], []))
+    assert len(off.design.meta["robust"]["tries"]) == 2
+    np.testing.assert_array_equal(off.design.x, d.x)
 
 
 # --- the advice --------------------------------------------------------------------------------
@@ -222,3 +265,57 @@ def test_tolerance_cli_prints_the_advice(capsys, tmp_path):
     code, out, _ = run_cli(capsys, "tolerance", str(path), "--samples", "500", "--no-advice",
                            "--out", str(tmp_path / "t_tolerance.png"))
     assert code == 0 and "To keep" not in out
+
+
+def test_optimize_robust_end_to_end(capsys, tmp_path):
+    """`optimize TASK --robust` with the tiny budget on the hand task (a post above
+    target 2) from a task file whose `fabrication:` block sets the errors: design.json
+    keeps meta.robust, the summary prints P, the tolerance command with the same seed
+    measures the same P, and the same seed gives the same design."""
+    import json
+
+    from pymoo_sgr import load_design
+
+    d = task_to_dict(hand_task(post=True))
+    d["fabrication"] = {"sigma_length": 0.2, "sigma_angle": 0.5}
+    task_path = tmp_path / "hand.json"
+    task_path.write_text(json.dumps(d))
+    designs = []
+    for k in (1, 2):
+        out_dir = tmp_path / f"o{k}"
+        code, out, err = run_cli(capsys, "optimize", str(task_path), "--robust", "--budget",
+                                 "tiny", "--workers", "1", "--p-no-collision", "0.5",
+                                 "--out", str(out_dir), "--no-plot", "--display", "none")
+        assert code == 0, err
+        design = load_design(out_dir / "design.json", verify=True)
+        info = design.meta["robust"]
+        assert (info["sigma_length"], info["sigma_angle"], info["p_target"],
+                info["samples"]) == (0.2, 0.5, 0.5, 10_000)  # the task file's errors
+        assert info["seed"] == robust_seed(1) and info["reached"]
+        assert len(info["tries"]) == 1 and info["margin_scale"] == 0.0  # P ≥ 0.5 at κ 0
+        assert 0.5 <= info["p_no_collision"] < 1.0
+        assert (f"P(no collision) = {info['p_no_collision']:.4f} when cut to ± 0.2 cm and "
+                "steered to ± 0.5 deg") in out and "reaches the target 0.5" in out
+        assert "the robust search: 1 margin scale tried" in out
+        designs.append(design)
+    np.testing.assert_array_equal(designs[0].x, designs[1].x)
+    assert designs[0].meta["robust"]["p_no_collision"] == designs[1].meta["robust"][
+        "p_no_collision"]
+    # the tolerance command, with the search's seed, measures the same P (the task's errors)
+    code, out, _ = run_cli(capsys, "tolerance", str(tmp_path / "o1" / "design.json"),
+                           "--seed", str(info["seed"]), "--no-advice",
+                           "--out", str(tmp_path / "t_tolerance.png"))
+    assert code == 0
+    assert f"P(no collision)                = {info['p_no_collision']:.4f}" in out
+    # a flag overrides the task file's fabrication
+    code, out, err = run_cli(capsys, "optimize", str(task_path), "--robust", "--budget",
+                             "tiny", "--workers", "1", "--sigma-angle", "2",
+                             "--p-no-collision", "0.999", "--out", str(tmp_path / "o3"),
+                             "--no-plot", "--display", "none")
+    assert code == 0, err
+    info = load_design(tmp_path / "o3" / "design.json").meta["robust"]
+    assert (info["sigma_length"], info["sigma_angle"]) == (0.2, 2.0)
+    ps = [t["p_no_collision"] for t in info["tries"]]
+    assert not info["reached"] and 2 <= len(ps) <= len(MARGIN_SCALES)
+    assert len(ps) == len(MARGIN_SCALES) or ps[-1] <= max(ps[:-1])  # margins stopped helping
+    assert "is BELOW the target 0.999" in out
