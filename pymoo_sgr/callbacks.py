@@ -15,7 +15,8 @@ from pymoo.core.variable import get
 
 from pymoo_sgr.core.errors import SGRError
 from pymoo_sgr.core.output_text import csv_cell
-from pymoo_sgr.model.objectives import COUNT_OBJECTIVES, OBJECTIVES, objective_names
+from pymoo_sgr.model.objective_registry import OBJECTIVE_REGISTRY
+from pymoo_sgr.model.objectives import OBJECTIVES, objective_names
 from pymoo_sgr.survival.rank_partitioning import (
     current_best,
     objective_matrix,
@@ -30,13 +31,19 @@ def log_fields(objectives: tuple[str, ...] = OBJECTIVES) -> tuple[str, ...]:
             "first_partition_size", "p_mut", "penalty_multiplier")
 
 
-#: The recorded fields of a run on the paper's five objectives (with TRAVEL: it follows
-#: LEN, see :func:`log_fields`).
+#: The recorded fields of a run on the paper's five objectives (with extra objectives,
+#: TRAVEL or a plugin's: they follow LEN, see :func:`log_fields`).
 FIELDS = log_fields()
 
 
 class CallbackSettingsError(SGRError, ValueError):
     """Bad ConvergenceCallback argument."""
+
+
+def _integer(name: str) -> bool:
+    """The objective holds whole numbers (its registration says so)."""
+    o = OBJECTIVE_REGISTRY.get(name)
+    return o is not None and o.integer
 
 
 def _mutation_prob(algorithm: Any) -> float:
@@ -55,7 +62,7 @@ class ConvergenceCallback(Callback):
     """Record the best design of every generation; optionally stream it to a file.
 
     Per generation: n_gen, n_eval, the best individual's IK, LtS, UND, LoS, LEN (raw;
-    and TRAVEL, cm, when the problem has it), its static penalty and feasibility, the
+    and the problem's extra objectives: TRAVEL, cm, a plugin's), its static penalty and feasibility, the
     size of the first IK partition of the population (by the algorithm's ranking: for
     PSO the personal bests), the mutation probability used for that generation's
     offspring (NaN when no mutation ran yet) and the adaptive-penalty factor (1 unless
@@ -80,8 +87,8 @@ class ConvergenceCallback(Callback):
             raise CallbackSettingsError(f"fmt must be 'csv' or 'jsonl', got {fmt!r}")
         self.path = None if path is None else Path(path)
         self.fmt = fmt
-        #: The fields recorded (:data:`FIELDS`; with TRAVEL after LEN when the problem
-        #: has it), set when the run starts.
+        #: The fields recorded (:data:`FIELDS`; with the problem's extra objectives after
+        #: LEN), set when the run starts.
         self.fields: tuple[str, ...] = FIELDS
         self.data = {k: [] for k in self.fields}
 
@@ -107,7 +114,7 @@ class ConvergenceCallback(Callback):
         names = objective_names(problem)
         values = [float(v) for v in F[:len(names)]]
         values += [math.nan] * (len(names) - len(values))  # a problem with fewer
-        obj = [int(round(v)) if name in COUNT_OBJECTIVES and math.isfinite(v) else v
+        obj = [int(round(v)) if _integer(name) and math.isfinite(v) else v
                for name, v in zip(names, values, strict=True)]
         row = dict(zip(log_fields(names), [
             int(algorithm.n_gen), int(algorithm.evaluator.n_eval), *obj, pen,

@@ -14,7 +14,8 @@ from .core.validation import escape
 from .model.constraints import CONSTRAINT_NAMES, N_G
 from .model.evaluate import Evaluation
 from .model.material_loss import effective_lengths
-from .model.objectives import OBJECTIVES, TRAVEL
+from .model.objective_registry import OBJECTIVE_REGISTRY
+from .model.objectives import OBJECTIVES
 from .model.phenotype import as_built
 from .model.plan import ANGLE_TOL, VisitingPlan, plan_visits
 from .task.model import Task, approach_direction
@@ -141,8 +142,8 @@ class Design:
         x: the decision vector.
         psi: the paper's (2|t|+1) × n matrix ψ.
         link_lengths: (n,) cm, the design lengths l_1..l_n.
-        objectives: IK, LtS, UND, LoS, LEN (and TRAVEL, cm, when the problem had it), in
-            the problem's column order.
+        objectives: IK, LtS, UND, LoS, LEN (and the problem's extra objectives: TRAVEL,
+            cm, a plugin's), in the problem's column order.
         G: (9·|t|,) the constraints, target-major ((10·|t|,) with the wrinkling check).
         penalty: the static penalty.
         configurations: one per target.
@@ -237,11 +238,9 @@ class Design:
 
     def objectives_text(self) -> str:
         """The objectives in one line, with units: ``IK 0.000 cm | LtS 6 | UND 25 % | LoS 2 |
-        LEN 196.16 cm`` (and ``| TRAVEL … cm`` when the design has it)."""
-        o = self.objectives
-        return (f"IK {o['IK']:.3f} cm | LtS {o['LtS']:.0f} | UND {o['UND']:.0f} % | "
-                f"LoS {o['LoS']:.0f} | LEN {o['LEN']:.2f} cm"
-                + (f" | TRAVEL {o[TRAVEL]:.2f} cm" if TRAVEL in o else ""))
+        LEN 196.16 cm`` (and ``| TRAVEL … cm``, an extra objective as registered, when
+        the design has it)."""
+        return " | ".join(_objective_text(k, v) for k, v in self.objectives.items())
 
     def __repr__(self) -> str:
         state = "feasible" if self.feasible else "INFEASIBLE"
@@ -318,6 +317,12 @@ def reach_errors(nodes: np.ndarray, target_position: np.ndarray,
     d, u = steps[live[-1]], approach_direction(orientation)
     angle = np.arctan2(np.linalg.norm(np.cross(d, u)), d @ u)  # exact near 0 and 180°
     return tip, float(np.degrees(angle))
+
+
+def _objective_text(name: str, value: float) -> str:
+    """One objective as the summary line shows it (its registration's decimals, unit)."""
+    o = OBJECTIVE_REGISTRY.get(name)
+    return o.text(value) if o is not None else f"{name} {value:g}"
 
 
 def _robust_line(r: dict[str, Any]) -> str:

@@ -8,21 +8,24 @@ from typing import Any
 from pymoo.util.display.column import Column
 from pymoo.util.display.output import Output
 
-from pymoo_sgr.model.objectives import COUNT_OBJECTIVES, objective_names
+from pymoo_sgr.model.objective_registry import OBJECTIVE_REGISTRY
+from pymoo_sgr.model.objectives import OBJECTIVES, objective_names
 from pymoo_sgr.survival.rank_partitioning import current_best
 
 
 def _column(name: str) -> tuple[str, int, str]:
-    """(name, width, format) of an objective's column: counts as integers, IK to 1 µm
-    (4 decimals of a cm), lengths (LEN, TRAVEL) to 0.01 cm."""
-    if name in COUNT_OBJECTIVES:
-        return name, 5, "{:d}"
-    return (name, 10, "{:.4f}") if name == "IK" else (name, 9, "{:.2f}")
+    """(name, width, format) of an objective's column, as its registration says: counts
+    as integers, IK to 1 µm (4 decimals of a cm), lengths (LEN, TRAVEL) to 0.01 cm."""
+    o = OBJECTIVE_REGISTRY.get(name)
+    if o is None:  # a problem's own objective that is not registered
+        return name, max(9, len(name) + 2), "{:g}"
+    return (name, *o.column())
 
 
 class SGROutput(Output):
     """Columns n_gen, n_eval, IK, LtS, UND, LoS, LEN, feasible of the current best design
-    (with TRAVEL after LEN when the problem has it: the problem's objectives in order).
+    (with the problem's extra objectives, TRAVEL or a plugin's, after LEN: the problem's
+    objectives in order, formatted as registered).
 
     The best design is the algorithm's optimum when it is a single individual (as in
     :class:`pymoo_sgr.GA`), else the best of the population by the algorithm's ranking
@@ -33,7 +36,7 @@ class SGROutput(Output):
     def __init__(self) -> None:
         super().__init__()
         self.feasible = Column("feasible", width=8)
-        self._set_objectives(objective_names())
+        self._set_objectives(OBJECTIVES)
 
     def _set_objectives(self, names: tuple[str, ...]) -> None:
         self._formats = tuple(_column(name) for name in names)

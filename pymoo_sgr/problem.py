@@ -15,9 +15,8 @@ from .model.constraints import n_constraints
 from .model.evaluate import Evaluation, Scene, evaluate_population, make_scene
 from .model.geometry import collision_cylinders, collision_z_limits, orientation_segments
 from .model.kinematics import rotation_xy
-from .model.objectives import objective_names
-from .model.phenotype import as_built
-from .model.plan import plan_totals
+from .model.objective_registry import ObjectiveInputs, compute_extras, resolve_extra_objectives
+from .model.objectives import OBJECTIVES, TRAVEL
 from .survival.rank_partitioning.key import RankKey
 from .survival.rank_partitioning.penalty import OBJECTIVES_KEY, PENALTY_KEY
 from .survival.rank_partitioning.survival import check_mating
@@ -59,13 +58,13 @@ def _check_keywords(kwargs: dict[str, Any]) -> None:
     if unknown:
         raise SGRError(f"{unknown[0]}: not an option of SGRProblem (its options: R, "
                        "fixed_in_x, round_decimals, full_sweep_at_eps, sweep_step, threads, "
-                       f"travel, rank_key, constraints; passed on to pymoo's Problem: "
+                       f"travel, objectives, rank_key, constraints; passed on to pymoo's Problem: "
                        f"{', '.join(PYMOO_KEYWORDS)})")
 
 
 def _options(R: Any, fixed_in_x: Any, round_decimals: Any, full_sweep_at_eps: Any,
              sweep_step: Any, travel: Any = False, rank_key: Any = False,
-             constraints: Any = True) -> dict[str, Any]:
+             constraints: Any = True, objectives: Any = ()) -> dict[str, Any]:
     """The constructor's options checked for type and range (one SGRError naming the
     first bad one); ``bool("no")`` is True, so booleans must be booleans."""
     p = Problems(lambda probs: SGRError(probs[0]), first=True)
@@ -78,9 +77,10 @@ def _options(R: Any, fixed_in_x: Any, round_decimals: Any, full_sweep_at_eps: An
         "full_sweep_at_eps": p.boolean("full_sweep_at_eps", full_sweep_at_eps),
         "sweep_step": p.number("sweep_step", sweep_step, what="a number of degrees",
                                minimum=step[0], maximum=step[1]),
-        "travel": p.boolean("travel", travel),
+        "travel": (travel := p.boolean("travel", travel)),
         "rank_key": p.boolean("rank_key", rank_key),
         "constraints": p.boolean("constraints", constraints),
+        "objectives": resolve_extra_objectives(objectives, travel),
     }
 
 
@@ -97,7 +97,9 @@ class SGRProblem(Problem):
     Objectives F (minimised, in Rank Partitioning priority order): IK (cm), LtS, UND (%),
     LoS, LEN (cm) — raw, without penalty — and, with ``travel=True``, a sixth column
     TRAVEL (cm): the total retract + grow length of the design's visiting plan (the
-    open path from home, exactly :meth:`Design.visiting_plan` ``.total``); the names are
+    open path from home, exactly :meth:`Design.visiting_plan` ``.total``); more extra
+    objectives, registered ones (:mod:`pymoo_sgr.model.objective_registry`, a plugin's
+    too), with ``objectives=(name, ...)``, one column each after LEN; the names are
     :attr:`objective_names`. Constraints G (≤ 0 feasible): g1..g9 of every
     target, target-major: ``G[:, 9*i + k - 1]`` is g_k of target i; a task with a
     ``pressure`` adds g10 (the robot holds its own weight without wrinkling,
@@ -120,7 +122,11 @@ class SGRProblem(Problem):
 
     Options:
         R: static penalty weight (paper: 100).
-        travel: add the sixth objective TRAVEL (default False: the paper's five).
+        travel: add the sixth objective TRAVEL (default False: the paper's five); the
+            same as ``objectives=("TRAVEL",)``.
+        objectives: extra objectives by name, in order, each one more column of F after
+            LEN (default none): ``"TRAVEL"`` or a plugin's (see "Extending pymoo-sgr" in
+            the docs). An unknown name is an error listing the registered ones.
         rank_key: present Rank Partitioning as one number (default False): F is then one
             column (``n_obj == 1``), a key that orders designs exactly as the paper's Rank
             Partitioning with the static penalty (see
@@ -128,7 +134,7 @@ class SGRProblem(Problem):
             that pymoo's own single-objective algorithms (DE, PSO, CMAES, GA, ...) rank by
             it. The five objectives stay available as ``sgr_objectives`` (N, 5) on every
             individual (and from :meth:`decode`, ``return_values_of``); not with
-            ``travel=True``.
+            ``travel=True`` or any extra objective.
         constraints: give pymoo the constraints G (default True). With False the problem
             has no constraints for pymoo (``n_ieq_constr == 0``), so the static penalty
             inside the objectives is the only constraint handling, as in the paper (pymoo's
@@ -160,23 +166,28 @@ class SGRProblem(Problem):
         travel: bool = False,
         rank_key: bool = False,
         constraints: bool = True,
+        objectives: tuple[str, ...] | list[str] = (),
         **kwargs: Any,
     ) -> None:
         _check_keywords(kwargs)
         task = validate_task(resolve_task(task))
         opts = _options(R, fixed_in_x, round_decimals, full_sweep_at_eps, sweep_step, travel,
-                        rank_key, constraints)
-        if opts["rank_key"] and opts["travel"]:
+                        rank_key, constraints, objectives)
+        if opts["rank_key"] and opts["objectives"]:
             raise SGRError("rank_key: Rank Partitioning as one number covers the paper's five "
-                           "objectives; it cannot be combined with travel=True")
-        self.travel = opts["travel"]
+                           "objectives; it cannot be combined with travel=True or another "
+                           f"extra objective ({', '.join(opts['objectives'])})")
+        #: The extra objectives, in F's column order after LEN (TRAVEL, a plugin's, ...).
+        self.extra_objectives: tuple[str, ...] = opts["objectives"]
+        #: TRAVEL is one of them.
+        self.travel: bool = TRAVEL in self.extra_objectives
         #: F is Rank Partitioning's one-number key (see the ``rank_key`` option).
         self.rank_key: bool = opts["rank_key"]
         #: pymoo sees the constraints G (see the ``constraints`` option).
         self.constraints: bool = opts["constraints"]
         self._key = RankKey.of_task(task)
         #: The objectives' names in F's column order.
-        self.objective_names: tuple[str, ...] = objective_names(travel=self.travel)
+        self.objective_names: tuple[str, ...] = (*OBJECTIVES, *self.extra_objectives)
         self.threads = _threads(threads)
         self.task = task
         self.R = opts["R"]
@@ -374,14 +385,23 @@ class SGRProblem(Problem):
         return {"R": self.R, "fixed_in_x": self.fixed_in_x,
                 "round_decimals": self.round_decimals,
                 "full_sweep_at_eps": self.full_sweep_at_eps, "sweep_step": self.sweep_step,
-                **({"travel": True} if self.travel else {})}
+                **self._objective_options()}
+
+    def _objective_options(self) -> dict[str, Any]:
+        """The extra objectives as options: ``travel: true`` for TRAVEL alone (as files
+        of earlier versions have it), else ``objectives: [...]``; nothing for none."""
+        extras = self.extra_objectives
+        if extras == (TRAVEL,):
+            return {"travel": True}
+        return {"objectives": list(extras)} if extras else {}
 
     def _objectives(self, x: np.ndarray, ev: Evaluation) -> np.ndarray:
-        """F of x (N, n_var) from its evaluation: the kernel's five, then TRAVEL if asked."""
-        if not self.travel:
+        """F of x (N, n_var) from its evaluation: the kernel's five, then the extra
+        objectives' columns (each computed for the whole population)."""
+        if not self.extra_objectives:
             return ev.F
-        A, E = as_built(self.psi_from_x(x), ev.eps, ev.theta_eps, ev.nbar, ev.l_cut)
-        return np.column_stack([ev.F, plan_totals(A, E)])
+        inputs = ObjectiveInputs(x=x, psi=self.psi_from_x(x), evaluation=ev, problem=self)
+        return np.column_stack([ev.F, *compute_extras(self.extra_objectives, inputs)])
 
     def _evaluate(self, x: np.ndarray, out: dict, *args: Any, algorithm: Any = None,
                   **kwargs: Any) -> None:

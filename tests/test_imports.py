@@ -119,7 +119,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
      "model.ordering"),
     ("task",),
     ("model.geometry", "model.constraints", "model.phenotype", "model.evaluate",
-     "model.plan"),
+     "model.plan", "model.objective_registry"),
     ("survival",),
     ("design", "problem", "robustness", "weight", "advice"),
     ("operators", "output", "callbacks"),

@@ -28,9 +28,11 @@ from pymoo_sgr.cli._types import (
     path_arg,
     probability_or_dynamic,
 )
+from pymoo_sgr.core.errors import SGRError
 from pymoo_sgr.core.memory import MemoryNeedError, check_memory, population_bytes
 from pymoo_sgr.core.options import range_text
 from pymoo_sgr.core.validation import escape, limit, limit_hint
+from pymoo_sgr.model.objective_registry import OBJECTIVE_REGISTRY, extra_objective_names
 from pymoo_sgr.search.budget import BUDGETS
 
 #: Algorithm-specific options: flag dest -> algorithms that accept it.
@@ -41,6 +43,24 @@ _ALGO_OPTIONS: dict[str, tuple[str, ...]] = {
     "centre": ("BBBC",), "noise": ("BBBC",),
     "elitist": ("PSO", "DE", "BBBC"),
 }
+
+
+def _objective_name(text: str) -> str:
+    """An extra objective's registered name (case-insensitive), else a usage error that
+    lists them."""
+    o = OBJECTIVE_REGISTRY.get(text)
+    if o is None or o.kernel:
+        extras = ", ".join(extra_objective_names())
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is " + ("one of the paper's five, always there" if o is not None
+                               else "no registered objective") + f"; choose from {extras}")
+    return o.name
+
+
+def _objective_help(name: str) -> str:
+    o = OBJECTIVE_REGISTRY[name]
+    unit = f" ({o.unit})" if o.unit else ""
+    return f"{o.name}{unit}: {o.help}" if o.help else f"{o.name}{unit}"
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -94,7 +114,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--travel", action="store_true",
                    help="add a sixth objective TRAVEL (cm): the visiting plan's total retract "
                    "+ grow length, ranked after LEN (off by default: the paper's five; with "
-                   "a paper algorithm)")
+                   "a paper algorithm); the same as --objective TRAVEL")
+    extras = extra_objective_names()
+    p.add_argument("--objective", action="append", type=_objective_name, default=None,
+                   metavar="{" + ",".join(extras) + "}", dest="objective",
+                   help="add an extra objective after LEN, ranked after it (repeat the "
+                   "option for more, in order; with a paper algorithm): "
+                   + "; ".join(_objective_help(n) for n in extras)
+                   + " (a plugin's objectives too: see the docs' page 'Extending "
+                   "pymoo-sgr')")
     g = p.add_argument_group("the search (the default)")
     g.add_argument("--budget", choices=tuple(BUDGETS), default="default",
                    help="the search's fixed amount of work: default, or tiny (a quick trial)")
@@ -205,6 +233,7 @@ def _search_mode(args: argparse.Namespace, given: dict[str, Any]) -> tuple[None,
     wrong += [f"--{k}" for k in ("pop", "gen") if getattr(args, k) is not None]
     wrong += ["--threads"] if args.threads != "auto" else []
     wrong += ["--travel"] if args.travel else []
+    wrong += ["--objective"] if args.objective else []
     given_robust = [f"--{k.replace('_', '-')}" for k in _ROBUST_OPTIONS
                     if getattr(args, k) is not None]
     if given_robust and not args.robust:
@@ -298,7 +327,13 @@ def run(args: argparse.Namespace) -> int:
         s = getattr(args, "setting_object", None)
         best = None if s is None or s.factory is None else BestEvaluated()
         extra = {} if best is None else {"callback": best, **s.problem}
-        problem = SGRProblem(task, threads=args.threads, travel=args.travel, **extra)
+        try:
+            problem = SGRProblem(task, threads=args.threads, travel=args.travel,
+                                 objectives=tuple(args.objective or ()), **extra)
+        except SGRError as exc:
+            if args.objective and str(exc).startswith("objectives"):
+                args._parser.error(f"--objective: {exc}")
+            raise
         if args.pop * problem.n_var > limit("pop_genes"):
             args._parser.error(f"--pop {args.pop}: a population of {args.pop} × "
                                f"{problem.n_var} genes is more than {limit('pop_genes')} "

@@ -51,19 +51,32 @@ _LOADED: list[str] = []  # the plugin modules imported so far (in order)
 _LOADING: list[bool] = []  # True while load_plugins runs (a plugin may read a registry)
 
 
+_ENTRY_POINTS: list[tuple[str, str]] = []  # the installed plugins, scanned once
+_SCANNED: list[bool] = []
+
+
+def _entry_point_modules() -> list[tuple[str, str]]:
+    """The installed plugins (module, where named): the metadata is scanned once per
+    process (a scan takes tens of ms, and every registry read asks)."""
+    if not _SCANNED:
+        try:
+            from importlib.metadata import entry_points
+
+            eps = entry_points(group=PLUGIN_GROUP)
+        except Exception:  # noqa: BLE001 - broken metadata of an unrelated package
+            eps = ()
+        _ENTRY_POINTS[:] = [(ep.value.split(":")[0],
+                             f"the entry point {ep.name!r} of group {PLUGIN_GROUP}")
+                            for ep in eps]
+        _SCANNED.append(True)
+    return list(_ENTRY_POINTS)
+
+
 def plugin_modules() -> list[tuple[str, str]]:
     """The plugins to import: (module, where it is named), the environment's first."""
     named = [(m.strip(), f"the environment variable {PLUGINS_ENV}")
              for m in os.environ.get(PLUGINS_ENV, "").split(",") if m.strip()]
-    try:
-        from importlib.metadata import entry_points
-
-        eps = entry_points(group=PLUGIN_GROUP)
-    except Exception:  # noqa: BLE001 - broken metadata of an unrelated package
-        eps = ()
-    named += [(ep.value.split(":")[0], f"the entry point {ep.name!r} of group {PLUGIN_GROUP}")
-              for ep in eps]
-    return named
+    return named + _entry_point_modules()
 
 
 def load_plugins() -> list[str]:

@@ -5,7 +5,7 @@ Schema 1 (units cm and degrees)::
     {"schema": 1, "kind": "pymoo_sgr.design",
      "task": {...task file schema...}, "problem": {R, fixed_in_x, ...},
      "meta": {algorithm, settings, seed, pop_size, n_gen, n_eval, wall_time, versions, ...},
-     "x": [...], "psi": [[...]...], "objectives": {IK, LtS, UND, LoS, LEN[, TRAVEL]},
+     "x": [...], "psi": [[...]...], "objectives": {IK, LtS, UND, LoS, LEN[, TRAVEL, ...]},
      "penalty": .., "feasible": .., "violations": ["target 2: g7 collides", ..],
      "missed": {"reach_tol_cm": 0.5, "approach_tol_deg": 5, "targets": ["target 2: ..."]},
      "G": [...], "link_lengths": [...],
@@ -31,7 +31,9 @@ whether each configuration holds and the pressure it needs in kPa); like the vis
 plan it is written for the builder and not read back.
 
 ``objectives`` holds the problem's objectives: the paper's five, and TRAVEL (cm) when
-``problem`` has ``"travel": true``.
+``problem`` has ``"travel": true``, or the extra objectives ``problem`` lists as
+``"objectives": [...]`` (TRAVEL, a plugin's), in that order. Reading a file whose extra
+objective is a plugin's that is not loaded is an error naming it.
 
 Targets are numbered from 1 in the file (``Configuration.target`` is 0-based).
 ``tip_distance`` (how far the tip ends from the target, cm) and ``approach_error`` (the
@@ -246,7 +248,7 @@ def _problem(task: Any, options: dict[str, Any], r: _Reader) -> Any:
 
 #: SGRProblem options a design file may carry (SGRProblem.options).
 _PROBLEM_OPTIONS = ("R", "fixed_in_x", "round_decimals", "full_sweep_at_eps", "sweep_step",
-                    "travel")
+                    "travel", "objectives")
 
 
 def _check_consistent(task: Any, options: dict[str, Any], x: np.ndarray, psi: np.ndarray,

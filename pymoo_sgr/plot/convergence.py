@@ -14,17 +14,27 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..core.readers import InputError, parse_json, read_text
-from ..model.objectives import OBJECTIVES, TRAVEL
+from ..model.objective_registry import OBJECTIVE_REGISTRY, extra_objective_names
+from ..model.objectives import OBJECTIVES
 from . import _style
 from .scene import PlotError
 
 #: The log fields the plot needs (a subset of ``pymoo_sgr.callbacks.FIELDS``).
 REQUIRED = ("n_gen", *OBJECTIVES, "penalty", "feasible")
-#: Log fields plotted when the log has them (a run with the TRAVEL objective).
-OPTIONAL = (TRAVEL,)
-#: The small panels: field, axis label (the optional ones only when the log has them).
-PANELS = (("LtS", "LtS (links to segment)"), ("UND", "UND (%)"), ("LoS", "LoS (links on segment)"),
-          ("LEN", "LEN (cm)"), (TRAVEL, "TRAVEL (cm)"), ("penalty", "static penalty"))
+
+
+def optional_fields() -> tuple[str, ...]:
+    """Log fields plotted when the log has them: the extra objectives (TRAVEL, a
+    plugin's), as registered."""
+    return extra_objective_names()
+
+
+def panels() -> tuple[tuple[str, str], ...]:
+    """The small panels: field, axis label (the registration's), the optional ones only
+    when the log has them."""
+    return (*((n, OBJECTIVE_REGISTRY[n].axis_label) for n in (*OBJECTIVES[1:],
+                                                              *optional_fields())),
+            ("penalty", "static penalty"))
 _TRUE, _FALSE = {"true", "1", "1.0", "yes"}, {"false", "0", "0.0", "no"}
 
 #: A ConvergenceCallback (anything with a ``.data`` mapping), its data, or a log file.
@@ -94,7 +104,8 @@ def read_log(log: LogSource) -> dict[str, np.ndarray]:
     ``log``: a :class:`~pymoo_sgr.ConvergenceCallback`, its ``.data`` dict, or the path of
     the CSV (``.csv``) / JSON-lines (any other suffix) file it writes. Returns
     ``REQUIRED`` fields: n_gen (int), IK, LtS, UND, LoS, LEN, penalty (float; IK and LEN
-    in cm, UND in %), feasible (bool); and TRAVEL (cm) if the log has it. Raises
+    in cm, UND in %), feasible (bool); and the extra objectives (TRAVEL, cm, a registered
+    plugin's) the log has. Raises
     PlotError naming a missing field or a bad value.
     """
     if isinstance(getattr(log, "data", None), Mapping):  # a ConvergenceCallback
@@ -112,7 +123,7 @@ def read_log(log: LogSource) -> dict[str, np.ndarray]:
     if missing:
         raise PlotError(f"{where}: missing field(s) {', '.join(missing)} "
                         f"(expected the columns of ConvergenceCallback: {', '.join(REQUIRED)})")
-    fields = (*REQUIRED, *(k for k in OPTIONAL if k in cols))
+    fields = (*REQUIRED, *(k for k in optional_fields() if k in cols))
     sizes = {k: len(cols[k]) for k in fields}
     if len(set(sizes.values())) != 1:
         raise PlotError(f"{where}: fields have different lengths {sizes}")
@@ -149,7 +160,7 @@ def plot_convergence(log: LogSource, *, title: str | None = None, ik_floor: floa
                      figsize: tuple[float, float] = (12.0, 7.0),
                      fig: Figure | None = None) -> Figure:
     """Best IK per generation on a log scale, and LtS, UND, LoS, LEN, penalty below it
-    (and TRAVEL, when the log has it).
+    (and each extra objective the log has: TRAVEL, a plugin's).
 
     Generations whose best design is infeasible are shaded in every panel. IK = 0 cannot
     sit on a log axis: such generations are drawn at a floor (``ik_floor`` cm, or a
@@ -164,10 +175,10 @@ def plot_convergence(log: LogSource, *, title: str | None = None, ik_floor: floa
     elif fig.axes:
         raise PlotError("fig: expected an empty figure, it already has axes")
     gen, ik, feas = data["n_gen"], data["IK"], data["feasible"]
-    panels = [(f, label) for f, label in PANELS if f in data]
-    gs = fig.add_gridspec(2, len(panels), height_ratios=(1.6, 1.0))
+    shown = [(f, label) for f, label in panels() if f in data]
+    gs = fig.add_gridspec(2, len(shown), height_ratios=(1.6, 1.0))
     ax_ik = fig.add_subplot(gs[0, :])
-    axes = [ax_ik] + [fig.add_subplot(gs[1, k], sharex=ax_ik) for k in range(len(panels))]
+    axes = [ax_ik] + [fig.add_subplot(gs[1, k], sharex=ax_ik) for k in range(len(shown))]
 
     positive = ik[ik > 0]
     floor = min(ik_floor, float(positive.min()) / 10) if positive.size else ik_floor
@@ -182,7 +193,7 @@ def plot_convergence(log: LogSource, *, title: str | None = None, ik_floor: floa
     ax_ik.set_ylabel("IK (cm, log scale)")
     ax_ik.set_title(title or "Convergence: the best design of each generation")
 
-    for ax, (field, label) in zip(axes[1:], panels, strict=True):
+    for ax, (field, label) in zip(axes[1:], shown, strict=True):
         ax.plot(gen, data[field], "-", color=_style.PALETTE[1], linewidth=1.4,
                 gid=f"conv-{field}")
         ax.set_ylabel(label)

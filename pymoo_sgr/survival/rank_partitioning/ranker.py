@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pymoo.core.population import Population
 
-from pymoo_sgr.model.objectives import TRAVEL, objective_names
+from pymoo_sgr.model.objectives import objective_names
 from pymoo_sgr.survival.rank_partitioning.penalty import (
     PENALTY_KEY,
     PENALTY_MODES,
@@ -28,6 +28,7 @@ from pymoo_sgr.survival.rank_partitioning.ranking import (
     Priority,
     RankingSpec,
     RankPartitioningError,
+    missing_hint,
     objective_name,
     partition_size,
     ranking_spec,
@@ -40,12 +41,13 @@ class Ranking:
 
     Args:
         priority: objectives, most important first: names (IK, LtS, UND, LoS, LEN,
-            TRAVEL) or F columns. Default: the problem's objectives in column order, IK >
-            LtS > UND > LoS > LEN, then TRAVEL when the problem has it
-            (``SGRProblem(task, travel=True)``); e.g. ``("IK", "LtS", "TRAVEL", "UND",
-            "LoS", "LEN")`` ranks TRAVEL third.
-        bins: bin sizes per objective, merged over the defaults {IK: 0.5, LEN: 5.0}
-            (TRAVEL is not binned unless given, e.g. ``{"TRAVEL": 10.0}``).
+            TRAVEL, a plugin's) or F columns. Default: the problem's objectives in column
+            order, IK > LtS > UND > LoS > LEN, then its extra objectives (TRAVEL with
+            ``SGRProblem(task, travel=True)``, those of ``objectives=(...)``); e.g.
+            ``("IK", "LtS", "TRAVEL", "UND", "LoS", "LEN")`` ranks TRAVEL third.
+        bins: bin sizes per objective, merged over the defaults {IK: 0.5, LEN: 5.0} and
+            the extra objectives' registered bins (TRAVEL is not binned unless given,
+            e.g. ``{"TRAVEL": 10.0}``).
         penalty: ``"static"`` (the paper's: f1' = IK + R·Σ terms), ``"adaptive"`` (the
             original's default: f1' = IK + max(1, λ)·static, λ adapted over the last
             ``window`` generations' best individuals, see :class:`AdaptivePenalty`), or
@@ -118,13 +120,23 @@ class Ranking:
             self.adaptive.observe(bool(feasible), generation)
 
     # ------------------------------------------------------------------ order
-    def spec_for(self, n_obj: int) -> RankingSpec:
+    def spec_for(self, n_obj: int, names: tuple[str, ...] | None = None) -> RankingSpec:
         """The settings resolved for an F with ``n_obj`` columns (the default priority
-        ranks them all, in column order)."""
-        spec = self._specs.get(n_obj)
+        ranks them all, in column order) named ``names`` (a problem's
+        ``objective_names``; None: the registry's order after LEN)."""
+        key = (n_obj, names)
+        spec = self._specs.get(key)
         if spec is None:
-            spec = self._specs[n_obj] = ranking_spec(*self._settings, n_obj=n_obj)
+            spec = self._specs[key] = ranking_spec(*self._settings, n_obj=n_obj, names=names)
         return spec
+
+    @staticmethod
+    def _names(problem: Any, width: int) -> tuple[str, ...] | None:
+        """The problem's objective names when they name F's ``width`` columns."""
+        names = getattr(problem, "objective_names", None)
+        if names is None or len(names) != width:
+            return None
+        return tuple(names)
 
     def check_problem(self, problem: Any) -> None:
         """Raise RankPartitioningError, before any evaluation, if the priority names an
@@ -134,21 +146,22 @@ class Ranking:
             n_obj = len(objective_names(problem))
         if not isinstance(n_obj, int | np.integer):
             return
-        spec = self.spec_for(int(n_obj))
-        missing = [objective_name(c) for c in spec.columns if c >= n_obj]
+        names = self._names(problem, int(n_obj))
+        spec = self.spec_for(int(n_obj), names)
+        missing = [objective_name(c, names) for c in spec.columns if c >= n_obj]
         if missing:
             has = ", ".join(objective_names(problem)[:n_obj])
             raise RankPartitioningError(
                 f"priority: ranks {', '.join(missing)}, but the problem has {n_obj} "
-                f"objectives ({has})"
-                + ("; TRAVEL needs SGRProblem(task, travel=True)" if TRAVEL in missing else ""))
+                f"objectives ({has})" + missing_hint(missing))
 
     def keys(self, problem: Any, pop: Population) -> NDArray[np.float64]:
         """Sort keys of ``pop`` (N, k), most significant first."""
         F = objective_matrix(problem, pop)
         if F.dtype == object:
             raise RankPartitioningError("population is not evaluated (F missing)")
-        spec = self.spec_for(F.shape[1] if F.ndim == 2 else 0)
+        width = F.shape[1] if F.ndim == 2 else 0
+        spec = self.spec_for(width, self._names(problem, width))
         if self.penalty == "feasibility":
             return spec.keys(F, None, pop.get("CV").astype(float).reshape(-1))
         return spec.keys(F, self.penalties(problem, pop))

@@ -1,9 +1,11 @@
 """Rank Partitioning: the pure ranking function and the pairwise comparison.
 
 The objective matrix ``F`` is in :class:`~pymoo_sgr.problem.SGRProblem`'s column order
-``[IK, LtS, UND, LoS, LEN]``, with ``TRAVEL`` as a sixth column when the problem has it.
-The default priority is every column of F in that order (the paper's five; TRAVEL after
-LEN). A penalty, when given, is added to the IK column (f1' = f1 +
+``[IK, LtS, UND, LoS, LEN]``, with the problem's extra objectives (``TRAVEL``, a plugin's)
+as more columns after LEN. The default priority is every column of F in that order (the
+paper's five; the extra ones after LEN). Objectives are named as registered
+(:mod:`pymoo_sgr.model.objective_registry`); without the problem's names at hand, the
+columns after LEN are taken in the registry's order (TRAVEL first). A penalty, when given, is added to the IK column (f1' = f1 +
 pen). Each objective in the priority order becomes one sort key; a binned objective's key
 is ``f - mod(f, size)`` (bins anchored at 0, exactly as the original). Rows equal on every
 key are then ordered by the exact values of the binned objectives (priority order; by
@@ -24,15 +26,24 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from pymoo_sgr.core.errors import SGRError
-from pymoo_sgr.model.objectives import ALL_OBJECTIVES, OBJECTIVES, TRAVEL
+from pymoo_sgr.model.objective_registry import (
+    KERNEL_OBJECTIVES,
+    OBJECTIVE_REGISTRY,
+    default_order,
+    wanting,
+)
+from pymoo_sgr.model.objectives import OBJECTIVES
 
 #: The paper's priority order (most important first): SGRProblem's column order. For an F
 #: with more columns (e.g. TRAVEL) the default priority goes on through them in order.
 DEFAULT_PRIORITY: tuple[str, ...] = OBJECTIVES
-#: The paper's bin sizes (IK in cm, LEN in cm); objectives not listed are not binned
-#: (TRAVEL neither: ranked after LEN, its exact value decides among designs that share
-#: every bin of the paper's five).
-DEFAULT_BINS: Mapping[str, float] = {"IK": 0.5, "LEN": 5.0}
+#: The paper's bin sizes (IK in cm, LEN in cm; their registrations' ``bin``); objectives
+#: not listed are not binned (TRAVEL neither: ranked after LEN, its exact value decides
+#: among designs that share every bin of the paper's five). An extra objective registered
+#: with a ``bin`` is binned by it when the problem's names are known (a Ranking).
+DEFAULT_BINS: Mapping[str, float] = {o.name: o.bin for o in KERNEL_OBJECTIVES
+                                     if o.bin is not None}
+Names = tuple[str, ...] | None
 
 Priority = Sequence[str | int] | None
 Bins = Mapping[str | int, float | None] | None
@@ -42,23 +53,52 @@ class RankPartitioningError(SGRError, ValueError):
     """Bad Rank Partitioning settings (unknown objective, non-positive bin, bad shape)."""
 
 
-def _column(name: str | int) -> int:
+_KERNEL = {n.lower(): i for i, n in enumerate(OBJECTIVES)}
+
+
+def _order(names: Names) -> tuple[str, ...]:
+    """The column of every registered objective: the problem's ``names`` first, then the
+    registered ones it has not (columns it lacks); without names, the registry's order."""
+    if names is None:
+        return default_order()
+    return (*names, *(n for n in OBJECTIVE_REGISTRY.names() if n not in names))
+
+
+def _unknown(name: object, names: Names) -> RankPartitioningError:
+    return RankPartitioningError(f"unknown objective {name!r}; use one of "
+                                 f"{', '.join(_order(names))}")
+
+
+def _column(name: str | int, names: Names = None) -> int:
+    """F's column of an objective named (case-insensitive) or given by its column."""
     if isinstance(name, bool):
-        raise RankPartitioningError(f"unknown objective {name!r}; use one of {ALL_OBJECTIVES}")
+        raise _unknown(name, names)
     if isinstance(name, int | np.integer):
         if name < 0:
             raise RankPartitioningError(f"objective column must be >= 0, got {name}")
         return int(name)
     if isinstance(name, str):
-        lower = {n.lower(): i for i, n in enumerate(ALL_OBJECTIVES)}
+        if name.lower() in _KERNEL:  # the paper's five: always the first columns
+            return _KERNEL[name.lower()]
+        lower = {n.lower(): i for i, n in enumerate(_order(names))}
         if name.lower() in lower:
             return lower[name.lower()]
-    raise RankPartitioningError(f"unknown objective {name!r}; use one of {ALL_OBJECTIVES}")
+    raise _unknown(name, names)
 
 
-def objective_name(column: int) -> str:
-    """The name of F's column ``column`` in SGRProblem (IK .. TRAVEL), else "column k"."""
-    return ALL_OBJECTIVES[column] if column < len(ALL_OBJECTIVES) else f"column {column}"
+def objective_name(column: int, names: Names = None) -> str:
+    """The name of F's column ``column`` (IK .. LEN, then the problem's ``names`` after
+    LEN, or the registry's order), else "column k"."""
+    if column < len(OBJECTIVES):
+        return OBJECTIVES[column]
+    order = _order(names)
+    return order[column] if column < len(order) else f"column {column}"
+
+
+def missing_hint(missing: list[str]) -> str:
+    """How to ask for the extra objectives among ``missing`` (F's columns it lacks)."""
+    extra = [n for n in missing if n in OBJECTIVE_REGISTRY and n not in OBJECTIVES]
+    return "".join(f"; {n} is an objective only of {wanting(n)}" for n in extra)
 
 
 @dataclass(frozen=True)
@@ -71,6 +111,8 @@ class RankingSpec:
 
     columns: tuple[int, ...]
     sizes: tuple[float | None, ...]
+    #: The problem's objective names the columns were resolved with (None: the default).
+    names: Names = None
 
     @property
     def n_min_obj(self) -> int:
@@ -89,10 +131,9 @@ class RankingSpec:
             F = F[None, :]
         if F.ndim != 2 or F.shape[1] < self.n_min_obj:
             width = F.shape[1] if F.ndim == 2 else 0
-            missing = [objective_name(c) for c in self.columns if c >= width]
-            hint = (f": {', '.join(missing)} missing" if missing else "") + (
-                " (TRAVEL is an objective only of SGRProblem(task, travel=True))"
-                if TRAVEL in missing else "")
+            missing = [objective_name(c, self.names) for c in self.columns if c >= width]
+            hint = (f": {', '.join(missing)} missing" if missing else "") + missing_hint(
+                missing)
             raise RankPartitioningError(
                 f"F must have shape (N, >= {self.n_min_obj}) for priority columns "
                 f"{self.columns}, got {F.shape}{hint}"
@@ -121,17 +162,22 @@ def _bin(v: NDArray[np.float64], size: float) -> NDArray[np.float64]:
 
 
 @lru_cache(maxsize=64)
-def _spec_cached(priority: tuple | None, bins: tuple, n_obj: int | None) -> RankingSpec:
+def _spec_cached(priority: tuple | None, bins: tuple, n_obj: int | None,
+                 names: Names) -> RankingSpec:
     if priority is None:  # the default: every column in order, at least the paper's five
         priority = tuple(range(max(len(DEFAULT_PRIORITY), n_obj or 0)))
     if len(priority) == 0:
         raise RankPartitioningError("priority must name at least one objective")
-    columns = tuple(_column(p) for p in priority)
+    columns = tuple(_column(p, names) for p in priority)
     if len(set(columns)) != len(columns):
         raise RankPartitioningError(f"priority lists an objective twice: {priority}")
     size_by_col: dict[int, float | None] = {_column(k): v for k, v in DEFAULT_BINS.items()}
+    for c, name in enumerate(names or (), start=0):  # extra objectives' registered bins
+        o = OBJECTIVE_REGISTRY.get(name) if c >= len(OBJECTIVES) else None
+        if o is not None and o.bin is not None:
+            size_by_col[c] = float(o.bin)
     for k, v in bins:
-        c = _column(k)
+        c = _column(k, names)
         if v is not None:
             try:
                 v = float(v)
@@ -142,23 +188,25 @@ def _spec_cached(priority: tuple | None, bins: tuple, n_obj: int | None) -> Rank
                     f"bin size for {k!r} must be positive and finite, got {v}"
                 )
         size_by_col[c] = v
-    return RankingSpec(columns, tuple(size_by_col.get(c) for c in columns))
+    return RankingSpec(columns, tuple(size_by_col.get(c) for c in columns), names)
 
 
 def ranking_spec(priority: Priority = None, bins: Bins = None,
-                 n_obj: int | None = None) -> RankingSpec:
+                 n_obj: int | None = None, names: Names = None) -> RankingSpec:
     """Validate and freeze Rank Partitioning settings.
 
     Args:
-        priority: objectives (names from :data:`~pymoo_sgr.model.objectives.ALL_OBJECTIVES`:
-            IK, LtS, UND, LoS, LEN, TRAVEL, case-insensitive, or F columns), most
-            important first. Objectives left out are not used for ranking. Default: every
+        priority: objectives (registered names: IK, LtS, UND, LoS, LEN, TRAVEL, a
+            plugin's; case-insensitive; or F columns), most important first. Objectives left out are not used for ranking. Default: every
             column of an F with ``n_obj`` columns in column order, at least the paper's
             five (:data:`DEFAULT_PRIORITY`; ``n_obj=None``: just those) — so TRAVEL,
             when the problem has it, comes after LEN.
         bins: bin size per objective, merged over :data:`DEFAULT_BINS`; ``None`` as a
             value switches binning off for that objective.
         n_obj: how many columns F has (only the default priority depends on it).
+        names: F's objective names in column order (``problem.objective_names``); names
+            after LEN are resolved by them (default: the registry's order), and an extra
+            objective's registered bin applies only when they are given.
     """
     if isinstance(priority, str):
         raise RankPartitioningError("priority must be a sequence of objectives, not a string")
@@ -169,8 +217,10 @@ def ranking_spec(priority: Priority = None, bins: Bins = None,
     if bins is not None and not isinstance(bins, Mapping):
         raise RankPartitioningError("bins must be a mapping objective -> size (or None)")
     bn = tuple(sorted((bins or {}).items(), key=lambda kv: str(kv[0])))
+    if names is not None:
+        names = tuple(names)
     try:
-        return _spec_cached(pr, bn, None if n_obj is None else int(n_obj))
+        return _spec_cached(pr, bn, None if n_obj is None else int(n_obj), names)
     except TypeError:  # unhashable entries
         raise RankPartitioningError(f"invalid priority {priority!r} or bins {bins!r}") from None
 
