@@ -36,6 +36,8 @@ _EXPORTS: dict[str, str] = {
                      "write_drawing"), "export"),
     **dict.fromkeys(("approach_direction", "orientation_from_direction"), "model.geometry"),
     "OBJECTIVES": "model.objectives",
+    **dict.fromkeys(("Objective", "ObjectiveInputs", "register_objective"),
+                    "model.objective_registry"),
     "SGROutput": "output",
     "VisitingPlan": "model.plan",
     "SGRProblem": "problem",
@@ -65,6 +67,8 @@ __all__ = [
     "Design",
     "Fabrication",
     "HomeBase",
+    "Objective",
+    "ObjectiveInputs",
     "RankPartitioning",
     "Ranking",
     "SGROutput",
@@ -90,6 +94,7 @@ __all__ = [
     "paper_task",
     "rank_partitioning",
     "rank_partitioning_better",
+    "register_objective",
     "resolve_task",
     "save_design",
     "save_task",
@@ -138,6 +143,7 @@ if TYPE_CHECKING:  # the names as static tools see them
         write_drawing,
     )
     from .model.geometry import approach_direction, orientation_from_direction
+    from .model.objective_registry import Objective, ObjectiveInputs, register_objective
     from .model.objectives import OBJECTIVES
     from .model.plan import VisitingPlan
     from .output import SGROutput

@@ -61,12 +61,11 @@ def _mutation_prob(algorithm: Any) -> float:
 class ConvergenceCallback(Callback):
     """Record the best design of every generation; optionally stream it to a file.
 
-    Per generation: n_gen, n_eval, the best individual's IK, LtS, UND, LoS, LEN (raw;
-    and the problem's extra objectives: TRAVEL, cm, a plugin's), its static penalty and feasibility, the
-    size of the first IK partition of the population (by the algorithm's ranking: for
-    PSO the personal bests), the mutation probability used for that generation's
-    offspring (NaN when no mutation ran yet) and the adaptive-penalty factor (1 unless
-    adaptive).
+    Per generation: n_gen, n_eval, the best individual's IK, LtS, UND, LoS, LEN (raw; and the
+    problem's extra objectives: TRAVEL, cm, a plugin's), its static penalty and feasibility,
+    the size of the first IK partition of the population (by the algorithm's ranking: for
+    PSO the personal bests), the mutation probability used for that generation's offspring
+    (NaN when no mutation ran yet) and the adaptive-penalty factor (1 unless adaptive).
 
     Args:
         path: file to write while running (overwritten at the first generation); None

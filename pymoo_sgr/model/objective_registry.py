@@ -193,7 +193,7 @@ KERNEL_OBJECTIVES: tuple[Objective, ...] = (
 #: The package's own extra objective: the model of a plugin's.
 TRAVEL_OBJECTIVE = Objective(
     TRAVEL, "cm", compute=_travel,
-    help="the visiting plan's total retract + grow length, ranked after LEN")
+    help="the visiting plan's total retract + grow length")
 for _o in (*KERNEL_OBJECTIVES, TRAVEL_OBJECTIVE):
     OBJECTIVE_REGISTRY.register(_o)
 OBJECTIVE_REGISTRY.seal()

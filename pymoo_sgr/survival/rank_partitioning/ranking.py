@@ -5,13 +5,14 @@ The objective matrix ``F`` is in :class:`~pymoo_sgr.problem.SGRProblem`'s column
 as more columns after LEN. The default priority is every column of F in that order (the
 paper's five; the extra ones after LEN). Objectives are named as registered
 (:mod:`pymoo_sgr.model.objective_registry`); without the problem's names at hand, the
-columns after LEN are taken in the registry's order (TRAVEL first). A penalty, when given, is added to the IK column (f1' = f1 +
-pen). Each objective in the priority order becomes one sort key; a binned objective's key
-is ``f - mod(f, size)`` (bins anchored at 0, exactly as the original). Rows equal on every
-key are then ordered by the exact values of the binned objectives (priority order; by
-default ``(f1', f5)``), and finally by their position (stable). Because the bins are anchored
-at 0, the order of two rows never depends on the other rows, so one comparison serves
-sorting, tournaments, personal/global bests and best-so-far.
+columns after LEN are taken in the registry's order (TRAVEL first). A penalty, when given,
+is added to the IK column (f1' = f1 + pen). Each objective in the priority order becomes one
+sort key; a binned objective's key is ``f - mod(f, size)`` (bins anchored at 0, exactly as
+the original). Rows equal on every key are then ordered by the exact values of the binned
+objectives (priority order; by default ``(f1', f5)``), and finally by their position
+(stable). Because the bins are anchored at 0, the order of two rows never depends on the
+other rows, so one comparison serves sorting, tournaments, personal/global bests and
+best-so-far.
 
 Non-finite values: NaN is ranked like +inf (after every finite value).
 """
@@ -197,7 +198,8 @@ def ranking_spec(priority: Priority = None, bins: Bins = None,
 
     Args:
         priority: objectives (registered names: IK, LtS, UND, LoS, LEN, TRAVEL, a
-            plugin's; case-insensitive; or F columns), most important first. Objectives left out are not used for ranking. Default: every
+            plugin's; case-insensitive; or F columns), most important first. Objectives
+            left out are not used for ranking. Default: every
             column of an F with ``n_obj`` columns in column order, at least the paper's
             five (:data:`DEFAULT_PRIORITY`; ``n_obj=None``: just those) — so TRAVEL,
             when the problem has it, comes after LEN.
