@@ -5,7 +5,9 @@ f1 IK: mean node–segment distance of node ε (cm); f2 LtS ("links to segment")
 Σ (ε_i − 1); f3 UND: undulation as an integer percentage; f4 LoS ("links on segment"):
 Σ (n̄_i − ε_i + 1); f5 LEN: everted length of the longest configuration (cm). The
 optional sixth, TRAVEL, is the visiting plan's total retract + grow length
-(cm); it is computed outside the kernel (:mod:`pymoo_sgr.model.plan`).
+(cm); it is computed outside the kernel (:mod:`pymoo_sgr.model.plan`). Every objective's
+unit, decimals, default bin and (beyond the five) function are registered once in
+:mod:`pymoo_sgr.model.objective_registry`, with the plugins' own.
 """
 
 from __future__ import annotations
@@ -21,7 +23,8 @@ OBJECTIVES: tuple[str, ...] = ("IK", "LtS", "UND", "LoS", "LEN")
 COUNT_OBJECTIVES: tuple[str, ...] = ("LtS", "UND", "LoS")
 #: The optional sixth objective: the visiting plan's total (cm), ``SGRProblem(travel=True)``.
 TRAVEL = "TRAVEL"
-#: Every objective SGRProblem can have, in its column order: the paper's five, then TRAVEL.
+#: The package's own objectives, in SGRProblem's column order: the paper's five, then
+#: TRAVEL (a plugin's come after them: ``OBJECTIVE_REGISTRY.names()``).
 ALL_OBJECTIVES: tuple[str, ...] = (*OBJECTIVES, TRAVEL)
 
 

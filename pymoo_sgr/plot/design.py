@@ -18,9 +18,9 @@ def design_caption(design: Design, reach_tol: float = REACH_TOL_CM,
                    approach_tol: float = APPROACH_TOL_DEG) -> str:
     """Two lines: the task and feasibility (and the body radius when material lost in
     bends is modelled, and the targets missed by more than ``reach_tol`` cm /
-    ``approach_tol`` degrees), then the objectives (cm, %); a third, when the task gives a
+    ``approach_tol`` degrees), then the objectives (cm, %; and the extra ones, as
+    :meth:`Design.objectives_text` shows them); a third, when the task gives a
     pressure or masses, with the statics (``Statics.text``)."""
-    o = design.objectives
     state = "feasible" if design.feasible else f"INFEASIBLE (penalty {design.penalty:g})"
     missed = [c for c in design.configurations if c.miss(reach_tol, approach_tol)]
     if missed:
@@ -28,9 +28,7 @@ def design_caption(design: Design, reach_tol: float = REACH_TOL_CM,
                   + f" (tip > {reach_tol:g} cm or approach > {approach_tol:g}° off: legend)")
     if design.task.body_radius:
         state += f", material lost in bends (body radius {design.task.body_radius:g} cm)"
-    return (f"{shown(design.task.name)}: {state}\n"
-            f"IK {o['IK']:.3f} cm | LtS {o['LtS']:.0f} | UND {o['UND']:.0f} % | "
-            f"LoS {o['LoS']:.0f} | LEN {o['LEN']:.2f} cm"
+    return (f"{shown(design.task.name)}: {state}\n{design.objectives_text()}"
             + (f"\n{design.statics().text()}" if has_statics(design.task) else ""))
 
 
