@@ -4,6 +4,11 @@ from pymoo_sgr.algorithms.bbbc import BBBC
 from pymoo_sgr.algorithms.de import DE, DE_VARIANTS, de_mutant
 from pymoo_sgr.algorithms.ga import GA
 from pymoo_sgr.algorithms.pso import PSO
+from pymoo_sgr.algorithms.registry import (
+    ALGORITHM_REGISTRY,
+    AlgorithmEntry,
+    register_algorithm,
+)
 from pymoo_sgr.algorithms.settings import (
     ALGORITHMS,
     Setting,
@@ -15,6 +20,8 @@ from pymoo_sgr.algorithms.settings import (
 
 __all__ = [
     "ALGORITHMS",
+    "ALGORITHM_REGISTRY",
+    "AlgorithmEntry",
     "BBBC",
     "DE",
     "DE_VARIANTS",
@@ -26,4 +33,5 @@ __all__ = [
     "extra_settings",
     "known_settings",
     "paper_settings",
+    "register_algorithm",
 ]

@@ -11,15 +11,13 @@ from dataclasses import dataclass, field
 from itertools import product
 from typing import Any
 
-from pymoo_sgr.algorithms.bbbc import BBBC
-from pymoo_sgr.algorithms.de import DE
-from pymoo_sgr.algorithms.ga import GA
-from pymoo_sgr.algorithms.pso import PSO
+from pymoo_sgr.algorithms.registry import ALGORITHM_REGISTRY
 from pymoo_sgr.core.errors import SGRError
-from pymoo_sgr.core.names import ALGORITHM_NAMES
 
-#: The algorithms by name, in the paper's order (names from ``names.ALGORITHM_NAMES``).
-ALGORITHMS: dict[str, type] = dict(zip(ALGORITHM_NAMES, (GA, PSO, DE, BBBC), strict=True))
+#: The paper's algorithms by name, in the paper's order: their classes, as registered in
+#: ``ALGORITHM_REGISTRY`` (which also holds plugins' algorithms).
+ALGORITHMS: dict[str, type] = {e.name: e.build for e in ALGORITHM_REGISTRY.builtins()
+                               if e.paper}
 
 #: The paper's population size (N = 500); override with ``build(pop_size=...)``.
 PAPER_POP_SIZE = 500
@@ -62,7 +60,7 @@ class Setting:
         ``pop_size`` only if the factory takes one) and raises SettingError unless the
         factory returns a pymoo Algorithm."""
         if self.factory is None:
-            cls = ALGORITHMS[self.algorithm]
+            cls = ALGORITHMS[self.algorithm]  # the package's settings are the paper's
             return cls(**{"pop_size": PAPER_POP_SIZE, **self.params, **overrides})
         from pymoo.core.algorithm import Algorithm
 

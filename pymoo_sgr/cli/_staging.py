@@ -15,17 +15,24 @@ from pathlib import Path
 from typing import IO
 
 from pymoo_sgr.core.errors import SGRError
-from pymoo_sgr.core.names import RUN_OUTPUTS, slug
+from pymoo_sgr.core.names import slug
+from pymoo_sgr.export.registry import RUN_OUTPUTS, run_outputs
 
-#: Every file a run may write, in the order the summary lists them (one list: core.names).
+#: The package's own run files, in the order the summary lists them (one list: the
+#: exports' registrations, ``pymoo_sgr.export.registry``; ``run_outputs()`` adds plugins').
 OUTPUTS = RUN_OUTPUTS
-#: The order in which finished files replace the old ones: the design file last, so a
-#: design.json is never newer than the files made from it.
-_PUBLISH_ORDER = (*OUTPUTS[1:], OUTPUTS[0])
+#: The design file: published last, so a design.json is never newer than the files made
+#: from it; its ``meta.outputs`` lists the files published with it.
+_DESIGN = RUN_OUTPUTS[0]
 #: The staging folder beside --out: ``.<out name>.<random>.partial``, holding ``.lock``.
 _STAGE_SUFFIX, _STAGE_LOCK = ".partial", ".lock"
 #: Seconds after which a staging folder without a lock file counts as left behind.
 _STAGE_GRACE = 3600.0
+
+
+class UndeclaredOutputError(SGRError):
+    """A file in the staging folder that no export declares (it would never be published
+    or cleaned up)."""
 
 
 class OutputBusyError(SGRError):
@@ -78,21 +85,57 @@ def claim_default_dir(task_name: str, algorithm: str, seed: int) -> Path:
             out = base.with_name(f"{base.name}-{k}")
 
 
+def previous_outputs(out: Path) -> list[str]:
+    """The files the run before published into ``out``, as its design file lists them
+    (``meta.outputs``; plain file names only), else none."""
+    import json
+
+    try:
+        listed = json.loads((out / _DESIGN).read_text(encoding="utf-8"))["meta"]["outputs"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return []
+    if not isinstance(listed, list):
+        return []
+    return [n for n in listed if isinstance(n, str) and n and Path(n).name == n
+            and not n.startswith(".") and "\\" not in n]
+
+
+def ours(out: Path) -> list[str]:
+    """The files of ours in ``out``: those a registered export declares (plugins'
+    included) and those the earlier run there published (:func:`previous_outputs`)."""
+    names = list(dict.fromkeys((*run_outputs(), *previous_outputs(out))))
+    return [n for n in names if (out / n).is_file()]
+
+
 def publish(stage: Path, out: Path) -> list[Path]:
     """Move the finished files from ``stage`` into ``out``, each by one rename over the old
     one (so there is never a moment without a design), the design file last; then remove
-    earlier results of ours (``OUTPUTS``) that this run did not make, so no stale picture
-    or log stays behind."""
+    earlier results of ours that this run did not make (files a registered export
+    declares, and those the earlier design file lists as published with it), so no stale
+    picture, log or plugin's file stays behind. A user's own file of another name is never
+    touched.
+
+    Every file in ``stage`` must be declared by a registered export: one that is not is an
+    UndeclaredOutputError, raised before anything in ``out`` is replaced."""
+    outputs = run_outputs()
+    staged = sorted(p.name for p in stage.iterdir() if p.name != _STAGE_LOCK)
+    unknown = [n for n in staged if n not in outputs]
+    if unknown:
+        raise UndeclaredOutputError(
+            f"the run wrote {', '.join(unknown)} into its staging folder, which no "
+            f"registered export declares; nothing in {out} was replaced")
     out.mkdir(parents=True, exist_ok=True)
+    stale = ours(out)
+    order = [n for n in outputs if n != _DESIGN] + [_DESIGN]
     written = []
-    for name in _PUBLISH_ORDER:
+    for name in order:
         if (stage / name).exists():
             os.replace(stage / name, out / name)
             written.append(out / name)
-    for name in OUTPUTS:
+    for name in stale:
         if out / name not in written:
             (out / name).unlink(missing_ok=True)
-    return sorted(written, key=lambda p: OUTPUTS.index(p.name))
+    return sorted(written, key=lambda p: outputs.index(p.name))
 
 
 def _lock(path: Path) -> IO[str] | None:

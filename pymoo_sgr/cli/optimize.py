@@ -1,7 +1,8 @@
-"""``pymoo-sgr optimize TASK``: the search (or one run of a paper algorithm) → design.json,
-cutlist.csv, build_sheet.csv, drawing.svg (and drawing_a4.pdf, drawing_letter.pdf: the
-drawing at 1:1 on tiled pages), design.png, log.csv in an output folder, and
-the design summary and its visiting plan on stdout."""
+"""``pymoo-sgr optimize TASK``: the search (or one run of an algorithm) → the files of every
+registered export (``pymoo_sgr.export.registry``: design.json, cutlist.csv,
+build_sheet.csv, drawing.svg, drawing_a4.pdf, drawing_letter.pdf, design.png, log.csv,
+and a plugin's) in an output folder, and the design summary and its visiting plan on
+stdout."""
 
 from __future__ import annotations
 
@@ -14,11 +15,11 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from pymoo_sgr.algorithms import ALGORITHMS
+from pymoo_sgr.algorithms import ALGORITHM_REGISTRY
 from pymoo_sgr.algorithms.bbbc import NOISES
 from pymoo_sgr.cli._display import DISPLAYS, minimize_options
 from pymoo_sgr.cli._reach import add_reach_options, tolerances, warn_missed
-from pymoo_sgr.cli._staging import OUTPUTS, claim_default_dir, locked_out, publish, staging
+from pymoo_sgr.cli._staging import claim_default_dir, locked_out, ours, publish, staging
 from pymoo_sgr.cli._types import (
     bounded_int,
     bounded_int_or_auto,
@@ -28,38 +29,67 @@ from pymoo_sgr.cli._types import (
     path_arg,
     probability_or_dynamic,
 )
+from pymoo_sgr.core.errors import SGRError
 from pymoo_sgr.core.memory import MemoryNeedError, check_memory, population_bytes
 from pymoo_sgr.core.options import range_text
 from pymoo_sgr.core.validation import escape, limit, limit_hint
+from pymoo_sgr.export.registry import (
+    EXPORT_REGISTRY,
+    enabled_exports,
+    missing_needs,
+    write_exports,
+)
 from pymoo_sgr.search.budget import BUDGETS
 
-#: Algorithm-specific options: flag dest -> algorithms that accept it.
-_ALGO_OPTIONS: dict[str, tuple[str, ...]] = {
-    "alpha": ("GA",), "prob_mut": ("GA",),
-    "w": ("PSO",), "c1": ("PSO",), "c2": ("PSO",),
-    "variant": ("DE",), "F": ("DE",), "CR": ("DE",),
-    "centre": ("BBBC",), "noise": ("BBBC",),
-    "elitist": ("PSO", "DE", "BBBC"),
-}
+#: The paper algorithms' own options (flag dests); which algorithm takes which is its
+#: registration's ``options`` (``pymoo_sgr.algorithms.registry``).
+_ALGO_FLAGS = ("alpha", "prob_mut", "w", "c1", "c2", "variant", "F", "CR", "centre", "noise",
+               "elitist")
+
+
+def _takes(option: str) -> tuple[str, ...]:
+    """The registered algorithms that accept the flag ``option``."""
+    return tuple(e.name for e in ALGORITHM_REGISTRY if option in e.options)
+
+
+def _algorithm_name(text: str) -> str:
+    """``--algorithm``'s value as registered (any case); else as given, for argparse's
+    "invalid choice" message."""
+    entry = ALGORITHM_REGISTRY.get(text)
+    return text if entry is None else entry.name
+
+
+def _algorithm_help() -> str:
+    paper = [e.name for e in ALGORITHM_REGISTRY if e.paper]
+    others = [e for e in ALGORITHM_REGISTRY if not e.paper]
+    text = "run this algorithm once instead of the search: a paper algorithm (" + \
+        ", ".join(paper) + ")"
+    if others:
+        text += " or a plugin's: " + "; ".join(
+            e.name.lower() + (f" ({e.help})" if e.help else "") for e in others)
+        text += " (a plugin's runs --pop × --gen evaluations; its result is the best " \
+                "design it evaluated)"
+    return text
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``optimize`` sub-command."""
+    files = ", ".join(f for e in enabled_exports() for f in e.files)
     p = sub.add_parser(
-        "optimize", help="design a robot for a task (writes design.json, cutlist.csv, "
-        "build_sheet.csv, drawing.svg, drawing_a4.pdf, drawing_letter.pdf, design.png, "
-        "log.csv)",
+        "optimize", help=f"design a robot for a task (writes {files})",
         description="Optimise a robot design for TASK (a task file or paper:1|2|3). With no "
         "options: the package's search (independent runs on every core, each searching the "
         "link lengths with the paper's GA and refining its best design; see the docs' page "
         "'The search'), one to four times as long as one paper GA run on two cores. "
         "--algorithm or --setting runs one paper algorithm instead, exactly as in the "
-        "paper's study. Lengths in cm, angles in degrees.",
+        f"paper's study (or a plugin's algorithm). Writes {files} into --out (and "
+        "--export's files). Lengths in cm, angles in degrees.",
     )
     p.add_argument("task", metavar="TASK", help="task file (.yaml/.json) or paper:1|2|3")
-    p.add_argument("--algorithm", "-a", type=str.upper, default=None,
-                   choices=tuple(ALGORITHMS), metavar="{" + ",".join(ALGORITHMS).lower() + "}",
-                   help="run this paper algorithm once instead of the search")
+    names = ALGORITHM_REGISTRY.names()  # the paper's and plugins' (imported here)
+    p.add_argument("--algorithm", "-a", type=_algorithm_name, default=None,
+                   choices=names, metavar="{" + ",".join(names).lower() + "}",
+                   help=_algorithm_help())
     p.add_argument("--setting", type=int, metavar="ID",
                    help="use setting ID of the paper's study (1-58, see `pymoo-sgr study`) or "
                    "59 (BBBC with the original code's big bang); overrides --algorithm and "
@@ -88,8 +118,15 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "(the default) is progress on a terminal, else lines")
     p.add_argument("--html", action="store_true",
                    help="also write design.html, an interactive 3D view (needs plotly; "
-                   "plotly.js is embedded, so the file, about 5 MB, works offline)")
+                   "plotly.js is embedded, so the file, about 5 MB, works offline); the "
+                   "same as --export html")
     p.add_argument("--no-plot", action="store_true", help="do not draw design.png")
+    optional = [e for e in EXPORT_REGISTRY if not e.default]
+    p.add_argument("--export", action="append", default=[], metavar="NAME",
+                   choices=tuple(e.name for e in optional),
+                   help="also write an optional export (repeatable): " + "; ".join(
+                       f"{e.name}: {', '.join(e.files)}" + (f" ({e.help})" if e.help else "")
+                       for e in optional))
     add_reach_options(p)
     p.add_argument("--travel", action="store_true",
                    help="add a sixth objective TRAVEL (cm): the visiting plan's total retract "
@@ -150,7 +187,7 @@ def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
     from pymoo_sgr.algorithms import known_settings
 
     parser: argparse.ArgumentParser = args._parser
-    given = {k: getattr(args, k) for k in _ALGO_OPTIONS if getattr(args, k) is not None}
+    given = {k: getattr(args, k) for k in _ALGO_FLAGS if getattr(args, k) is not None}
     if args.settings_file is not None and args.setting is None:
         parser.error("--settings-file needs --setting ID (one of the file's settings)")
     if args.setting is None and args.algorithm is None:
@@ -181,20 +218,34 @@ def _algorithm(args: argparse.Namespace) -> tuple[Any, dict[str, Any]]:
             info.update(factory=s.factory, problem=dict(s.problem))
         args.setting_object = s
         return algorithm, info
-    wrong = [k for k in given if args.algorithm not in _ALGO_OPTIONS[k]]
+    entry = ALGORITHM_REGISTRY[args.algorithm]
+    wrong = [k for k in given if k not in entry.options]
     if wrong:
         parser.error(", ".join(f"--{k.replace('_', '-')}" for k in wrong)
-                     + f" does not apply to {args.algorithm}")
-    cls = ALGORITHMS[args.algorithm]
+                     + f" does not apply to {entry.name}")
     try:
-        algorithm = cls(pop_size=args.pop, **given)
+        algorithm = entry.build(pop_size=args.pop, **given)
     except ValueError as exc:
         name = str(exc).split(":", 1)[0]
         flag = "--pop" if name == "pop_size" else f"--{name.replace('_', '-')}"
-        parser.error(f"{args.algorithm}: {exc}"
+        parser.error(f"{entry.name}: {exc}"
                      + (f" ({flag})" if name in given or name == "pop_size" else ""))
-    return algorithm, {"algorithm": args.algorithm, "params": effective_params(cls, given),
-                       "given": sorted(given)}
+    if not entry.paper:
+        _check_is_algorithm(entry, algorithm)
+    info = {"algorithm": entry.name, "params": effective_params(entry.build, given),
+            "given": sorted(given)}
+    if not entry.paper:
+        info.update(plugin=entry.module, problem=dict(entry.problem))
+    args.entry = entry
+    return algorithm, info
+
+
+def _check_is_algorithm(entry: Any, algorithm: Any) -> None:
+    from pymoo.core.algorithm import Algorithm
+
+    if not isinstance(algorithm, Algorithm):
+        raise SGRError(f"algorithm {entry.name!r} (from {entry.module}): its build returned "
+                       f"{type(algorithm).__name__}, not a pymoo Algorithm")
 
 
 def _search_mode(args: argparse.Namespace, given: dict[str, Any]) -> tuple[None, dict[str, Any]]:
@@ -240,12 +291,14 @@ _NOT_SETTINGS = {"self", "pop_size", "sampling", "selection", "crossover", "muta
                  "survival", "output", "eliminate_duplicates", "n_offsprings", "kwargs"}
 
 
-def effective_params(cls: type, given: dict[str, Any]) -> dict[str, Any]:
-    """Every simple setting of ``cls`` as used: its constructor defaults, then ``given``."""
+def effective_params(cls: Any, given: dict[str, Any]) -> dict[str, Any]:
+    """Every simple setting of ``cls`` (a class, or a function that builds an algorithm)
+    as used: its defaults, then ``given``."""
     import inspect
 
     out: dict[str, Any] = {}
-    for name, par in inspect.signature(cls.__init__).parameters.items():
+    target = cls.__init__ if isinstance(cls, type) else cls
+    for name, par in inspect.signature(target).parameters.items():
         if name in _NOT_SETTINGS or par.kind in (par.VAR_POSITIONAL, par.VAR_KEYWORD):
             continue
         if par.default is not par.empty and (par.default is None or isinstance(
@@ -255,6 +308,17 @@ def effective_params(cls: type, given: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+def _exports(args: argparse.Namespace) -> list[Any]:
+    """The exports this run writes (the registered default ones, --export's, --html's,
+    not design.png with --no-plot); a missing extra package is a usage error."""
+    asked = [*args.export, *(["html"] if args.html else [])]
+    exports = enabled_exports(asked, ["plot"] if args.no_plot else [])
+    need = missing_needs(exports)
+    if need:
+        args._parser.error("; ".join(f"--export {n}" for n in need))
+    return exports
+
+
 def _check_out(args: argparse.Namespace) -> None:
     """Usage errors about --out before any work is done."""
     out = args.out
@@ -262,7 +326,7 @@ def _check_out(args: argparse.Namespace) -> None:
         return
     if out.exists() and not out.is_dir():
         args._parser.error(f"--out {out}: exists and is not a folder")
-    taken = [n for n in OUTPUTS if (out / n).exists()]
+    taken = ours(out)
     if taken and not args.overwrite:
         args._parser.error(f"--out {out}: already holds {', '.join(taken)}; "
                            "choose another folder or pass --overwrite")
@@ -277,27 +341,24 @@ def run(args: argparse.Namespace) -> int:
     from pymoo.optimize import minimize
 
     from pymoo_sgr.callbacks import ConvergenceCallback
-    from pymoo_sgr.export import (
-        save_design,
-        write_build_sheet,
-        write_cutlist,
-        write_drawing,
-        write_drawing_pdf,
-    )
     from pymoo_sgr.problem import SGRProblem
     from pymoo_sgr.study.tracking import BestEvaluated
     from pymoo_sgr.task import resolve_task
     from pymoo_sgr.versions import versions
 
     _check_out(args)
+    exports = _exports(args)
     task = resolve_task(args.task)
     algorithm, info = _algorithm(args)
     if algorithm is None:  # the search: its own problems, one thread each, in its workers
         problem = SGRProblem(task)
     else:
         s = getattr(args, "setting_object", None)
-        best = None if s is None or s.factory is None else BestEvaluated()
-        extra = {} if best is None else {"callback": best, **s.problem}
+        entry = getattr(args, "entry", None)
+        plugin = entry is not None and not entry.paper  # a plugin's: N·G evaluations
+        best = BestEvaluated() if plugin or (s is not None and s.factory is not None) else None
+        extra = {} if best is None else {"callback": best,
+                                         **(entry.problem if plugin else s.problem)}
         problem = SGRProblem(task, threads=args.threads, travel=args.travel, **extra)
         if args.pop * problem.n_var > limit("pop_genes"):
             args._parser.error(f"--pop {args.pop}: a population of {args.pop} × "
@@ -324,8 +385,8 @@ def run(args: argparse.Namespace) -> int:
             else:
                 log = ConvergenceCallback(stage / "log.csv", fmt="csv")
                 t0 = time.perf_counter()
-                termination = ("n_gen", args.gen) if best is None else s.termination(
-                    args.pop, args.gen)  # a settings file's: N·G evaluations
+                termination = ("n_gen", args.gen) if best is None else (
+                    "n_evals", args.pop * args.gen)  # a settings file's, a plugin's
                 res = minimize(problem, algorithm, termination, seed=args.seed,
                                callback=log,
                                **minimize_options(args.display, algorithm, args.gen))
@@ -339,18 +400,9 @@ def run(args: argparse.Namespace) -> int:
                 done = f"{args.gen} generations of {args.pop}, {info['algorithm']}"
             tol = tolerances(args)
             summary, plan = design.summary(**tol), design.visiting_plan()  # before publishing
-            save_design(design, stage / "design.json", **tol)
-            write_cutlist(design, stage / "cutlist.csv")
-            write_build_sheet(design, stage / "build_sheet.csv", **tol)
-            write_drawing(design, stage / "drawing.svg")
-            for paper in ("a4", "letter"):  # the drawing at 1:1 on pages to print and tape
-                write_drawing_pdf(design, stage / f"drawing_{paper}.pdf", paper)
-            if not args.no_plot:
-                _plot(design, stage / "design.png", tol)
-            if args.html:
-                from pymoo_sgr.plot import design_html
-
-                design_html(design, stage / "design.html")
+            design = replace(design, meta={**design.meta, "outputs": [
+                f for e in exports for f in e.files]})  # what the next run may clean up
+            write_exports(design, stage, exports, **tol)
             written = publish(stage, out)
     finally:
         if claimed and not written:
@@ -398,13 +450,3 @@ def _say_if_compiling(threads: int) -> None:
     if not kernels_ready(threads):
         print("pymoo-sgr optimize: compiling the kernels (first run only, about 10-30 s) ...",
               file=sys.stderr, flush=True)
-
-
-def _plot(design: Any, path: Path, tol: dict[str, float]) -> Path:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from pymoo_sgr.plot import plot_design
-    from pymoo_sgr.plot.save import save_figure
-
-    return save_figure(plot_design(design, visit_order=True, **tol), path)

@@ -40,8 +40,3 @@ def slug(text: str, lower: bool = False) -> str:
     s = s or "task"
     return s.lower() if lower else s
 
-
-#: Every file a design run (``pymoo-sgr optimize``, a studio run) may write, in the order
-#: the summary lists them; the command stages and publishes these, the studio offers them.
-RUN_OUTPUTS = ("design.json", "cutlist.csv", "build_sheet.csv", "drawing.svg",
-               "drawing_a4.pdf", "drawing_letter.pdf", "design.png", "log.csv", "design.html")

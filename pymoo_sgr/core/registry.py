@@ -179,6 +179,15 @@ class Registry(Generic[T]):
         return tuple(e.name for k, e in self._entries.items()
                      if k in self._builtin)
 
+    def registered(self) -> tuple[T, ...]:
+        """Every entry registered so far, in order, without importing plugins (for a
+        ``check`` that compares an entry with the others)."""
+        return tuple(self._entries.values())
+
+    def builtins(self) -> tuple[T, ...]:
+        """The package's own entries, in order (no plugin is imported for this)."""
+        return tuple(e for k, e in self._entries.items() if k in self._builtin)
+
     def is_builtin(self, name: str) -> bool:
         return self._key(name) in self._builtin
 

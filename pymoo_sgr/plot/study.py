@@ -18,6 +18,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 from numpy.typing import ArrayLike
 
+from pymoo_sgr.algorithms.registry import ALGORITHM_REGISTRY
 from pymoo_sgr.core.errors import SGRError
 from pymoo_sgr.core.names import algorithm_order
 from pymoo_sgr.core.output_text import shown
@@ -31,10 +32,10 @@ __all__ = [
     "rank_boxplot_by_setting",
 ]
 
-#: Colours of the paper's algorithms; others take the remaining tab10 colours in turn.
-ALGORITHM_COLORS: Mapping[str, str] = {
-    "GA": "tab:blue", "PSO": "tab:orange", "DE": "tab:green", "BBBC": "tab:red",
-}
+#: Colours of the paper's algorithms (their registrations' ``colour``); others take their
+#: registration's colour, else the remaining tab10 colours in turn.
+ALGORITHM_COLORS: Mapping[str, str] = {e.name: e.colour for e in ALGORITHM_REGISTRY.builtins()
+                                       if e.colour}
 _OTHER_COLORS = ("tab:purple", "tab:brown", "tab:pink", "tab:gray", "tab:olive", "tab:cyan")
 
 
@@ -46,6 +47,9 @@ def algorithm_color(name: str, others: Sequence[str] = ()) -> str:
     """The colour of algorithm ``name``; unknown ones by their position in ``others``."""
     if name in ALGORITHM_COLORS:
         return ALGORITHM_COLORS[name]
+    entry = ALGORITHM_REGISTRY.get(name)
+    if entry is not None and entry.colour:
+        return entry.colour
     extra = [a for a in dict.fromkeys(others) if a not in ALGORITHM_COLORS]
     n = extra.index(name) if name in extra else 0
     return _OTHER_COLORS[n % len(_OTHER_COLORS)]

@@ -385,7 +385,7 @@ def run_spec(valid: dict[str, Any] | None, mode: str, budget: str, setting: Any,
     """The run the page asks for (``mode``: "search", "setting" or a paper algorithm's
     name), and the task file text to run it on (None: a paper task as it is, run as
     ``paper:K``). Raises SGRError naming the field at fault."""
-    from pymoo_sgr.algorithms import ALGORITHMS, known_settings
+    from pymoo_sgr.algorithms import ALGORITHM_REGISTRY, known_settings
 
     if not valid:
         raise SGRError("the task has problems: fix them first (see the messages)")
@@ -419,9 +419,9 @@ def run_spec(valid: dict[str, Any] | None, mode: str, budget: str, setting: Any,
                            f"got {setting!r}")
         return RunSpec(task=task, task_name=valid["name"], seed=seed, setting=setting,
                        pop=pop, gen=gen), text
-    if mode not in ALGORITHMS:
+    if mode not in ALGORITHM_REGISTRY:
         raise SGRError(f"run: expected the search, a paper setting or one of "
-                       f"{', '.join(ALGORITHMS)}, got {mode!r}")
+                       f"{', '.join(ALGORITHM_REGISTRY.names())}, got {mode!r}")
     if setting is not None:
         raise SGRError("setting id: applies to 'a paper setting' only; clear it")
     return RunSpec(task=task, task_name=valid["name"], seed=seed, algorithm_name=mode,

@@ -11,7 +11,7 @@ from typing import Any
 
 from dash import dash_table, dcc, html
 
-from pymoo_sgr.algorithms import ALGORITHMS
+from pymoo_sgr.algorithms import ALGORITHM_REGISTRY
 from pymoo_sgr.robustness import DEFAULT_SAMPLES, DEFAULT_SIGMA_ANGLE, DEFAULT_SIGMA_LENGTH
 from pymoo_sgr.search import BUDGETS
 from pymoo_sgr.studio.figures import TARGET_TABLE_COLUMNS, VIEW_NAMES
@@ -154,7 +154,7 @@ def run_panel() -> html.Div:
         dcc.RadioItems(id="mode", value="search", inline=True, options=[
             {"label": " the search ", "value": "search"},
             {"label": " a paper setting ", "value": "setting"},
-            *({"label": f" {name} ", "value": name} for name in ALGORITHMS)]),
+            *({"label": f" {name} ", "value": name} for name in ALGORITHM_REGISTRY.names())]),
         html.P("The search's work is set by its budget (its design does not depend on the "
                "number of workers); a paper setting (by id) or a paper "
                "algorithm (its default parameters) runs a population for a number of "

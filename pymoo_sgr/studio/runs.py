@@ -19,13 +19,15 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from pymoo_sgr.core.names import RUN_OUTPUTS, slug
+from pymoo_sgr.core.names import slug
 from pymoo_sgr.core.validation import escape
+from pymoo_sgr.export.registry import enabled_exports
 from pymoo_sgr.search import BUDGETS, SEARCH_NAME
 
 #: The files a finished run offers for download: what ``pymoo-sgr optimize`` writes without
-#: ``--html`` (the one list of a run's files, ``core.names.RUN_OUTPUTS``).
-RUN_FILES = tuple(n for n in RUN_OUTPUTS if n != "design.html")  # a studio run has no --html
+#: ``--export`` (the exports written by default, plugins' included: the one list of a
+#: run's files, ``pymoo_sgr.export.registry``).
+RUN_FILES = tuple(f for e in enabled_exports() for f in e.files)
 #: How long a cancelled run may take to clean up after SIGTERM before it is killed.
 CANCEL_GRACE_S = 5.0
 

@@ -19,9 +19,9 @@ from typing import Any
 
 import numpy as np
 
-from pymoo_sgr.algorithms.settings import Setting, known_settings
+from pymoo_sgr.algorithms.settings import ALGORITHMS, Setting, known_settings
 from pymoo_sgr.core.errors import SGRError, TaskError
-from pymoo_sgr.core.names import ALGORITHM_NAMES, SLUG_RULE
+from pymoo_sgr.core.names import SLUG_RULE
 from pymoo_sgr.core.validation import Problems, is_integer, is_real, show
 from pymoo_sgr.model.constraints import n_constraints
 from pymoo_sgr.model.objectives import OBJECTIVES
@@ -66,8 +66,8 @@ def setting_problem(s: Setting, pop_size: int | None = None) -> str | None:
         return f"id: expected an integer >= 1, got {show(s.id)}"
     if s.factory is not None:
         return _factory_problem(s)
-    if not isinstance(s.algorithm, str) or s.algorithm not in ALGORITHM_NAMES:
-        return f"algorithm: expected one of {list(ALGORITHM_NAMES)}, got {show(s.algorithm)}"
+    if not isinstance(s.algorithm, str) or s.algorithm not in ALGORITHMS:  # the package's
+        return f"algorithm: expected one of {list(ALGORITHMS)}, got {show(s.algorithm)}"
     if not isinstance(s.name, str):
         return f"name: expected a string, got {show(s.name)}"
     if not isinstance(s.params, Mapping):

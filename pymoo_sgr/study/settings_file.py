@@ -9,6 +9,9 @@
         params: {pop_size: 500}        # keyword arguments, optional
         algorithm: NSGA2               # the label its runs are grouped under (default: name)
         problem: {rank_key: true}      # SGRProblem options (default: the factory's own)
+      - id: 102
+        name: my toy
+        algorithm: toy                 # an algorithm a plugin registered: no factory needed
 
 The module is imported from the file's folder first, then from the installed packages
 (``pymoo_sgr.study.factories`` ships factories for pymoo's DE, PSO, CMAES, GA, NSGA2 and
@@ -28,6 +31,7 @@ from typing import Any
 
 import yaml
 
+from pymoo_sgr.algorithms.registry import ALGORITHM_REGISTRY, AlgorithmEntry
 from pymoo_sgr.algorithms.settings import Setting, SettingError, known_settings, load_factory
 from pymoo_sgr.core.errors import SGRError
 from pymoo_sgr.core.readers import InputError, parse_json, parse_yaml, read_text, yaml_message
@@ -36,8 +40,9 @@ from pymoo_sgr.core.validation import Problems, escape, show
 __all__ = ["ENTRY_KEYS", "PROBLEM_KEYS", "SettingsFile", "SettingsFileError",
            "read_settings_file"]
 
-#: The keys of one entry (required, then optional).
-ENTRY_KEYS = (("id", "name", "factory"), ("params", "algorithm", "problem"))
+#: The keys of one entry (required, then optional); an entry without ``factory`` names a
+#: plugin's registered algorithm in ``algorithm``.
+ENTRY_KEYS = (("id", "name"), ("factory", "params", "algorithm", "problem"))
 #: The SGRProblem options an entry's ``problem`` may set.
 PROBLEM_KEYS = ("rank_key", "constraints")
 #: The largest id of a file's setting.
@@ -103,7 +108,9 @@ def read_settings_file(path: str | os.PathLike[str], pop_size: int | None = 500
         name = p.string(f"{where}.name", e["name"])
         if not name or not name.strip():
             p.add(f"{where}.name", "expected a non-empty name")
-        factory = p.string(f"{where}.factory", e["factory"])
+        entry = _registered(p, where, e)
+        factory = (p.string(f"{where}.factory", e["factory"]) if entry is None
+                   else factory_of(entry))
         params = dict(p.mapping(f"{where}.params", e.get("params", {}), "a mapping of "
                                 "keyword arguments") or {})
         for k in params:
@@ -115,11 +122,12 @@ def read_settings_file(path: str | os.PathLike[str], pop_size: int | None = 500
             p.add(f"{where}.params", f"not plain data (numbers, strings, lists, mappings): "
                                      f"{exc}")
         label = p.string(f"{where}.algorithm", e.get("algorithm", name))
+        label = label if entry is None else entry.name
         try:
             fn = load_factory(factory, folder)  # type: ignore[arg-type]
         except SettingError as exc:
             p.add(where, str(exc))
-        problem = dict(getattr(fn, "sgr_problem", {}) or {})
+        problem = dict(getattr(fn, "sgr_problem", {}) if entry is None else entry.problem)
         given = p.mapping(f"{where}.problem", e.get("problem", {}), "a mapping of SGRProblem "
                           "options")
         for k, v in (given or {}).items():
@@ -131,6 +139,35 @@ def read_settings_file(path: str | os.PathLike[str], pop_size: int | None = 500
             _check_builds(p, where, s, pop_size)
         out.append(s)
     return SettingsFile(full, text, tuple(out))
+
+
+def _registered(p: Problems, where: str, e: Any) -> AlgorithmEntry | None:
+    """The plugin's algorithm an entry without ``factory`` names in ``algorithm``."""
+    if not isinstance(e, Mapping) or "factory" in e:
+        return None
+    alg = e.get("algorithm")
+    entry = ALGORITHM_REGISTRY.get(alg) if isinstance(alg, str) else None
+    if entry is None or entry.paper:
+        others = [n for n in ALGORITHM_REGISTRY.names() if not ALGORITHM_REGISTRY[n].paper]
+        p.add(f"{where}.factory", "missing: name a factory ('module:callable') or, as "
+              "algorithm, an algorithm a plugin registered ("
+              + (", ".join(others) if others else "none is registered") + f"), got "
+              f"algorithm {show(alg)} (the paper's algorithms are the settings 1-59, by id)")
+    return entry
+
+
+def factory_of(entry: AlgorithmEntry) -> str:
+    """The ``module:callable`` of a registered algorithm's build (what a study's workers
+    import); a build that cannot be named so (a lambda, a local function) is an error."""
+    spec = f"{entry.module}:{getattr(entry.build, '__qualname__', '')}"
+    try:
+        same = load_factory(spec) is entry.build
+    except SettingError:
+        same = False
+    if not same:
+        raise SettingsFileError(f"algorithm {entry.name!r}: its build cannot be imported by "
+                                f"name ({spec}); register a module-level function or class")
+    return spec
 
 
 def _parse(text: str, full: str, source: str) -> Any:
