@@ -32,6 +32,7 @@ nav:
   - Third-party algorithms: third_party.md
   - The studio: studio.md
   - Command line: cli.md
+  - Extending pymoo-sgr: extending.md
   - How the package is built: architecture.md
   - API reference: api.md
 # the pictures in docs/figures are drawn by the package (python tools/docs_figures.py) and committed

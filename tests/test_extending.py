@@ -97,8 +97,9 @@ def test_a_plugin_algorithm_in_a_settings_file_studio_and_plots(plugins, tmp_pat
     assert s.problem == {"rank_key": True, "constraints": False}
     assert s.termination(10, 5) == ("n_evals", 50) and setting_problem(s, 10) is None
     f.write_text("settings:\n  - {id: 101, name: x, algorithm: nope}\n")
-    with pytest.raises(SettingsFileError, match=r"settings\[0\] \(id 101\)\.factory: missing"
-                       r".*registered \(toy\), got algorithm 'nope'"):
+    with pytest.raises(SettingsFileError, match=r"settings\[0\] \(id 101\)\.factory: missing "
+                       r"required key \(algorithm 'nope' is no algorithm a plugin "
+                       r"registered: toy;"):
         read_settings_file(f, pop_size=10)
     assert algorithm_color("toy", ["GA", "toy"]) == algorithm_color("toy", ["toy"])
     spec, _ = run_spec({"paper": 1, "name": "Task 1"}, "toy", "default", None, 10, 2, 1)

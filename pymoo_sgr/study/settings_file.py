@@ -149,10 +149,11 @@ def _registered(p: Problems, where: str, e: Any) -> AlgorithmEntry | None:
     entry = ALGORITHM_REGISTRY.get(alg) if isinstance(alg, str) else None
     if entry is None or entry.paper:
         others = [n for n in ALGORITHM_REGISTRY.names() if not ALGORITHM_REGISTRY[n].paper]
-        p.add(f"{where}.factory", "missing: name a factory ('module:callable') or, as "
-              "algorithm, an algorithm a plugin registered ("
-              + (", ".join(others) if others else "none is registered") + f"), got "
-              f"algorithm {show(alg)} (the paper's algorithms are the settings 1-59, by id)")
+        why = "" if alg is None else (
+            f" (algorithm {show(alg)} is no algorithm a plugin registered: "
+            + (", ".join(others) if others else "none is") + "; the paper's algorithms "
+            "are the settings 1-59, by id)")
+        p.add(f"{where}.factory", "missing required key" + why)
     return entry
 
 
