@@ -12,8 +12,9 @@ from collections.abc import Iterable
 
 __all__ = ["ALGORITHM_NAMES", "SLUG_CHARS", "SLUG_RULE", "algorithm_order", "slug"]
 
-#: The paper's algorithms, in the paper's order (``pymoo_sgr.algorithms.ALGORITHMS`` maps
-#: them to their classes).
+#: The paper's algorithms, in the paper's order: ``pymoo_sgr.algorithms.registry`` registers
+#: them under these names first (then plugins' algorithms follow), and reports list them
+#: first (:func:`algorithm_order`).
 ALGORITHM_NAMES: tuple[str, ...] = ("GA", "PSO", "DE", "BBBC")
 
 #: What :func:`slug` makes: letters, digits, ``.``, ``_`` and ``-``, not starting with
