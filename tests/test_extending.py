@@ -106,6 +106,39 @@ def test_a_plugin_algorithm_in_a_settings_file_studio_and_plots(plugins, tmp_pat
     assert spec.argv(Path("o"))[-6:] == ["--algorithm", "toy", "--pop", "10", "--gen", "2"]
 
 
+def test_a_study_runs_checks_and_analyses_a_plugin_algorithm_by_name(plugins, capsys,
+                                                                     tmp_path):
+    plugins(toy_algorithm=page_plugins()["toy_algorithm.py"])
+    f = tmp_path / "settings.yaml"
+    f.write_text("settings:\n  - {id: 101, name: toy GA, algorithm: toy}\n")
+    d = tmp_path / "study"
+    code, out, err = run_cli(capsys, "study", "run", str(d), "--settings-file", str(f),
+                             "--settings", "4,101", "--tasks", "paper:1", "--runs", "2",
+                             "--pop", "8", "--gen", "2", "--serial", "--no-progress")
+    assert code == 0, err
+    assert "4/4 runs done" in out
+    recs = [json.loads(p.read_text()) for p in (d / "runs").rglob("r*.json")]
+    toy = [r for r in recs if r["setting_id"] == 101]
+    assert len(toy) == 2 and all(r["status"] == "ok" and r["algorithm"] == "toy" for r in toy)
+    assert all(16 <= r["n_eval"] < 24 for r in toy)  # N·G evaluations, as a paper setting
+    code, out, err = run_cli(capsys, "study", "status", str(d))
+    assert code == 0 and out.rstrip().endswith("complete"), out
+    assert re.search(r"toy \(1\) +2/2 +0 +0 +0 ", out), out  # done, none failed or corrupt
+    code, out, err = run_cli(capsys, "study", "analyze", str(d))
+    assert code == 0, err
+    assert "toy" in (d / "report" / "report.md").read_text()
+    assert (d / "report" / "rank_by_algorithm_paper-1.png").stat().st_size > 0
+    from pymoo_sgr.plot.study import algorithm_color
+
+    assert algorithm_color("toy") == "tab:olive"  # the registration's colour
+    code, out, err = run_cli(capsys, "optimize", "paper:1", "--settings-file", str(f),
+                             "--setting", "101", "--pop", "8", "--gen", "2", "--out", "o",
+                             "--no-plot", "--display", "none")
+    assert code == 0, err
+    meta = json.loads((tmp_path / "o" / "design.json").read_text())["meta"]
+    assert (meta["algorithm"], meta["factory"]) == ("toy", "toy_algorithm:toy")
+
+
 def test_a_toy_export_is_written_published_and_cleaned_up_later(plugins, capsys, tmp_path):
     plugins(toy_export=page_plugins()["toy_export.py"])
     code, out, _ = run_cli(capsys, "optimize", "--help")
@@ -234,4 +267,21 @@ def test_a_bad_plugin_is_one_error_before_anything_runs(tmp_path, source, messag
     assert proc.returncode == 1, proc.stderr
     assert proc.stderr.startswith("pymoo-sgr: error: plugin 'no_such_plugin'"), proc.stderr
     assert message in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "o").exists()
+
+
+NEEDY_EXPORT = '''
+from pymoo_sgr.export.registry import register_export
+
+register_export("needy", "needy.txt", print, needs=("no_such_package_for_sgr",),
+                install="pip install no-such-package")
+'''
+
+
+def test_an_export_needing_a_missing_package_stops_before_any_work(plugins, capsys, tmp_path):
+    plugins(needy=NEEDY_EXPORT)
+    code, _, err = run_cli(capsys, "optimize", *QUICK, "-a", "ga", "--out", "o")
+    assert code == 2
+    assert ("the export needy needs no_such_package_for_sgr (pip install no-such-package)"
+            in err)
     assert not (tmp_path / "o").exists()

@@ -315,7 +315,7 @@ def _exports(args: argparse.Namespace) -> list[Any]:
     exports = enabled_exports(asked, ["plot"] if args.no_plot else [])
     need = missing_needs(exports)
     if need:
-        args._parser.error("; ".join(f"--export {n}" for n in need))
+        args._parser.error("; ".join(f"the export {n}" for n in need))
     return exports
 
 
