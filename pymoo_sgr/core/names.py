@@ -12,8 +12,9 @@ from collections.abc import Iterable
 
 __all__ = ["ALGORITHM_NAMES", "SLUG_CHARS", "SLUG_RULE", "algorithm_order", "slug"]
 
-#: The paper's algorithms, in the paper's order (``pymoo_sgr.algorithms.ALGORITHMS`` maps
-#: them to their classes).
+#: The paper's algorithms, in the paper's order: ``pymoo_sgr.algorithms.registry`` registers
+#: them under these names first (then plugins' algorithms follow), and reports list them
+#: first (:func:`algorithm_order`).
 ALGORITHM_NAMES: tuple[str, ...] = ("GA", "PSO", "DE", "BBBC")
 
 #: What :func:`slug` makes: letters, digits, ``.``, ``_`` and ``-``, not starting with
@@ -40,8 +41,3 @@ def slug(text: str, lower: bool = False) -> str:
     s = s or "task"
     return s.lower() if lower else s
 
-
-#: Every file a design run (``pymoo-sgr optimize``, a studio run) may write, in the order
-#: the summary lists them; the command stages and publishes these, the studio offers them.
-RUN_OUTPUTS = ("design.json", "cutlist.csv", "build_sheet.csv", "drawing.svg",
-               "drawing_a4.pdf", "drawing_letter.pdf", "design.png", "log.csv", "design.html")
