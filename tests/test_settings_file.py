@@ -280,3 +280,18 @@ def test_search_factory_spends_the_budget_cuts_the_last_run_short_and_repeats_wi
     assert 0 <= over < runs[-1].configurations / 2
     assert res.algorithm.evaluator.n_eval <= 3000 * 1.05
     np.testing.assert_array_equal(run(50)[2], few[2])
+
+
+@pytest.mark.parametrize("factory", [None, "pymoo_sgr.study.factories:de"])
+@pytest.mark.parametrize("params, message", [
+    (["F", 0.5], "params: expected a mapping, got ['F', 0.5]"),
+    ({"F": float("nan")}, "params: not JSON-serialisable (Out of range float values"),
+    ({"F": object}, "params: not JSON-serialisable (Object of type type"),
+])
+def test_a_settings_params_must_be_a_json_mapping_for_paper_and_factory_settings(
+        factory, params, message):
+    from pymoo_sgr.algorithms import Setting
+    from pymoo_sgr.study.checks import setting_problem
+
+    s = Setting(id=101, algorithm="DE", name="mine", params=params, factory=factory)
+    assert setting_problem(s).startswith(message)

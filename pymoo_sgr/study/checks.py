@@ -70,12 +70,8 @@ def setting_problem(s: Setting, pop_size: int | None = None) -> str | None:
         return f"algorithm: expected one of {list(ALGORITHMS)}, got {show(s.algorithm)}"
     if not isinstance(s.name, str):
         return f"name: expected a string, got {show(s.name)}"
-    if not isinstance(s.params, Mapping):
-        return f"params: expected a mapping, got {show(s.params)}"
-    try:
-        json.dumps(dict(s.params), allow_nan=False)
-    except (TypeError, ValueError) as exc:
-        return f"params: not JSON-serialisable ({exc})"
+    if (wrong := _params_problem(s.params)) is not None:
+        return wrong
     paper = _paper()
     mine = paper.get(int(s.id))
     if mine is not None:
@@ -97,6 +93,18 @@ def setting_problem(s: Setting, pop_size: int | None = None) -> str | None:
     return None
 
 
+def _params_problem(params: Any) -> str | None:
+    """What is wrong with a setting's ``params`` (a JSON-serialisable mapping), if
+    anything."""
+    if not isinstance(params, Mapping):
+        return f"params: expected a mapping, got {show(params)}"
+    try:
+        json.dumps(dict(params), allow_nan=False)
+    except (TypeError, ValueError) as exc:
+        return f"params: not JSON-serialisable ({exc})"
+    return None
+
+
 def _factory_problem(s: Setting) -> str | None:
     """What is wrong with a setting from a settings file (its form; building it imports
     the user's module, which the study run does before any work)."""
@@ -107,12 +115,8 @@ def _factory_problem(s: Setting) -> str | None:
         v = getattr(s, name)
         if not isinstance(v, str) or not v.strip():
             return f"{name}: expected a non-empty string, got {show(v)}"
-    if not isinstance(s.params, Mapping):
-        return f"params: expected a mapping, got {show(s.params)}"
-    try:
-        json.dumps(dict(s.params), allow_nan=False)
-    except (TypeError, ValueError) as exc:
-        return f"params: not JSON-serialisable ({exc})"
+    if (wrong := _params_problem(s.params)) is not None:
+        return wrong
     if s.folder is not None and not isinstance(s.folder, str):
         return f"folder: expected a folder name, got {show(s.folder)}"
     if not isinstance(s.problem, Mapping) or any(
