@@ -131,9 +131,13 @@ def test_publishing_replaces_each_file_by_a_rename(tmp_path, monkeypatch):
 
 @pytest.mark.parametrize("delay", [0.3, 0.8])
 def test_ctrl_c_while_the_command_starts_prints_one_line(delay, tmp_path):
+    # the child gets Ctrl-C's default action even when the suite itself runs with SIGINT
+    # ignored (started in the background by a non-interactive shell, `cmd &` or nohup:
+    # a child then inherits the ignore and Python never turns SIGINT into an interrupt)
     proc = subprocess.Popen([sys.executable, "-m", "pymoo_sgr.cli", *LONG_RUN, "--out",
                              str(tmp_path / "out")], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     time.sleep(delay)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
