@@ -80,3 +80,26 @@ def test_a_broken_plugin_is_one_error_naming_it_and_the_variable(tmp_path, monke
     with pytest.raises(PluginError, match=rf"plugin 'toy_plugin_bad' \(named in the "
                        rf"environment variable PYMOO_SGR_PLUGINS\) {message}"):
         Registry("thing").names()
+
+
+def test_an_installed_packages_entry_point_is_a_plugin_too(tmp_path, monkeypatch):
+    import importlib.metadata as md
+
+    r = Registry("thing")
+    r.seal()
+    (tmp_path / "toy_plugin_ep.py").write_text(
+        "from tests_registry_target import R, Entry\nR.register(Entry('from-ep'))\n")
+    target = type(sys)("tests_registry_target")
+    target.R, target.Entry = r, Entry
+    monkeypatch.setitem(sys.modules, "tests_registry_target", target)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.delenv(reg.PLUGINS_ENV, raising=False)
+    ep = md.EntryPoint(name="mine", value="toy_plugin_ep", group=reg.PLUGIN_GROUP)
+    monkeypatch.setattr(md, "entry_points",
+                        lambda group=None: [ep] if group == reg.PLUGIN_GROUP else [])
+    monkeypatch.setattr(reg, "_LOADED", [])
+    monkeypatch.setattr(reg, "_SCANNED", [])
+    monkeypatch.setattr(reg, "_ENTRY_POINTS", [])
+    assert reg.plugin_modules() == [
+        ("toy_plugin_ep", f"the entry point 'mine' of group {reg.PLUGIN_GROUP}")]
+    assert r.names() == ("from-ep",)
